@@ -1,0 +1,36 @@
+//! Shared vocabulary of the AUV trajectory planner: the horizontal-plane vehicle model, the
+//! elliptical obstacles, the scenario file format, sampled trajectories and the plant
+//! interface.
+//!
+//! The model (paper §2, with the sway equation corrected to m_v):
+//!
+//! ```text
+//! ẋ = u cosψ − v sinψ          m_u u̇ = m_v v r − d_u(u) u + Tu
+//! ẏ = u sinψ + v cosψ          m_v v̇ = −m_u u r − d_v(v) v + Tv
+//! ψ̇ = r                        m_r ṙ = m_uv u v − d_r(r) r + Tr
+//! ```
+//!
+//! Frames: the world frame is x east, y north, ψ counter-clockwise from +x (radians); the
+//! body frame has u forward and v to port. Units are SI throughout and appear in names.
+
+#![deny(clippy::float_cmp)]
+
+pub mod angle;
+pub mod dynamics;
+pub mod error;
+pub mod obstacle;
+pub mod params;
+pub mod plant;
+pub mod scenario;
+pub mod trajectory;
+
+pub use angle::wrap_angle;
+pub use dynamics::{AuvModel, BodyAccel, Control, DragForm, NU, NX, State};
+pub use error::ScenarioError;
+pub use obstacle::Ellipse;
+pub use params::VehicleParams;
+pub use plant::{ContactEvent, Plant, PlantError};
+pub use scenario::{
+    Bounds, Formulation, GuessKind, Hull, Objective, PlannerSpec, Scenario, SimSpec, TrackerSpec,
+};
+pub use trajectory::Trajectory;

@@ -1,0 +1,270 @@
+//! Axis-aligned elliptical obstacles (paper eq. 4 with p = 2).
+//!
+//! ```text
+//! h(x, y) = ((x − x_c)/a)² + ((y − y_c)/b)² − 1      h ≥ 0 outside (allowed), h < 0 inside
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// An axis-aligned ellipse: centre (m) and semi-axes a along x, b along y (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ellipse {
+    /// Centre `[x_m, y_m]`.
+    pub center: [f64; 2],
+    /// Semi-axes `[a_m, b_m]` along x and y.
+    pub radii: [f64; 2],
+}
+
+impl Ellipse {
+    /// A circle of radius `r_m`.
+    pub fn circle(center: [f64; 2], r_m: f64) -> Self {
+        Self {
+            center,
+            radii: [r_m, r_m],
+        }
+    }
+
+    /// True when both semi-axes are equal (a circle).
+    pub fn is_circle(&self) -> bool {
+        (self.radii[0] - self.radii[1]).abs() <= 1e-12 * self.radii[0].abs().max(self.radii[1].abs())
+    }
+
+    /// An ellipse with the same centre that contains every point within `margin_m` of this
+    /// one (the offset curve), so a point kept outside it keeps a disc of radius `margin_m`
+    /// clear of this ellipse.
+    ///
+    /// For a circle that is the circle of radius r + margin. For an ellipse, growing both
+    /// semi-axes by the margin is *not* enough (near the ends of the major axis the offset
+    /// curve is flatter than the grown ellipse), so the grown ellipse is scaled by the
+    /// largest factor ρ ≥ 1 that the offset curve needs, found on 4096 offset points
+    /// (plus a relative 1e-6 for the gaps between them).
+    pub fn inflated(&self, margin_m: f64) -> Self {
+        let (a, b) = (self.radii[0], self.radii[1]);
+        let (a1, b1) = (a + margin_m, b + margin_m);
+        if margin_m <= 0.0 || self.is_circle() {
+            return Self {
+                center: self.center,
+                radii: [a1, b1],
+            };
+        }
+        let n = 4096;
+        let mut rho2: f64 = 1.0;
+        for k in 0..n {
+            let th = std::f64::consts::FRAC_PI_2 * k as f64 / (n - 1) as f64; // symmetric: one quadrant
+            let (s, c) = th.sin_cos();
+            let (nx, ny) = (c / a, s / b);
+            let nn = nx.hypot(ny);
+            let qx = a * c + margin_m * nx / nn;
+            let qy = b * s + margin_m * ny / nn;
+            rho2 = rho2.max((qx / a1).powi(2) + (qy / b1).powi(2));
+        }
+        let rho = rho2.sqrt() * (1.0 + 1e-6);
+        Self {
+            center: self.center,
+            radii: [rho * a1, rho * b1],
+        }
+    }
+
+    /// Constraint value h(x, y) (dimensionless).
+    #[inline]
+    pub fn h(&self, x: f64, y: f64) -> f64 {
+        let dx = (x - self.center[0]) / self.radii[0];
+        let dy = (y - self.center[1]) / self.radii[1];
+        dx * dx + dy * dy - 1.0
+    }
+
+    /// Gradient (∂h/∂x, ∂h/∂y), 1/m.
+    #[inline]
+    pub fn grad(&self, x: f64, y: f64) -> [f64; 2] {
+        let (a, b) = (self.radii[0], self.radii[1]);
+        [2.0 * (x - self.center[0]) / (a * a), 2.0 * (y - self.center[1]) / (b * b)]
+    }
+
+    /// Hessian diagonal (∂²h/∂x², ∂²h/∂y²), 1/m²; the mixed term is zero.
+    #[inline]
+    pub fn hess_diag(&self) -> [f64; 2] {
+        let (a, b) = (self.radii[0], self.radii[1]);
+        [2.0 / (a * a), 2.0 / (b * b)]
+    }
+
+    /// Signed Euclidean distance (m) from the point to the ellipse boundary: positive
+    /// outside, negative inside, together with the closest boundary point.
+    pub fn signed_distance(&self, x: f64, y: f64) -> (f64, [f64; 2]) {
+        let px = x - self.center[0];
+        let py = y - self.center[1];
+        // Work in the first quadrant with the larger semi-axis first.
+        let swap = self.radii[1] > self.radii[0];
+        let (e0, e1, y0, y1) = if swap {
+            (self.radii[1], self.radii[0], py.abs(), px.abs())
+        } else {
+            (self.radii[0], self.radii[1], px.abs(), py.abs())
+        };
+        let (q0, q1, dist) = closest_first_quadrant(e0, e1, y0, y1);
+        let (cx, cy) = if swap { (q1, q0) } else { (q0, q1) };
+        let cx = cx.copysign(if px == 0.0 { 1.0 } else { px }) + self.center[0];
+        let cy = cy.copysign(if py == 0.0 { 1.0 } else { py }) + self.center[1];
+        let sign = if self.h(x, y) < 0.0 { -1.0 } else { 1.0 };
+        (sign * dist, [cx, cy])
+    }
+
+    /// Point on the boundary at parameter angle `theta_rad`.
+    pub fn boundary_point(&self, theta_rad: f64) -> [f64; 2] {
+        let (s, c) = theta_rad.sin_cos();
+        [self.center[0] + self.radii[0] * c, self.center[1] + self.radii[1] * s]
+    }
+}
+
+/// Closest point on the ellipse (x/e0)² + (y/e1)² = 1 (e0 ≥ e1 > 0) to (y0, y1), y0, y1 ≥ 0.
+///
+/// The closest point satisfies x_i = e_i² y_i / (t + e_i²) for the root t of
+/// F(t) = Σ (e_i y_i / (t + e_i²))² − 1 (Lagrange condition); the root is bracketed and
+/// found by bisection, which is robust for points near the centre and the axes
+/// (after D. Eberly, "Distance from a point to an ellipse", Geometric Tools, 2013).
+fn closest_first_quadrant(e0: f64, e1: f64, y0: f64, y1: f64) -> (f64, f64, f64) {
+    if y1 > 0.0 {
+        if y0 > 0.0 {
+            let z0 = y0 / e0;
+            let z1 = y1 / e1;
+            let g = z0 * z0 + z1 * z1 - 1.0;
+            if g != 0.0 {
+                let r0 = (e0 / e1) * (e0 / e1);
+                let sbar = root_bisect(r0, z0, z1, g);
+                let x0 = r0 * y0 / (sbar + r0);
+                let x1 = y1 / (sbar + 1.0);
+                let d = ((x0 - y0).powi(2) + (x1 - y1).powi(2)).sqrt();
+                (x0, x1, d)
+            } else {
+                (y0, y1, 0.0)
+            }
+        } else {
+            (0.0, e1, (y1 - e1).abs())
+        }
+    } else {
+        let numer0 = e0 * y0;
+        let denom0 = e0 * e0 - e1 * e1;
+        if numer0 < denom0 {
+            let xde0 = numer0 / denom0;
+            let x0 = e0 * xde0;
+            let x1 = e1 * (1.0 - xde0 * xde0).max(0.0).sqrt();
+            let d = ((x0 - y0).powi(2) + x1 * x1).sqrt();
+            (x0, x1, d)
+        } else {
+            (e0, 0.0, (y0 - e0).abs())
+        }
+    }
+}
+
+/// Root s of G(s) = (r0 z0/(s + r0))² + (z1/(s + 1))² − 1 on the bracket that contains it.
+fn root_bisect(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
+    let n0 = r0 * z0;
+    let mut s0 = z1 - 1.0;
+    let mut s1 = if g < 0.0 { 0.0 } else { n0.hypot(z1) - 1.0 };
+    let mut s = 0.0;
+    for _ in 0..200 {
+        s = 0.5 * (s0 + s1);
+        if s == s0 || s == s1 {
+            break;
+        }
+        let ratio0 = n0 / (s + r0);
+        let ratio1 = z1 / (s + 1.0);
+        let gs = ratio0 * ratio0 + ratio1 * ratio1 - 1.0;
+        if gs > 0.0 {
+            s0 = s;
+        } else if gs < 0.0 {
+            s1 = s;
+        } else {
+            break;
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use proptest::prelude::*;
+
+    fn dense_distance(e: &Ellipse, x: f64, y: f64) -> f64 {
+        let n = 200_000;
+        let mut best = f64::INFINITY;
+        for k in 0..n {
+            let th = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+            let p = e.boundary_point(th);
+            best = best.min(((p[0] - x).powi(2) + (p[1] - y).powi(2)).sqrt());
+        }
+        best
+    }
+
+    #[test]
+    fn circle_distance_is_exact() {
+        let c = Ellipse::circle([10.0, 10.0], 2.0);
+        assert_relative_eq!(c.signed_distance(13.0, 14.0).0, 3.0, epsilon = 1e-12);
+        assert_relative_eq!(c.signed_distance(10.5, 10.0).0, -1.5, epsilon = 1e-12);
+        assert_relative_eq!(c.signed_distance(10.0, 10.0).0, -2.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn h_gradient_and_hessian() {
+        let e = Ellipse {
+            center: [1.0, 2.0],
+            radii: [2.0, 0.5],
+        };
+        assert_relative_eq!(e.h(3.0, 2.0), 0.0);
+        assert_relative_eq!(e.h(1.0, 2.0), -1.0);
+        let (x, y, h) = (2.3, 1.1, 1e-6);
+        let g = e.grad(x, y);
+        assert_relative_eq!(g[0], (e.h(x + h, y) - e.h(x - h, y)) / (2.0 * h), epsilon = 1e-7);
+        assert_relative_eq!(g[1], (e.h(x, y + h) - e.h(x, y - h)) / (2.0 * h), epsilon = 1e-6);
+        let hd = e.hess_diag();
+        assert_relative_eq!(hd[0], 0.5);
+        assert_relative_eq!(hd[1], 8.0);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+        #[test]
+        fn ellipse_distance_matches_dense_sampling(a in 0.2f64..4.0, b in 0.2f64..4.0,
+                x in -8.0f64..8.0, y in -8.0f64..8.0) {
+            let e = Ellipse { center: [0.5, -0.25], radii: [a, b] };
+            let (d, q) = e.signed_distance(x, y);
+            let dd = dense_distance(&e, x, y);
+            // dense sampling over-estimates by at most the chord sagitta, ~1e-9 here
+            prop_assert!((d.abs() - dd).abs() < 1e-6, "d {} dense {}", d, dd);
+            prop_assert!(e.h(q[0], q[1]).abs() < 1e-9);
+            prop_assert_eq!(d < 0.0, e.h(x, y) < 0.0);
+        }
+
+        #[test]
+        fn inflated_ellipse_keeps_margin(a in 0.1f64..4.0, b in 0.1f64..4.0, c in 0.0f64..1.5,
+                th in 0.0f64..6.3) {
+            let e = Ellipse { center: [0.0, 0.0], radii: [a, b] };
+            let p = e.inflated(c).boundary_point(th);
+            prop_assert!(e.signed_distance(p[0], p[1]).0 >= c - 1e-9);
+        }
+    }
+}
+
+impl Ellipse {
+    /// True when the straight segment from `p0` to `p1` enters the ellipse's interior.
+    ///
+    /// h along the segment is a quadratic in the segment parameter s ∈ [0, 1], so the test is
+    /// exact: its minimum over [0, 1] is negative.
+    pub fn segment_enters(&self, p0: [f64; 2], p1: [f64; 2]) -> bool {
+        let (a, b) = (self.radii[0], self.radii[1]);
+        let qx = (p0[0] - self.center[0]) / a;
+        let qy = (p0[1] - self.center[1]) / b;
+        let dx = (p1[0] - p0[0]) / a;
+        let dy = (p1[1] - p0[1]) / b;
+        // h(s) = |q + s d|² − 1
+        let dd = dx * dx + dy * dy;
+        let s = if dd > 0.0 {
+            (-(qx * dx + qy * dy) / dd).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (ex, ey) = (qx + s * dx, qy + s * dy);
+        ex * ex + ey * ey - 1.0 < 0.0
+    }
+}

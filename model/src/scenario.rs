@@ -1,0 +1,609 @@
+//! The scenario file format (TOML) and its validation.
+//!
+//! A scenario fixes the planning problem: start and goal states, state and thrust bounds,
+//! the vehicle, one or more weighted objectives `J = w1·tf + w2·∫(Tu² + Tv² + Tr²) dt`, and
+//! axis-aligned elliptical obstacles. Optional tables (`[hull]`, `[planner]`, `[sim]`,
+//! `[tracker]`) carry settings with documented defaults. Unknown keys are errors.
+//! See `scenarios/paper.toml` and the README for the full format.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ScenarioError;
+use crate::obstacle::Ellipse;
+use crate::params::VehicleParams;
+
+/// Which built-in initial guess the planner starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GuessKind {
+    /// States linear in time from start to goal, zero-drag steady thrust (paper eq. 18).
+    Linear,
+    /// Natural cubic spline through a shortest path around the inflated obstacles (eq. 19).
+    Spline,
+}
+
+impl GuessKind {
+    /// Lowercase name as used in files and reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            GuessKind::Linear => "linear",
+            GuessKind::Spline => "spline",
+        }
+    }
+}
+
+/// How obstacles are enforced.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Formulation {
+    /// The default: the hull (its circumscribed circle plus `margin_m`) is kept clear of every
+    /// obstacle on the whole continuous path, verified after the solve and re-solved with a
+    /// larger inflation where the interpolated path cuts in.
+    #[default]
+    Safe,
+    /// The paper's formulation: a point vehicle, obstacle constraints at the LG nodes only.
+    Paper,
+}
+
+impl Formulation {
+    /// Lowercase name as used in files and reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Formulation::Safe => "safe",
+            Formulation::Paper => "paper",
+        }
+    }
+}
+
+/// State bounds and thrust bounds (`[bounds]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    /// x range, m.
+    pub x: [f64; 2],
+    /// y range, m.
+    pub y: [f64; 2],
+    /// Heading range, rad.
+    pub psi: [f64; 2],
+    /// Surge speed range, m/s.
+    pub u: [f64; 2],
+    /// Sway speed range, m/s.
+    pub v: [f64; 2],
+    /// Yaw-rate range, rad/s.
+    pub r: [f64; 2],
+    /// Lower thrust bounds (Tu N, Tv N, Tr N·m).
+    pub thrust_lb: [f64; 3],
+    /// Upper thrust bounds (Tu N, Tv N, Tr N·m).
+    pub thrust_ub: [f64; 3],
+}
+
+impl Bounds {
+    /// State bounds as (lower, upper) arrays in state order.
+    pub fn state_bounds(&self) -> ([f64; 6], [f64; 6]) {
+        let s = [self.x, self.y, self.psi, self.u, self.v, self.r];
+        let mut lb = [0.0; 6];
+        let mut ub = [0.0; 6];
+        for i in 0..6 {
+            lb[i] = s[i][0];
+            ub[i] = s[i][1];
+        }
+        (lb, ub)
+    }
+}
+
+/// One weighted objective (`[[objectives]]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Objective {
+    /// Name used on the command line and in reports (`[a-z0-9_-]+`).
+    pub name: String,
+    /// Weight of the final time tf (1/s).
+    pub w1: f64,
+    /// Weight of the thrust energy ∫(Tu² + Tv² + Tr²) dt (1/(N²·s)).
+    pub w2: f64,
+}
+
+/// Hull of the vehicle (`[hull]`): a capsule (stadium) of overall `length_m` and `width_m`
+/// centred on the body origin, its axis along the surge direction. `length_m = width_m = 0`
+/// is a point vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Hull {
+    /// Overall length, m (default 1.0).
+    pub length_m: f64,
+    /// Overall width (beam), m (default 0.4).
+    pub width_m: f64,
+}
+
+impl Default for Hull {
+    fn default() -> Self {
+        Self {
+            length_m: 1.0,
+            width_m: 0.4,
+        }
+    }
+}
+
+impl Hull {
+    /// A point vehicle (the paper's assumption).
+    pub const POINT: Hull = Hull {
+        length_m: 0.0,
+        width_m: 0.0,
+    };
+
+    /// Radius of the smallest circle about the body origin that contains the hull, m.
+    pub fn circumradius_m(&self) -> f64 {
+        0.5 * self.length_m.max(self.width_m)
+    }
+
+    /// Capsule radius (half the beam), m.
+    pub fn capsule_radius_m(&self) -> f64 {
+        0.5 * self.width_m
+    }
+
+    /// Half-length of the capsule's core segment along the surge axis, m.
+    pub fn capsule_half_segment_m(&self) -> f64 {
+        0.5 * (self.length_m - self.width_m).max(0.0)
+    }
+}
+
+/// Planner settings that a scenario may set (`[planner]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerSpec {
+    /// Obstacle formulation (default `"safe"`).
+    pub formulation: Formulation,
+    /// Safe formulation: clearance kept between the hull and every obstacle, m (default 0.05).
+    pub margin_m: f64,
+    /// Number of LG segments (multi-interval transcription; default 1 = the paper's form).
+    pub segments: usize,
+    /// SQP iteration limit (default 300).
+    pub max_iter: usize,
+    /// Wall-clock limit of one solve, s (default 60).
+    pub time_limit_s: f64,
+    /// Scaled KKT tolerance (default 1e-7).
+    pub tol: f64,
+    /// Bounds on the final time, s (default [1, 10000]).
+    pub tf_bounds_s: [f64; 2],
+    /// Smoothing ε of the quadratic drag terms, 0 = plain |z|·z (default 0).
+    pub drag_eps: f64,
+    /// Nominal speed used to size the initial guess's tf, m/s (default 0.5).
+    pub guess_speed_mps: f64,
+}
+
+impl Default for PlannerSpec {
+    fn default() -> Self {
+        Self {
+            formulation: Formulation::Safe,
+            margin_m: 0.05,
+            segments: 1,
+            max_iter: 300,
+            time_limit_s: 60.0,
+            tol: 1e-7,
+            tf_bounds_s: [1.0, 10000.0],
+            drag_eps: 0.0,
+            guess_speed_mps: 0.5,
+        }
+    }
+}
+
+/// Simulation settings (`[sim]`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimSpec {
+    /// Fixed physics step, s (default 0.01; allowed 1e-4 ..= 0.1).
+    pub dt_s: f64,
+    /// Constant water current in the world frame `[east, north]`, m/s (default [0, 0]).
+    pub current_mps: [f64; 2],
+    /// Factor on every hydrodynamic coefficient of the simulated vehicle (model mismatch;
+    /// default 1).
+    pub hydro_scale: f64,
+}
+
+impl Default for SimSpec {
+    fn default() -> Self {
+        Self {
+            dt_s: 0.01,
+            current_mps: [0.0, 0.0],
+            hydro_scale: 1.0,
+        }
+    }
+}
+
+/// PD tracker gains (`[tracker]`): T = T_plan + Kp·e_pose + Kd·e_vel in the body frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrackerSpec {
+    /// Pose gains (surge N/m, sway N/m, yaw N·m/rad).
+    pub kp: [f64; 3],
+    /// Velocity gains (surge N·s/m, sway N·s/m, yaw N·m·s/rad).
+    pub kd: [f64; 3],
+}
+
+impl Default for TrackerSpec {
+    fn default() -> Self {
+        Self {
+            kp: [200.0, 200.0, 150.0],
+            kd: [300.0, 300.0, 100.0],
+        }
+    }
+}
+
+/// A planning scenario, as read from a TOML file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Scenario name (`[a-z0-9_-]+`).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Number of Legendre-Gauss points N (2 ..= 400).
+    pub nodes: usize,
+    /// Default initial guess.
+    pub initial_guess: GuessKind,
+    /// Start state (x m, y m, ψ rad, u m/s, v m/s, r rad/s).
+    pub start: [f64; 6],
+    /// Goal state, same units.
+    pub goal: [f64; 6],
+    /// State and thrust bounds.
+    pub bounds: Bounds,
+    /// Vehicle parameters (default: paper Table 1).
+    #[serde(default)]
+    pub vehicle: VehicleParams,
+    /// Objectives, one or more.
+    pub objectives: Vec<Objective>,
+    /// Elliptical obstacles, zero or more.
+    #[serde(default)]
+    pub obstacles: Vec<Ellipse>,
+    /// Hull of the vehicle.
+    #[serde(default)]
+    pub hull: Hull,
+    /// Planner settings.
+    #[serde(default)]
+    pub planner: PlannerSpec,
+    /// Simulation settings.
+    #[serde(default)]
+    pub sim: SimSpec,
+    /// Tracker gains.
+    #[serde(default)]
+    pub tracker: TrackerSpec,
+}
+
+/// The paper's scenario, built in so that `auv paper` needs no file (identical to
+/// `scenarios/paper.toml`, which a test checks).
+pub const PAPER_TOML: &str = include_str!("../../scenarios/paper.toml");
+
+/// Validation failure before the file name is attached.
+struct Bad {
+    field: String,
+    reason: String,
+}
+
+fn bad(field: impl Into<String>, reason: impl Into<String>) -> Bad {
+    Bad {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+fn valid_name(s: &str) -> bool {
+    !s.is_empty()
+        && s
+            .bytes()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == b'_' || c == b'-')
+}
+
+fn finite(field: &str, vals: &[f64]) -> Result<(), Bad> {
+    for (i, v) in vals.iter().enumerate() {
+        if !v.is_finite() {
+            let f = if vals.len() > 1 {
+                format!("{field}[{i}]")
+            } else {
+                field.to_string()
+            };
+            return Err(bad(f, format!("must be a finite number, got {v}")));
+        }
+    }
+    Ok(())
+}
+
+const STATE_NAMES: [&str; 6] = ["x", "y", "psi", "u", "v", "r"];
+
+impl Scenario {
+    /// Reads, parses and validates a scenario file.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the file, the field and the reason.
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// The built-in paper scenario.
+    ///
+    /// # Panics
+    /// Never in practice: the embedded file is checked by a test.
+    pub fn paper() -> Self {
+        Self::from_toml_str(PAPER_TOML, Path::new("<built-in paper.toml>"))
+            .expect("invariant: the built-in paper scenario is valid")
+    }
+
+    /// Parses and validates scenario text; `file` is used in error messages only.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] for TOML syntax, types, missing or unknown keys;
+    /// [`ScenarioError::Invalid`] for values out of range or inconsistent.
+    pub fn from_toml_str(text: &str, file: &Path) -> Result<Self, ScenarioError> {
+        let line_of = |span: Option<std::ops::Range<usize>>| {
+            span.map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+        };
+        let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {
+            file: file.to_path_buf(),
+            field: ".".into(),
+            reason: format!("invalid TOML: {}", e.message()),
+            line: line_of(e.span()),
+        })?;
+        let sc: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let reason = inner.message().to_string();
+            // serde reports a missing key at the table that lacks it; name the key itself
+            let field = match reason.strip_prefix("missing field `") {
+                Some(rest) => {
+                    let key = rest.split('`').next().unwrap_or("");
+                    if path == "." || path.is_empty() {
+                        key.to_string()
+                    } else {
+                        format!("{path}.{key}")
+                    }
+                }
+                None => path,
+            };
+            ScenarioError::Parse {
+                file: file.to_path_buf(),
+                field,
+                reason,
+                line: line_of(inner.span()),
+            }
+        })?;
+        sc.validate().map_err(|b| ScenarioError::Invalid {
+            file: file.to_path_buf(),
+            field: b.field,
+            reason: b.reason,
+        })?;
+        Ok(sc)
+    }
+
+    /// Checks a scenario built in code (files are checked on load).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] with `file` as given.
+    pub fn check(&self, file: &Path) -> Result<(), ScenarioError> {
+        self.validate().map_err(|b| ScenarioError::Invalid {
+            file: file.to_path_buf(),
+            field: b.field,
+            reason: b.reason,
+        })
+    }
+
+    /// Looks an objective up by name.
+    pub fn objective(&self, name: &str) -> Option<&Objective> {
+        self.objectives.iter().find(|o| o.name == name)
+    }
+
+    /// Clearance the safe formulation keeps between the vehicle's reference point and each
+    /// obstacle: the hull's circumradius plus `planner.margin_m`, m.
+    pub fn safe_clearance_m(&self) -> f64 {
+        self.hull.circumradius_m() + self.planner.margin_m
+    }
+
+    /// Straight-line distance from start to goal, m.
+    pub fn straight_distance_m(&self) -> f64 {
+        (self.goal[0] - self.start[0]).hypot(self.goal[1] - self.start[1])
+    }
+
+    /// Indices of the obstacles that the straight start–goal segment enters.
+    pub fn blocking_obstacles(&self) -> Vec<usize> {
+        let p0 = [self.start[0], self.start[1]];
+        let p1 = [self.goal[0], self.goal[1]];
+        (0..self.obstacles.len())
+            .filter(|&i| self.obstacles[i].segment_enters(p0, p1))
+            .collect()
+    }
+
+    fn validate(&self) -> Result<(), Bad> {
+        if !valid_name(&self.name) {
+            return Err(bad("name", format!("must match [a-z0-9_-]+, got {:?}", self.name)));
+        }
+        if !(2..=400).contains(&self.nodes) {
+            return Err(bad("nodes", format!("must be in 2..=400, got {}", self.nodes)));
+        }
+        finite("start", &self.start)?;
+        finite("goal", &self.goal)?;
+        let b = &self.bounds;
+        let (lb, ub) = b.state_bounds();
+        for i in 0..6 {
+            let f = format!("bounds.{}", STATE_NAMES[i]);
+            finite(&f, &[lb[i], ub[i]])?;
+            if lb[i] >= ub[i] {
+                return Err(bad(f, format!("lower bound {} must be < upper bound {}", lb[i], ub[i])));
+            }
+        }
+        finite("bounds.thrust_lb", &b.thrust_lb)?;
+        finite("bounds.thrust_ub", &b.thrust_ub)?;
+        for i in 0..3 {
+            if b.thrust_lb[i] >= b.thrust_ub[i] {
+                return Err(bad(
+                    format!("bounds.thrust_lb[{i}]"),
+                    format!("lower bound {} must be < upper bound {}", b.thrust_lb[i], b.thrust_ub[i]),
+                ));
+            }
+            if b.thrust_lb[i] > 0.0 {
+                return Err(bad(
+                    format!("bounds.thrust_lb[{i}]"),
+                    format!("thrust bounds must include zero, lower bound is {}", b.thrust_lb[i]),
+                ));
+            }
+            if b.thrust_ub[i] < 0.0 {
+                return Err(bad(
+                    format!("bounds.thrust_ub[{i}]"),
+                    format!("thrust bounds must include zero, upper bound is {}", b.thrust_ub[i]),
+                ));
+            }
+        }
+        for (what, st) in [("start", &self.start), ("goal", &self.goal)] {
+            for i in 0..6 {
+                if st[i] < lb[i] || st[i] > ub[i] {
+                    return Err(bad(
+                        format!("{what}[{i}]"),
+                        format!(
+                            "{} = {} is outside bounds.{} = [{}, {}]",
+                            STATE_NAMES[i], st[i], STATE_NAMES[i], lb[i], ub[i]
+                        ),
+                    ));
+                }
+            }
+        }
+        if let Err((name, reason)) = self.vehicle.check() {
+            return Err(bad(format!("vehicle.{name}"), reason));
+        }
+        if self.objectives.is_empty() {
+            return Err(bad("objectives", "at least one [[objectives]] entry is required"));
+        }
+        for (k, o) in self.objectives.iter().enumerate() {
+            if !valid_name(&o.name) {
+                return Err(bad(
+                    format!("objectives[{k}].name"),
+                    format!("must match [a-z0-9_-]+, got {:?}", o.name),
+                ));
+            }
+            finite(&format!("objectives[{k}].w1"), &[o.w1])?;
+            finite(&format!("objectives[{k}].w2"), &[o.w2])?;
+            if o.w1 < 0.0 {
+                return Err(bad(format!("objectives[{k}].w1"), format!("weight must be >= 0, got {}", o.w1)));
+            }
+            if o.w2 < 0.0 {
+                return Err(bad(format!("objectives[{k}].w2"), format!("weight must be >= 0, got {}", o.w2)));
+            }
+            if o.w1 == 0.0 && o.w2 == 0.0 {
+                return Err(bad(format!("objectives[{k}]"), "w1 and w2 are both zero: nothing to minimize"));
+            }
+            if let Some(j) = self.objectives[..k].iter().position(|p| p.name == o.name) {
+                return Err(bad(
+                    format!("objectives[{k}].name"),
+                    format!("duplicate objective name {:?} (also objectives[{j}])", o.name),
+                ));
+            }
+        }
+        for (k, e) in self.obstacles.iter().enumerate() {
+            finite(&format!("obstacles[{k}].center"), &e.center)?;
+            finite(&format!("obstacles[{k}].radii"), &e.radii)?;
+            if e.radii[0] <= 0.0 || e.radii[1] <= 0.0 {
+                return Err(bad(
+                    format!("obstacles[{k}].radii"),
+                    format!("semi-axes must be > 0 m, got [{}, {}]", e.radii[0], e.radii[1]),
+                ));
+            }
+        }
+        let h = &self.hull;
+        finite("hull.length_m", &[h.length_m])?;
+        finite("hull.width_m", &[h.width_m])?;
+        if h.width_m < 0.0 {
+            return Err(bad("hull.width_m", format!("must be >= 0 m, got {}", h.width_m)));
+        }
+        if h.length_m < h.width_m {
+            return Err(bad(
+                "hull.length_m",
+                format!("must be >= hull.width_m ({} m), got {}", h.width_m, h.length_m),
+            ));
+        }
+        let p = &self.planner;
+        finite("planner.margin_m", &[p.margin_m])?;
+        if p.margin_m < 0.0 {
+            return Err(bad("planner.margin_m", format!("must be >= 0 m, got {}", p.margin_m)));
+        }
+        if p.segments == 0 || p.segments > self.nodes / 2 && p.segments > 1 {
+            return Err(bad(
+                "planner.segments",
+                format!("must be 1, or between 1 and nodes/2 = {}, got {}", self.nodes / 2, p.segments),
+            ));
+        }
+        if p.max_iter == 0 {
+            return Err(bad("planner.max_iter", "must be >= 1"));
+        }
+        finite("planner.time_limit_s", &[p.time_limit_s])?;
+        if p.time_limit_s <= 0.0 {
+            return Err(bad("planner.time_limit_s", format!("must be > 0 s, got {}", p.time_limit_s)));
+        }
+        finite("planner.tol", &[p.tol])?;
+        if !(p.tol > 0.0 && p.tol < 1.0) {
+            return Err(bad("planner.tol", format!("must be in (0, 1), got {}", p.tol)));
+        }
+        finite("planner.tf_bounds_s", &p.tf_bounds_s)?;
+        if !(p.tf_bounds_s[0] > 0.0 && p.tf_bounds_s[0] < p.tf_bounds_s[1]) {
+            return Err(bad(
+                "planner.tf_bounds_s",
+                format!("need 0 < lower < upper, got [{}, {}]", p.tf_bounds_s[0], p.tf_bounds_s[1]),
+            ));
+        }
+        finite("planner.drag_eps", &[p.drag_eps])?;
+        if p.drag_eps < 0.0 {
+            return Err(bad("planner.drag_eps", format!("must be >= 0, got {}", p.drag_eps)));
+        }
+        finite("planner.guess_speed_mps", &[p.guess_speed_mps])?;
+        if p.guess_speed_mps <= 0.0 {
+            return Err(bad(
+                "planner.guess_speed_mps",
+                format!("must be > 0 m/s, got {}", p.guess_speed_mps),
+            ));
+        }
+        let s = &self.sim;
+        finite("sim.dt_s", &[s.dt_s])?;
+        if !(1e-4..=0.1).contains(&s.dt_s) {
+            return Err(bad("sim.dt_s", format!("must be in [1e-4, 0.1] s, got {}", s.dt_s)));
+        }
+        finite("sim.current_mps", &s.current_mps)?;
+        finite("sim.hydro_scale", &[s.hydro_scale])?;
+        if s.hydro_scale <= 0.0 {
+            return Err(bad("sim.hydro_scale", format!("must be > 0, got {}", s.hydro_scale)));
+        }
+        finite("tracker.kp", &self.tracker.kp)?;
+        finite("tracker.kd", &self.tracker.kd)?;
+        for (f, g) in [("tracker.kp", &self.tracker.kp), ("tracker.kd", &self.tracker.kd)] {
+            if let Some(i) = g.iter().position(|&v| v < 0.0) {
+                return Err(bad(format!("{f}[{i}]"), format!("gain must be >= 0, got {}", g[i])));
+            }
+        }
+        // start and goal must be free; in the safe formulation, clear by the safe clearance
+        let clear = match self.planner.formulation {
+            Formulation::Safe => self.safe_clearance_m(),
+            Formulation::Paper => 0.0,
+        };
+        for (what, st) in [("start", &self.start), ("goal", &self.goal)] {
+            for (k, e) in self.obstacles.iter().enumerate() {
+                let (d, _) = e.signed_distance(st[0], st[1]);
+                if d < 0.0 {
+                    return Err(bad(what, format!("position ({}, {}) is inside obstacles[{k}]", st[0], st[1])));
+                }
+                if d < clear {
+                    return Err(bad(
+                        what,
+                        format!(
+                            "position ({}, {}) is {d:.3} m from obstacles[{k}], closer than the safe \
+                             clearance {clear:.3} m (hull circumradius + planner.margin_m); move it or \
+                             set planner.formulation = \"paper\"",
+                            st[0], st[1]
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
