@@ -213,20 +213,25 @@ impl Default for SimSpec {
 }
 
 /// PD tracker gains (`[tracker]`): T = T_plan + Kp·e_pose + Kd·e_vel in the body frame.
+///
+/// Defaults: per axis, about rest, the loop is m ë + (d + Kd) ė + Kp e = 0, so
+/// Kp = m ω² and Kd = 2ζω m − d with the paper's inertias m = (215, 265, 80) and linear
+/// damping d = (70, 100, 50); ω = 0.8 rad/s in surge and sway, 1.0 rad/s in yaw (heading
+/// settles faster than position), ζ ≈ 0.9; rounded: kp = [140, 170, 80], kd = [240, 280, 95].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrackerSpec {
-    /// Pose gains (surge N/m, sway N/m, yaw N·m/rad).
+    /// Pose gains (surge N/m, sway N/m, yaw N·m/rad) (default [140, 170, 80]).
     pub kp: [f64; 3],
-    /// Velocity gains (surge N·s/m, sway N·s/m, yaw N·m·s/rad).
+    /// Velocity gains (surge N·s/m, sway N·s/m, yaw N·m·s/rad) (default [240, 280, 95]).
     pub kd: [f64; 3],
 }
 
 impl Default for TrackerSpec {
     fn default() -> Self {
         Self {
-            kp: [200.0, 200.0, 150.0],
-            kd: [300.0, 300.0, 100.0],
+            kp: [140.0, 170.0, 80.0],
+            kd: [240.0, 280.0, 95.0],
         }
     }
 }
