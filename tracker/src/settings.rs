@@ -1,0 +1,149 @@
+//! Tracking mode and settings.
+
+use std::fmt;
+use std::str::FromStr;
+
+use model::{Scenario, TrackerSpec};
+
+use crate::error::TrackError;
+
+/// How the thrust is computed at each plant step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// The planned thrust T_plan(t) only.
+    OpenLoop,
+    /// Planned thrust plus a PD correction on the body-frame pose and velocity error,
+    /// saturated to the thrust bounds (see [`crate::pd`]).
+    Pd,
+}
+
+impl Mode {
+    /// Both modes, open loop first.
+    pub const ALL: [Mode; 2] = [Mode::OpenLoop, Mode::Pd];
+
+    /// Name used on the command line, in file names and reports: `open-loop` or `pd`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::OpenLoop => "open-loop",
+            Mode::Pd => "pd",
+        }
+    }
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for Mode {
+    type Err = TrackError;
+
+    /// Parses `open-loop` (also `open_loop`, `openloop`) or `pd`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "open-loop" | "open_loop" | "openloop" => Ok(Mode::OpenLoop),
+            "pd" => Ok(Mode::Pd),
+            _ => Err(TrackError::InvalidSettings {
+                field: "mode",
+                reason: format!("unknown tracker mode {s:?} (expected \"open-loop\" or \"pd\")"),
+            }),
+        }
+    }
+}
+
+/// Settings of one tracking run.
+///
+/// Override single fields with struct-update syntax:
+/// `TrackSettings { settle_s: 5.0, ..TrackSettings::from_scenario(&scenario) }`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackSettings {
+    /// PD gains (default [`TrackerSpec::default`]); unused in open loop.
+    pub gains: TrackerSpec,
+    /// Lower thrust bounds (Tu N, Tv N, Tr N·m) (default the paper's −53).
+    pub thrust_lb: [f64; 3],
+    /// Upper thrust bounds (Tu N, Tv N, Tr N·m) (default the paper's 74).
+    pub thrust_ub: [f64; 3],
+    /// Time the run continues after the plan's final time, s (default 0).
+    ///
+    /// During settling the reference is the plan's final pose with zero velocity and the
+    /// feed-forward thrust is zero, so PD holds the goal pose and open loop coasts. It is
+    /// meant for plans that end at rest. Terminal errors are reported both at the plan's
+    /// final time and, when `settle_s > 0`, at the end of settling.
+    pub settle_s: f64,
+    /// Largest number of plant steps a run may take (default 1 000 000, i.e. 10 000 s at
+    /// dt = 0.01 s); guards against a tiny step or a huge horizon exhausting memory.
+    pub max_steps: usize,
+}
+
+impl Default for TrackSettings {
+    fn default() -> Self {
+        Self {
+            gains: TrackerSpec::default(),
+            thrust_lb: [-53.0; 3],
+            thrust_ub: [74.0; 3],
+            settle_s: 0.0,
+            max_steps: 1_000_000,
+        }
+    }
+}
+
+impl TrackSettings {
+    /// Gains from the scenario's `[tracker]` table and thrust bounds from its `[bounds]`;
+    /// everything else default.
+    pub fn from_scenario(scenario: &Scenario) -> Self {
+        Self {
+            gains: scenario.tracker,
+            thrust_lb: scenario.bounds.thrust_lb,
+            thrust_ub: scenario.bounds.thrust_ub,
+            ..Self::default()
+        }
+    }
+
+    /// Returns a copy with the settle time set, s.
+    pub fn with_settle_s(self, settle_s: f64) -> Self {
+        Self { settle_s, ..self }
+    }
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`TrackError::InvalidSettings`] naming the first offending field.
+    pub fn validate(&self) -> Result<(), TrackError> {
+        let bad = |field: &'static str, reason: String| {
+            Err(TrackError::InvalidSettings { field, reason })
+        };
+        for (field, g) in [("gains.kp", &self.gains.kp), ("gains.kd", &self.gains.kd)] {
+            if let Some(v) = g.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return bad(field, format!("gains must be finite and >= 0, got {v}"));
+            }
+        }
+        for i in 0..3 {
+            let (lb, ub) = (self.thrust_lb[i], self.thrust_ub[i]);
+            if !lb.is_finite() || !ub.is_finite() {
+                return bad(
+                    "thrust_lb/thrust_ub",
+                    format!("channel {i}: bounds must be finite, got [{lb}, {ub}]"),
+                );
+            }
+            if !(lb <= 0.0 && 0.0 <= ub && lb < ub) {
+                return bad(
+                    "thrust_lb/thrust_ub",
+                    format!(
+                        "channel {i}: need lower <= 0 <= upper and lower < upper, got [{lb}, {ub}]"
+                    ),
+                );
+            }
+        }
+        if !(self.settle_s.is_finite() && self.settle_s >= 0.0) {
+            return bad(
+                "settle_s",
+                format!("must be finite and >= 0 s, got {}", self.settle_s),
+            );
+        }
+        if self.max_steps == 0 {
+            return bad("max_steps", "must be >= 1".into());
+        }
+        Ok(())
+    }
+}
