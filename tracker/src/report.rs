@@ -111,6 +111,21 @@ impl TrackMetrics {
     }
 }
 
+/// A length or angle for the text report: four decimals, or three significant digits in
+/// scientific notation below 1e-3 (so a 2 µm error does not print as 0.0000).
+struct Num(f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x != 0.0 && x.abs() < 1e-3 {
+            write!(f, "{x:.2e}")
+        } else {
+            write!(f, "{x:.4}")
+        }
+    }
+}
+
 impl fmt::Display for TrackMetrics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
@@ -121,26 +136,30 @@ impl fmt::Display for TrackMetrics {
         let a = &self.at_final;
         writeln!(
             f,
-            "  terminal error at t_f = {:.3} s: position {:.4} m, heading {:.4} rad",
-            a.t_s, a.pos_err_m, a.heading_err_rad
+            "  terminal error at t_f = {:.3} s: position {} m, heading {} rad",
+            a.t_s,
+            Num(a.pos_err_m),
+            Num(a.heading_err_rad)
         )?;
         if let Some(e) = &self.at_end {
             writeln!(
                 f,
-                "  terminal error after settling (t = {:.3} s): position {:.4} m, heading {:.4} rad",
-                e.t_s, e.pos_err_m, e.heading_err_rad
+                "  terminal error after settling (t = {:.3} s): position {} m, heading {} rad",
+                e.t_s,
+                Num(e.pos_err_m),
+                Num(e.heading_err_rad)
             )?;
         }
         writeln!(
             f,
-            "  cross-track: rms {:.4} m, max {:.4} m; time-aligned position error: rms {:.4} m, max {:.4} m; \
-             along-track: rms {:.4} m, max {:.4} m",
-            self.rms_cross_track_m,
-            self.max_cross_track_m,
-            self.rms_pos_err_m,
-            self.max_pos_err_m,
-            self.rms_along_track_m,
-            self.max_along_track_m
+            "  cross-track: rms {} m, max {} m; time-aligned position error: rms {} m, max {} m; \
+             along-track: rms {} m, max {} m",
+            Num(self.rms_cross_track_m),
+            Num(self.max_cross_track_m),
+            Num(self.rms_pos_err_m),
+            Num(self.max_pos_err_m),
+            Num(self.rms_along_track_m),
+            Num(self.max_along_track_m)
         )?;
         if self.min_clearance_m.is_empty() {
             writeln!(f, "  clearance: no obstacles")?;
@@ -152,7 +171,7 @@ impl fmt::Display for TrackMetrics {
                 .zip(&self.min_clearance_t_s)
                 .enumerate()
             {
-                write!(f, " [{j}] {c:.4} m at {t:.2} s;")?;
+                write!(f, " [{j}] {} m at {t:.2} s;", Num(*c))?;
             }
             writeln!(f)?;
         }
