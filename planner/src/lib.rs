@@ -1,1 +1,27 @@
-//! placeholder
+//! Trajectory planning for AUVs by the Gauss pseudospectral method (GPM) and SQP.
+//!
+//! The optimal control problem (paper eq. 5, with DESIGN.md's corrections):
+//!
+//! ```text
+//! minimize    J = w1·tf + w2·∫₀^tf (Tu² + Tv² + Tr²) dt
+//! subject to  Ẋ = f(X, T)                         (model::AuvModel)
+//!             X(0) = X_start, X(tf) = X_goal
+//!             h_i(x, y) ≥ 0                        (elliptical obstacles)
+//!             state, thrust and tf bounds
+//! ```
+//!
+//! is transcribed at N Legendre-Gauss points ([`gpm`]), solved by SQP ([`sqp`]) whose QP
+//! subproblems are solved by Clarabel ([`qp`]), starting from a linear or a spline initial
+//! guess ([`guess`]). [`plan`] ties it together for a scenario.
+
+#![deny(clippy::float_cmp)]
+
+pub mod error;
+pub mod gpm;
+pub mod nlp;
+pub mod qp;
+pub mod samples;
+pub mod sparse;
+pub mod sqp;
+
+pub use error::PlannerError;

@@ -1,0 +1,1008 @@
+//! The GPM transcription of a free- or fixed-final-time optimal control problem into an
+//! [`Nlp`], single- or multi-interval.
+//!
+//! ```text
+//! t ∈ [0, tf] is cut into K equal segments; segment k maps τ ∈ [−1, 1] to
+//!     t = tf·(k + (τ + 1)/2)/K,   so dt/dτ = α·tf/2 with α = 1/K.
+//! Per segment: support values S_k (segment start state), X_1..X_N at the LG points,
+//! controls U_1..U_N at the LG points.
+//!   collocation   Σ_j D_ij X_j − (α tf/2) f(X_i, U_i) = 0          i = 1..N   (eq. 12)
+//!   quadrature    E_k − S_k − (α tf/2) Σ_i w_i f(X_i, U_i) = 0               (eq. 13)
+//! with S_0 = X_start, E_{K−1} = X_goal fixed, and E_k = S_{k+1} shared (continuity).
+//!   cost          J = w_time tf + w_energy Σ_k (α tf/2) Σ_i w_i |U_i|²       (eq. 15)
+//!   obstacles     h_m(x_i, y_i) ≥ 0 at every LG point                       (eq. 14)
+//! ```
+//!
+//! With K = 1 this is exactly the paper's transcription. Variables are scaled by their
+//! bounds (x/x_scale), collocation and quadrature rows by the state scale, the cost by its
+//! value at the initial guess, so every quantity the SQP sees is O(1).
+//!
+//! Decision vector layout, segment by segment: for each LG point `[X (nx), U (nu)]`, then
+//! the segment's end state `E_k` unless it is the goal; `tf` last when free. The Lagrangian
+//! Hessian is block diagonal by LG point plus the `tf` row and column (an arrow), which the
+//! SQP convexifies block by block.
+
+use model::Ellipse;
+
+use super::diff_matrix::LgBasis;
+use super::dynamics::Dynamics;
+use crate::error::PlannerError;
+use crate::nlp::{HessianStructure, Nlp};
+
+/// How the final time is treated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FinalTime {
+    /// Free, within bounds (s).
+    Free {
+        /// Lower bound, s.
+        lb_s: f64,
+        /// Upper bound, s.
+        ub_s: f64,
+    },
+    /// Fixed, s.
+    Fixed(f64),
+}
+
+/// An optimal control problem for the transcription.
+#[derive(Debug, Clone)]
+pub struct OcpProblem<D> {
+    /// Dynamics (affine in the control).
+    pub dynamics: D,
+    /// Initial state (fixed).
+    pub x0: Vec<f64>,
+    /// Final state (fixed).
+    pub xf: Vec<f64>,
+    /// State lower bounds.
+    pub x_lb: Vec<f64>,
+    /// State upper bounds.
+    pub x_ub: Vec<f64>,
+    /// Control lower bounds.
+    pub u_lb: Vec<f64>,
+    /// Control upper bounds.
+    pub u_ub: Vec<f64>,
+    /// Final time.
+    pub final_time: FinalTime,
+    /// Weight of tf.
+    pub w_time: f64,
+    /// Weight of ∫|u|² dt.
+    pub w_energy: f64,
+    /// Elliptical keep-out regions on the state components (0, 1), enforced at every LG
+    /// point.
+    pub obstacles: Vec<Ellipse>,
+}
+
+impl<D: Dynamics> OcpProblem<D> {
+    /// Checks dimensions and finiteness.
+    ///
+    /// # Errors
+    /// [`PlannerError`] naming the field.
+    pub fn validate(&self) -> Result<(), PlannerError> {
+        let (nx, nu) = (self.dynamics.nx(), self.dynamics.nu());
+        for (what, v, n) in [
+            ("x0", &self.x0, nx),
+            ("xf", &self.xf, nx),
+            ("x_lb", &self.x_lb, nx),
+            ("x_ub", &self.x_ub, nx),
+            ("u_lb", &self.u_lb, nu),
+            ("u_ub", &self.u_ub, nu),
+        ] {
+            if v.len() != n {
+                return Err(PlannerError::Dimension {
+                    what,
+                    expected: n,
+                    got: v.len(),
+                });
+            }
+        }
+        for (what, v) in [("x0", &self.x0), ("xf", &self.xf)] {
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(PlannerError::NonFinite { what, iter: 0 });
+            }
+        }
+        for i in 0..nx {
+            if self.x_lb[i].is_nan() || self.x_ub[i].is_nan() || self.x_lb[i] >= self.x_ub[i] {
+                return Err(PlannerError::invalid(
+                    format!("x bounds [{i}]"),
+                    "need lb < ub",
+                ));
+            }
+        }
+        for i in 0..nu {
+            if !(self.u_lb[i].is_finite() && self.u_ub[i].is_finite())
+                || self.u_lb[i] >= self.u_ub[i]
+            {
+                return Err(PlannerError::invalid(
+                    format!("u bounds [{i}]"),
+                    "need finite lb < ub",
+                ));
+            }
+        }
+        if !(self.w_time.is_finite()
+            && self.w_energy.is_finite()
+            && self.w_time >= 0.0
+            && self.w_energy >= 0.0)
+        {
+            return Err(PlannerError::invalid("weights", "must be finite and >= 0"));
+        }
+        match self.final_time {
+            FinalTime::Free { lb_s, ub_s } => {
+                if !(lb_s.is_finite() && ub_s.is_finite() && lb_s > 0.0 && lb_s < ub_s) {
+                    return Err(PlannerError::invalid(
+                        "final_time",
+                        "need 0 < lb < ub, finite",
+                    ));
+                }
+            }
+            FinalTime::Fixed(t) => {
+                if !(t.is_finite() && t > 0.0) {
+                    return Err(PlannerError::invalid(
+                        "final_time",
+                        "fixed tf must be finite and > 0",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Node values of a (possibly non-converged) transcription point, unscaled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeValues {
+    /// Final time, s.
+    pub tf_s: f64,
+    /// Per segment: start state S_k then the LG states (N + 1 vectors of nx).
+    pub seg_states: Vec<Vec<Vec<f64>>>,
+    /// Per segment: the LG controls (N vectors of nu).
+    pub seg_controls: Vec<Vec<Vec<f64>>>,
+    /// Final state E_{K−1} (the goal).
+    pub x_final: Vec<f64>,
+}
+
+/// The transcription: an [`Nlp`] over the scaled decision vector.
+#[derive(Debug, Clone)]
+pub struct GpmTranscription<D> {
+    problem: OcpProblem<D>,
+    segments: usize,
+    basis: LgBasis,
+    x_scale: Vec<f64>,
+    u_scale: Vec<f64>,
+    tf_scale: f64,
+    obj_scale: f64,
+    jx_rows: Vec<Vec<usize>>,
+    ju_rows: Vec<Vec<usize>>,
+}
+
+fn bound_scale(lb: f64, ub: f64) -> f64 {
+    let m = match (lb.is_finite(), ub.is_finite()) {
+        (true, true) => lb.abs().max(ub.abs()),
+        (true, false) => lb.abs(),
+        (false, true) => ub.abs(),
+        (false, false) => 1.0,
+    };
+    if m > 0.0 { m } else { 1.0 }
+}
+
+impl<D: Dynamics> GpmTranscription<D> {
+    /// Transcribes `problem` with `segments` segments of `nodes_per_segment` LG points;
+    /// `tf_ref_s` and `cost_ref` (positive) set the scaling of tf and of the cost.
+    ///
+    /// # Errors
+    /// [`PlannerError`] for invalid problems or sizes.
+    pub fn new(
+        problem: OcpProblem<D>,
+        segments: usize,
+        nodes_per_segment: usize,
+        tf_ref_s: f64,
+        cost_ref: f64,
+    ) -> Result<Self, PlannerError> {
+        problem.validate()?;
+        if segments == 0 || nodes_per_segment < 2 || nodes_per_segment > 400 {
+            return Err(PlannerError::invalid(
+                "mesh",
+                format!(
+                    "need >= 1 segment of 2..=400 LG points, got {segments} x {nodes_per_segment}"
+                ),
+            ));
+        }
+        if !(tf_ref_s.is_finite() && tf_ref_s > 0.0 && cost_ref.is_finite() && cost_ref > 0.0) {
+            return Err(PlannerError::invalid(
+                "scaling",
+                "tf_ref_s and cost_ref must be finite and > 0",
+            ));
+        }
+        let (nx, nu) = (problem.dynamics.nx(), problem.dynamics.nu());
+        let x_scale = (0..nx)
+            .map(|i| bound_scale(problem.x_lb[i], problem.x_ub[i]))
+            .collect();
+        let u_scale = (0..nu)
+            .map(|i| bound_scale(problem.u_lb[i], problem.u_ub[i]))
+            .collect();
+        let mut jx_rows = vec![Vec::new(); nx];
+        for (i, j) in problem.dynamics.jx_pattern() {
+            jx_rows[i].push(j);
+        }
+        let mut ju_rows = vec![Vec::new(); nx];
+        for (i, j) in problem.dynamics.ju_pattern() {
+            ju_rows[i].push(j);
+        }
+        let tf_scale = match problem.final_time {
+            FinalTime::Free { .. } => tf_ref_s,
+            FinalTime::Fixed(t) => t,
+        };
+        Ok(Self {
+            basis: LgBasis::new(nodes_per_segment),
+            problem,
+            segments,
+            x_scale,
+            u_scale,
+            tf_scale,
+            obj_scale: 1.0 / cost_ref,
+            jx_rows,
+            ju_rows,
+        })
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &OcpProblem<D> {
+        &self.problem
+    }
+
+    /// The LG basis of one segment.
+    pub fn basis(&self) -> &LgBasis {
+        &self.basis
+    }
+
+    /// Number of segments K.
+    pub fn segments(&self) -> usize {
+        self.segments
+    }
+
+    /// LG points per segment N.
+    pub fn nodes_per_segment(&self) -> usize {
+        self.basis.n()
+    }
+
+    fn nx(&self) -> usize {
+        self.problem.dynamics.nx()
+    }
+    fn nu(&self) -> usize {
+        self.problem.dynamics.nu()
+    }
+    fn nxu(&self) -> usize {
+        self.nx() + self.nu()
+    }
+    fn seg_stride(&self) -> usize {
+        self.basis.n() * self.nxu() + self.nx()
+    }
+    fn tf_free(&self) -> bool {
+        matches!(self.problem.final_time, FinalTime::Free { .. })
+    }
+    /// Index of the tf variable, if tf is free.
+    pub fn tf_index(&self) -> Option<usize> {
+        if self.tf_free() {
+            Some(self.segments * self.seg_stride() - self.nx())
+        } else {
+            None
+        }
+    }
+    /// Base index of LG point i (0-based) of segment k.
+    fn node(&self, k: usize, i: usize) -> usize {
+        k * self.seg_stride() + i * self.nxu()
+    }
+    /// Base index of the start state of segment k, if it is a variable.
+    fn start_var(&self, k: usize) -> Option<usize> {
+        if k == 0 {
+            None
+        } else {
+            Some((k - 1) * self.seg_stride() + self.basis.n() * self.nxu())
+        }
+    }
+    /// Base index of the end state of segment k, if it is a variable.
+    fn end_var(&self, k: usize) -> Option<usize> {
+        if k + 1 == self.segments {
+            None
+        } else {
+            Some(k * self.seg_stride() + self.basis.n() * self.nxu())
+        }
+    }
+    fn alpha(&self) -> f64 {
+        1.0 / self.segments as f64
+    }
+    fn tf(&self, z: &[f64]) -> f64 {
+        match self.tf_index() {
+            Some(i) => z[i] * self.tf_scale,
+            None => self.tf_scale,
+        }
+    }
+    fn state_at(&self, z: &[f64], base: usize, out: &mut [f64]) {
+        for s in 0..self.nx() {
+            out[s] = z[base + s] * self.x_scale[s];
+        }
+    }
+    fn control_at(&self, z: &[f64], base: usize, out: &mut [f64]) {
+        let nx = self.nx();
+        for c in 0..self.nu() {
+            out[c] = z[base + nx + c] * self.u_scale[c];
+        }
+    }
+    fn seg_start(&self, z: &[f64], k: usize, out: &mut [f64]) {
+        match self.start_var(k) {
+            Some(b) => self.state_at(z, b, out),
+            None => out.copy_from_slice(&self.problem.x0),
+        }
+    }
+
+    /// Packs unscaled node values into a decision vector.
+    ///
+    /// # Errors
+    /// [`PlannerError::Dimension`] if the shapes do not match this transcription.
+    pub fn pack(&self, v: &NodeValues) -> Result<Vec<f64>, PlannerError> {
+        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        if v.seg_states.len() != self.segments || v.seg_controls.len() != self.segments {
+            return Err(PlannerError::Dimension {
+                what: "segments in node values",
+                expected: self.segments,
+                got: v.seg_states.len(),
+            });
+        }
+        let mut z = vec![0.0; self.n()];
+        for k in 0..self.segments {
+            if v.seg_states[k].len() != n + 1 || v.seg_controls[k].len() != n {
+                return Err(PlannerError::Dimension {
+                    what: "LG points in node values",
+                    expected: n,
+                    got: v.seg_controls[k].len(),
+                });
+            }
+            for i in 0..n {
+                let b = self.node(k, i);
+                let (x, u) = (&v.seg_states[k][i + 1], &v.seg_controls[k][i]);
+                if x.len() != nx || u.len() != nu {
+                    return Err(PlannerError::Dimension {
+                        what: "state/control length in node values",
+                        expected: nx,
+                        got: x.len(),
+                    });
+                }
+                for s in 0..nx {
+                    z[b + s] = x[s] / self.x_scale[s];
+                }
+                for c in 0..nu {
+                    z[b + nx + c] = u[c] / self.u_scale[c];
+                }
+            }
+            if let Some(b) = self.end_var(k) {
+                let e = &v.seg_states[k + 1][0];
+                for s in 0..nx {
+                    z[b + s] = e[s] / self.x_scale[s];
+                }
+            }
+        }
+        if let Some(i) = self.tf_index() {
+            z[i] = v.tf_s / self.tf_scale;
+        }
+        Ok(z)
+    }
+
+    /// Unpacks a decision vector into unscaled node values.
+    pub fn unpack(&self, z: &[f64]) -> NodeValues {
+        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let mut seg_states = Vec::with_capacity(self.segments);
+        let mut seg_controls = Vec::with_capacity(self.segments);
+        for k in 0..self.segments {
+            let mut xs = Vec::with_capacity(n + 1);
+            let mut s0 = vec![0.0; nx];
+            self.seg_start(z, k, &mut s0);
+            xs.push(s0);
+            let mut us = Vec::with_capacity(n);
+            for i in 0..n {
+                let mut x = vec![0.0; nx];
+                let mut u = vec![0.0; nu];
+                self.state_at(z, self.node(k, i), &mut x);
+                self.control_at(z, self.node(k, i), &mut u);
+                xs.push(x);
+                us.push(u);
+            }
+            seg_states.push(xs);
+            seg_controls.push(us);
+        }
+        NodeValues {
+            tf_s: self.tf(z),
+            seg_states,
+            seg_controls,
+            x_final: self.problem.xf.clone(),
+        }
+    }
+
+    /// Times of the LG points of segment k for final time tf, s.
+    pub fn node_times(&self, tf_s: f64, k: usize) -> Vec<f64> {
+        let a = self.alpha();
+        self.basis.support[1..]
+            .iter()
+            .map(|&tau| tf_s * a * (k as f64 + 0.5 * (tau + 1.0)))
+            .collect()
+    }
+
+    /// Objective in physical units (J = w_time tf + w_energy ∫|u|²) and the energy term.
+    pub fn physical_cost(&self, z: &[f64]) -> (f64, f64) {
+        let e = self.energy(z);
+        (
+            self.problem.w_time * self.tf(z) + self.problem.w_energy * e,
+            e,
+        )
+    }
+
+    fn energy(&self, z: &[f64]) -> f64 {
+        let (nx, n) = (self.nx(), self.basis.n());
+        let half = 0.5 * self.alpha() * self.tf(z);
+        let mut e = 0.0;
+        for k in 0..self.segments {
+            for i in 0..n {
+                let b = self.node(k, i) + nx;
+                let u2: f64 = (0..self.nu())
+                    .map(|c| (z[b + c] * self.u_scale[c]).powi(2))
+                    .sum();
+                e += self.basis.weights[i] * u2;
+            }
+        }
+        half * e
+    }
+
+    /// Per-node f, ∂f/∂x, ∂f/∂u (segment-major).
+    fn node_derivs(&self, z: &[f64], with_jac: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let nn = self.segments * n;
+        let mut f = vec![0.0; nn * nx];
+        let mut jx = if with_jac {
+            vec![0.0; nn * nx * nx]
+        } else {
+            Vec::new()
+        };
+        let mut ju = if with_jac {
+            vec![0.0; nn * nx * nu]
+        } else {
+            Vec::new()
+        };
+        let mut x = vec![0.0; nx];
+        let mut u = vec![0.0; nu];
+        for k in 0..self.segments {
+            for i in 0..n {
+                let p = k * n + i;
+                let b = self.node(k, i);
+                self.state_at(z, b, &mut x);
+                self.control_at(z, b, &mut u);
+                self.problem
+                    .dynamics
+                    .f(&x, &u, &mut f[p * nx..(p + 1) * nx]);
+                if with_jac {
+                    self.problem.dynamics.jacobians(
+                        &x,
+                        &u,
+                        &mut jx[p * nx * nx..(p + 1) * nx * nx],
+                        &mut ju[p * nx * nu..(p + 1) * nx * nu],
+                    );
+                }
+            }
+        }
+        (f, jx, ju)
+    }
+
+    fn row_col(&self, k: usize, i: usize, s: usize) -> usize {
+        k * (self.basis.n() + 1) * self.nx() + i * self.nx() + s
+    }
+    fn row_quad(&self, k: usize, s: usize) -> usize {
+        k * (self.basis.n() + 1) * self.nx() + self.basis.n() * self.nx() + s
+    }
+    fn row_obs(&self, k: usize, i: usize, o: usize) -> usize {
+        (k * self.basis.n() + i) * self.problem.obstacles.len() + o
+    }
+
+    /// Visits the Jacobian entries (row, col, value) in a fixed order.
+    fn for_each_jac(&self, z: &[f64], with_values: bool, mut emit: impl FnMut(usize, usize, f64)) {
+        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let (f, jx, ju) = if with_values {
+            self.node_derivs(z, true)
+        } else {
+            (
+                vec![0.0; self.segments * n * nx],
+                vec![0.0; self.segments * n * nx * nx],
+                vec![0.0; self.segments * n * nx * nu],
+            )
+        };
+        let a = self.alpha();
+        let tf = if with_values { self.tf(z) } else { 1.0 };
+        let tfi = self.tf_index();
+        let m_eq = self.m_eq();
+        for k in 0..self.segments {
+            let sv = self.start_var(k);
+            for i in 0..n {
+                let p = k * n + i;
+                let b = self.node(k, i);
+                for s in 0..nx {
+                    let row = self.row_col(k, i, s);
+                    let c = 0.5 * a * tf / self.x_scale[s];
+                    if let Some(sb) = sv {
+                        emit(row, sb + s, self.basis.d_at(i + 1, 0));
+                    }
+                    for j in 1..=n {
+                        emit(row, self.node(k, j - 1) + s, self.basis.d_at(i + 1, j));
+                    }
+                    for &s2 in &self.jx_rows[s] {
+                        emit(
+                            row,
+                            b + s2,
+                            -c * jx[p * nx * nx + s * nx + s2] * self.x_scale[s2],
+                        );
+                    }
+                    for &cc in &self.ju_rows[s] {
+                        emit(
+                            row,
+                            b + nx + cc,
+                            -c * ju[p * nx * nu + s * nu + cc] * self.u_scale[cc],
+                        );
+                    }
+                    if let Some(t) = tfi {
+                        emit(
+                            row,
+                            t,
+                            -0.5 * a * self.tf_scale / self.x_scale[s] * f[p * nx + s],
+                        );
+                    }
+                }
+            }
+            for s in 0..nx {
+                let row = self.row_quad(k, s);
+                if let Some(eb) = self.end_var(k) {
+                    emit(row, eb + s, 1.0);
+                }
+                if let Some(sb) = sv {
+                    emit(row, sb + s, -1.0);
+                }
+                let mut fsum = 0.0;
+                for i in 0..n {
+                    let p = k * n + i;
+                    let b = self.node(k, i);
+                    let w = self.basis.weights[i];
+                    let c = 0.5 * a * tf * w / self.x_scale[s];
+                    for &s2 in &self.jx_rows[s] {
+                        emit(
+                            row,
+                            b + s2,
+                            -c * jx[p * nx * nx + s * nx + s2] * self.x_scale[s2],
+                        );
+                    }
+                    for &cc in &self.ju_rows[s] {
+                        emit(
+                            row,
+                            b + nx + cc,
+                            -c * ju[p * nx * nu + s * nu + cc] * self.u_scale[cc],
+                        );
+                    }
+                    fsum += w * f[p * nx + s];
+                }
+                if let Some(t) = tfi {
+                    emit(row, t, -0.5 * a * self.tf_scale / self.x_scale[s] * fsum);
+                }
+            }
+        }
+        for k in 0..self.segments {
+            for i in 0..n {
+                let b = self.node(k, i);
+                let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
+                for (o, e) in self.problem.obstacles.iter().enumerate() {
+                    let g = e.grad(x, y);
+                    let row = m_eq + self.row_obs(k, i, o);
+                    emit(row, b, -g[0] * self.x_scale[0]);
+                    emit(row, b + 1, -g[1] * self.x_scale[1]);
+                }
+            }
+        }
+    }
+
+    /// Visits the upper-triangle Hessian entries in a fixed order.
+    fn for_each_hess(
+        &self,
+        z: &[f64],
+        sigma: f64,
+        y: &[f64],
+        with_values: bool,
+        mut emit: impl FnMut(usize, usize, f64),
+    ) {
+        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let nxu = nx + nu;
+        let a = self.alpha();
+        let tfi = self.tf_index();
+        let tf = if with_values { self.tf(z) } else { 1.0 };
+        let m_eq = self.m_eq();
+        let mut blk = vec![0.0; nxu * nxu];
+        let mut col = vec![0.0; nxu];
+        let mut mu = vec![0.0; nx];
+        let mut hx = vec![0.0; nx * nx];
+        let mut x = vec![0.0; nx];
+        let mut u = vec![0.0; nu];
+        let mut jx = vec![0.0; nx * nx];
+        let mut ju = vec![0.0; nx * nu];
+        let so = sigma * self.obj_scale;
+        for k in 0..self.segments {
+            for i in 0..n {
+                let b = self.node(k, i);
+                let w = self.basis.weights[i];
+                if with_values {
+                    blk.iter_mut().for_each(|v| *v = 0.0);
+                    col.iter_mut().for_each(|v| *v = 0.0);
+                    for s in 0..nx {
+                        mu[s] = (y[self.row_col(k, i, s)] + w * y[self.row_quad(k, s)])
+                            / self.x_scale[s];
+                    }
+                    self.state_at(z, b, &mut x);
+                    self.control_at(z, b, &mut u);
+                    self.problem.dynamics.hessian_xx(&x, &u, &mu, &mut hx);
+                    self.problem.dynamics.jacobians(&x, &u, &mut jx, &mut ju);
+                    let c = -0.5 * a * tf;
+                    for p in 0..nx {
+                        for q in 0..nx {
+                            blk[p * nxu + q] =
+                                c * hx[p * nx + q] * self.x_scale[p] * self.x_scale[q];
+                        }
+                    }
+                    // obstacles: y_o · ∇²(−h)
+                    for (o, e) in self.problem.obstacles.iter().enumerate() {
+                        let yo = y[m_eq + self.row_obs(k, i, o)];
+                        let hd = e.hess_diag();
+                        blk[0] -= yo * hd[0] * self.x_scale[0] * self.x_scale[0];
+                        blk[nxu + 1] -= yo * hd[1] * self.x_scale[1] * self.x_scale[1];
+                    }
+                    // energy
+                    for cc in 0..nu {
+                        blk[(nx + cc) * nxu + nx + cc] +=
+                            so * self.problem.w_energy * a * tf * w * self.u_scale[cc].powi(2);
+                    }
+                    if tfi.is_some() {
+                        let ct = -0.5 * a * self.tf_scale;
+                        for p in 0..nx {
+                            col[p] = ct
+                                * (0..nx).map(|s| mu[s] * jx[s * nx + p]).sum::<f64>()
+                                * self.x_scale[p];
+                        }
+                        for cc in 0..nu {
+                            col[nx + cc] = ct
+                                * (0..nx).map(|s| mu[s] * ju[s * nu + cc]).sum::<f64>()
+                                * self.u_scale[cc]
+                                + so * self.problem.w_energy
+                                    * a
+                                    * self.tf_scale
+                                    * w
+                                    * u[cc]
+                                    * self.u_scale[cc];
+                        }
+                    }
+                }
+                for p in 0..nxu {
+                    for q in p..nxu {
+                        emit(b + p, b + q, blk[p * nxu + q]);
+                    }
+                }
+                if let Some(t) = tfi {
+                    for p in 0..nxu {
+                        emit(b + p, t, col[p]);
+                    }
+                }
+            }
+        }
+        if let Some(t) = tfi {
+            emit(t, t, 0.0);
+        }
+    }
+}
+
+impl<D: Dynamics> Nlp for GpmTranscription<D> {
+    fn n(&self) -> usize {
+        self.segments * self.seg_stride() - self.nx() + usize::from(self.tf_free())
+    }
+    fn m_eq(&self) -> usize {
+        self.segments * (self.basis.n() + 1) * self.nx()
+    }
+    fn m_ineq(&self) -> usize {
+        self.segments * self.basis.n() * self.problem.obstacles.len()
+    }
+    fn bounds(&self, lb: &mut [f64], ub: &mut [f64]) {
+        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let p = &self.problem;
+        for k in 0..self.segments {
+            for i in 0..n {
+                let b = self.node(k, i);
+                for s in 0..nx {
+                    lb[b + s] = p.x_lb[s] / self.x_scale[s];
+                    ub[b + s] = p.x_ub[s] / self.x_scale[s];
+                }
+                for c in 0..nu {
+                    lb[b + nx + c] = p.u_lb[c] / self.u_scale[c];
+                    ub[b + nx + c] = p.u_ub[c] / self.u_scale[c];
+                }
+            }
+            if let Some(b) = self.end_var(k) {
+                for s in 0..nx {
+                    lb[b + s] = p.x_lb[s] / self.x_scale[s];
+                    ub[b + s] = p.x_ub[s] / self.x_scale[s];
+                }
+            }
+        }
+        if let (Some(i), FinalTime::Free { lb_s, ub_s }) = (self.tf_index(), p.final_time) {
+            lb[i] = lb_s / self.tf_scale;
+            ub[i] = ub_s / self.tf_scale;
+        }
+    }
+    fn objective(&self, z: &[f64]) -> f64 {
+        self.physical_cost(z).0 * self.obj_scale
+    }
+    fn gradient(&self, z: &[f64], g: &mut [f64]) {
+        g.iter_mut().for_each(|v| *v = 0.0);
+        let (nx, n) = (self.nx(), self.basis.n());
+        let a = self.alpha();
+        let tf = self.tf(z);
+        let we = self.problem.w_energy * self.obj_scale;
+        if we != 0.0 {
+            for k in 0..self.segments {
+                for i in 0..n {
+                    let b = self.node(k, i) + nx;
+                    let w = self.basis.weights[i];
+                    for c in 0..self.nu() {
+                        g[b + c] = we * a * tf * w * z[b + c] * self.u_scale[c] * self.u_scale[c];
+                    }
+                }
+            }
+        }
+        if let Some(t) = self.tf_index() {
+            let e_over_tf = if tf > 0.0 { self.energy(z) / tf } else { 0.0 };
+            g[t] = (self.problem.w_time * self.obj_scale + we * e_over_tf) * self.tf_scale;
+        }
+    }
+    fn constraints(&self, z: &[f64], c_eq: &mut [f64], g_ineq: &mut [f64]) {
+        let (nx, n) = (self.nx(), self.basis.n());
+        let (f, _, _) = self.node_derivs(z, false);
+        let a = self.alpha();
+        let tf = self.tf(z);
+        let mut s0 = vec![0.0; nx];
+        for k in 0..self.segments {
+            self.seg_start(z, k, &mut s0);
+            for i in 0..n {
+                let p = k * n + i;
+                for s in 0..nx {
+                    let mut v = self.basis.d_at(i + 1, 0) * s0[s] / self.x_scale[s];
+                    for j in 1..=n {
+                        v += self.basis.d_at(i + 1, j) * z[self.node(k, j - 1) + s];
+                    }
+                    c_eq[self.row_col(k, i, s)] =
+                        v - 0.5 * a * tf * f[p * nx + s] / self.x_scale[s];
+                }
+            }
+            for s in 0..nx {
+                let e = match self.end_var(k) {
+                    Some(b) => z[b + s] * self.x_scale[s],
+                    None => self.problem.xf[s],
+                };
+                let mut q = 0.0;
+                for i in 0..n {
+                    q += self.basis.weights[i] * f[(k * n + i) * nx + s];
+                }
+                c_eq[self.row_quad(k, s)] = (e - s0[s] - 0.5 * a * tf * q) / self.x_scale[s];
+            }
+        }
+        for k in 0..self.segments {
+            for i in 0..n {
+                let b = self.node(k, i);
+                let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
+                for (o, e) in self.problem.obstacles.iter().enumerate() {
+                    g_ineq[self.row_obs(k, i, o)] = -e.h(x, y);
+                }
+            }
+        }
+    }
+    fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut v = Vec::new();
+        let z = vec![0.0; self.n()];
+        self.for_each_jac(&z, false, |r, c, _| v.push((r, c)));
+        v
+    }
+    fn jacobian_values(&self, z: &[f64], vals: &mut [f64]) {
+        let mut k = 0;
+        self.for_each_jac(z, true, |_, _, v| {
+            vals[k] = v;
+            k += 1;
+        });
+    }
+    fn hessian_pattern(&self) -> Vec<(usize, usize)> {
+        let mut v = Vec::new();
+        let z = vec![0.0; self.n()];
+        self.for_each_hess(&z, 0.0, &[], false, |r, c, _| v.push((r, c)));
+        v
+    }
+    fn hessian_values(&self, z: &[f64], sigma: f64, y: &[f64], vals: &mut [f64]) {
+        let mut k = 0;
+        self.for_each_hess(z, sigma, y, true, |_, _, v| {
+            vals[k] = v;
+            k += 1;
+        });
+    }
+    fn hessian_structure(&self) -> HessianStructure {
+        let (nxu, n) = (self.nxu(), self.basis.n());
+        let mut blocks = Vec::with_capacity(self.segments * n);
+        for k in 0..self.segments {
+            for i in 0..n {
+                let b = self.node(k, i);
+                blocks.push((b..b + nxu).collect());
+            }
+        }
+        HessianStructure {
+            blocks,
+            arrow: self.tf_index(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpm::dynamics::AuvDynamics;
+    use crate::sparse::CscPattern;
+
+    fn auv_problem(final_time: FinalTime, w_energy: f64) -> OcpProblem<AuvDynamics> {
+        let pi = std::f64::consts::PI;
+        OcpProblem {
+            dynamics: AuvDynamics(model::AuvModel {
+                params: model::VehicleParams::default(),
+                drag: model::DragForm::Smooth { eps: 0.05 },
+            }),
+            x0: vec![0.0, 0.0, pi / 3.0, 0.0, 0.0, 0.0],
+            xf: vec![25.0, 25.0, pi / 6.0, 0.0, 0.0, 0.0],
+            x_lb: vec![0.0, 0.0, -pi, -1.0, -1.0, -pi / 6.0],
+            x_ub: vec![30.0, 30.0, pi, 1.0, 1.0, pi / 6.0],
+            u_lb: vec![-53.0; 3],
+            u_ub: vec![74.0; 3],
+            final_time,
+            w_time: 1.0,
+            w_energy,
+            obstacles: vec![
+                Ellipse::circle([10.0, 10.0], 2.0),
+                Ellipse {
+                    center: [12.0, 15.0],
+                    radii: [1.0, 2.5],
+                },
+            ],
+        }
+    }
+
+    fn test_point(t: &GpmTranscription<AuvDynamics>) -> Vec<f64> {
+        (0..t.n())
+            .map(|i| 0.3 + 0.4 * ((i as f64) * 0.7).sin())
+            .collect()
+    }
+
+    /// Gradient, Jacobian and Lagrangian Hessian against central differences, single- and
+    /// multi-interval, free and fixed tf.
+    #[test]
+    fn derivatives_match_finite_differences() {
+        for (segs, ft) in [
+            (
+                1,
+                FinalTime::Free {
+                    lb_s: 1.0,
+                    ub_s: 500.0,
+                },
+            ),
+            (
+                3,
+                FinalTime::Free {
+                    lb_s: 1.0,
+                    ub_s: 500.0,
+                },
+            ),
+            (2, FinalTime::Fixed(60.0)),
+        ] {
+            let t = GpmTranscription::new(auv_problem(ft, 2.7e-3), segs, 5, 60.0, 200.0).unwrap();
+            let z = test_point(&t);
+            let (n, me, mi) = (t.n(), t.m_eq(), t.m_ineq());
+            let m = me + mi;
+            let h = 1e-6;
+            let mut g = vec![0.0; n];
+            t.gradient(&z, &mut g);
+            let jp = t.jacobian_pattern();
+            let mut jv = vec![0.0; jp.len()];
+            t.jacobian_values(&z, &mut jv);
+            let jpat = CscPattern::new(m, n, &jp);
+            let mut jnz = vec![0.0; jpat.nnz()];
+            jpat.scatter(&jv, &mut jnz);
+            let mut dense_j = vec![0.0; m * n];
+            for j in 0..n {
+                for p in jpat.colptr[j]..jpat.colptr[j + 1] {
+                    dense_j[jpat.rowval[p] * n + j] = jnz[p];
+                }
+            }
+            let cons = |zz: &[f64]| {
+                let mut c = vec![0.0; me];
+                let mut gi = vec![0.0; mi];
+                t.constraints(zz, &mut c, &mut gi);
+                c.extend(gi);
+                c
+            };
+            let y: Vec<f64> = (0..m).map(|i| ((i as f64) * 1.3).cos()).collect();
+            let grad_l = |zz: &[f64]| {
+                // ∇f + Jᵀy by finite differences of the Lagrangian value
+                let lag = |w: &[f64]| {
+                    t.objective(w) + cons(w).iter().zip(&y).map(|(a, b)| a * b).sum::<f64>()
+                };
+                let mut out = vec![0.0; n];
+                for j in 0..n {
+                    let (mut zp, mut zm) = (zz.to_vec(), zz.to_vec());
+                    zp[j] += h;
+                    zm[j] -= h;
+                    out[j] = (lag(&zp) - lag(&zm)) / (2.0 * h);
+                }
+                out
+            };
+            for j in 0..n {
+                let (mut zp, mut zm) = (z.clone(), z.clone());
+                zp[j] += h;
+                zm[j] -= h;
+                let fd = (t.objective(&zp) - t.objective(&zm)) / (2.0 * h);
+                assert!(
+                    (fd - g[j]).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "segs {segs} grad[{j}] {} vs {fd}",
+                    g[j]
+                );
+                let (cp, cm) = (cons(&zp), cons(&zm));
+                for i in 0..m {
+                    let fd = (cp[i] - cm[i]) / (2.0 * h);
+                    let an = dense_j[i * n + j];
+                    assert!(
+                        (fd - an).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "segs {segs} J[{i},{j}] {an} vs {fd}"
+                    );
+                }
+            }
+            // Hessian: FD of the analytic Lagrangian gradient ∇f + Jᵀy
+            let hp = t.hessian_pattern();
+            let mut hv = vec![0.0; hp.len()];
+            t.hessian_values(&z, 1.0, &y, &mut hv);
+            let mut dense_h = vec![0.0; n * n];
+            for (k, &(r, c)) in hp.iter().enumerate() {
+                dense_h[r * n + c] += hv[k];
+                if r != c {
+                    dense_h[c * n + r] += hv[k];
+                }
+            }
+            let analytic_grad_l = |zz: &[f64]| {
+                let mut gg = vec![0.0; n];
+                t.gradient(zz, &mut gg);
+                let mut jv = vec![0.0; jp.len()];
+                t.jacobian_values(zz, &mut jv);
+                for (k, &(r, c)) in jp.iter().enumerate() {
+                    gg[c] += jv[k] * y[r];
+                }
+                gg
+            };
+            // the two Lagrangian gradients agree (a check of the FD helper itself)
+            let gl_fd = grad_l(&z);
+            let gl_an = analytic_grad_l(&z);
+            for j in 0..n {
+                assert!((gl_fd[j] - gl_an[j]).abs() < 1e-5 * (1.0 + gl_an[j].abs()));
+            }
+            let h2 = 1e-5;
+            for j in 0..n {
+                let (mut zp, mut zm) = (z.clone(), z.clone());
+                zp[j] += h2;
+                zm[j] -= h2;
+                let (gp, gm) = (analytic_grad_l(&zp), analytic_grad_l(&zm));
+                for i in 0..n {
+                    let fd = (gp[i] - gm[i]) / (2.0 * h2);
+                    let an = dense_h[i * n + j];
+                    assert!(
+                        (fd - an).abs() < 1e-5 * (1.0 + fd.abs()),
+                        "segs {segs} H[{i},{j}] {an} vs {fd}"
+                    );
+                }
+            }
+        }
+    }
+}

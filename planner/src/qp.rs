@@ -1,0 +1,375 @@
+//! Convex QP subproblems, solved by Clarabel. This is the only module that names clarabel.
+//!
+//! ```text
+//! minimize    ½ dᵀ P d + qᵀ d
+//! subject to  A_eq d = b_eq                (ZeroCone rows, first n_eq rows of A)
+//!             A_in d ≤ b_in                (NonnegativeCone rows: A_in d + s = b_in, s ≥ 0)
+//! ```
+//!
+//! P (upper triangle) and A have fixed sparsity patterns given once; each solve passes new
+//! values. One Clarabel solver is built on the first solve and then updated in place with
+//! `update_P/q/A/b` (presolve and zero dropping are off (chordal decomposition needs the `sdp` feature, not enabled) so updates
+//! are always allowed). Clarabel's dual vector `z` satisfies `P d + q + Aᵀ z = 0`, so
+//! `z[..n_eq]` are the multipliers of the equalities and `z[n_eq..] ≥ 0` those of the
+//! inequalities.
+
+use std::time::Instant;
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
+    ZeroConeT,
+};
+
+use crate::sparse::CscPattern;
+
+/// Outcome of one QP solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum QpStatus {
+    /// Solved to the requested accuracy.
+    Solved,
+    /// Solved to reduced accuracy.
+    AlmostSolved,
+    /// The constraints admit no solution (certificate found).
+    PrimalInfeasible,
+    /// The QP is unbounded below.
+    DualInfeasible,
+    /// Iteration limit.
+    MaxIterations,
+    /// Time limit.
+    MaxTime,
+    /// Numerical failure or lack of progress inside the QP solver.
+    NumericalError,
+    /// The solver could not be set up (bad data).
+    SetupFailed,
+}
+
+impl QpStatus {
+    /// True when the solution can be used as a step.
+    pub fn is_usable(self) -> bool {
+        matches!(self, QpStatus::Solved | QpStatus::AlmostSolved)
+    }
+}
+
+/// Settings of the QP solver.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QpSettings {
+    /// Interior-point iteration limit (default 100).
+    pub max_iter: u32,
+    /// Feasibility tolerance (default 1e-9).
+    pub tol_feas: f64,
+    /// Absolute and relative duality-gap tolerance (default 1e-9).
+    pub tol_gap: f64,
+    /// Reuse one solver across solves through `update_*` (default true). With false a new
+    /// solver (new symbolic factorization) is built for every solve.
+    pub reuse_solver: bool,
+    /// Sparse LDL backend: `"qdldl"` (default) or `"faer"` (needs clarabel's `faer-sparse`
+    /// feature, see the planner's `faer` feature).
+    pub direct_solve_method: String,
+    /// Let Clarabel equilibrate (rescale) the data (default true).
+    pub equilibrate: bool,
+}
+
+impl Default for QpSettings {
+    fn default() -> Self {
+        Self {
+            max_iter: 100,
+            tol_feas: 1e-9,
+            tol_gap: 1e-9,
+            reuse_solver: true,
+            direct_solve_method: "qdldl".into(),
+            equilibrate: true,
+        }
+    }
+}
+
+/// Result of one QP solve.
+#[derive(Debug, Clone)]
+pub struct QpSolution {
+    /// Status.
+    pub status: QpStatus,
+    /// Primal solution d.
+    pub x: Vec<f64>,
+    /// Dual solution (equalities first, then inequalities ≥ 0).
+    pub z: Vec<f64>,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// Setup (first build or update) time, s.
+    pub setup_time_s: f64,
+    /// Solve time, s.
+    pub solve_time_s: f64,
+}
+
+/// A QP with fixed sparsity, solved repeatedly with new values.
+pub struct QpSolver {
+    n: usize,
+    n_eq: usize,
+    p: CscPattern,
+    a: CscPattern,
+    settings: QpSettings,
+    solver: Option<DefaultSolver<f64>>,
+}
+
+impl std::fmt::Debug for QpSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("QpSolver")
+            .field("n", &self.n)
+            .field("m", &self.a.m)
+            .field("n_eq", &self.n_eq)
+            .field("nnz_p", &self.p.nnz())
+            .field("nnz_a", &self.a.nnz())
+            .finish()
+    }
+}
+
+impl QpSolver {
+    /// A solver for n variables with P pattern `p` (n × n, upper triangle) and constraint
+    /// pattern `a` (m × n) whose first `n_eq` rows are equalities.
+    ///
+    /// # Panics
+    /// If the patterns' shapes disagree (an internal invariant).
+    pub fn new(p: CscPattern, a: CscPattern, n_eq: usize, settings: QpSettings) -> Self {
+        assert!(
+            p.m == p.n && p.n == a.n && n_eq <= a.m,
+            "invariant: QP shapes"
+        );
+        Self {
+            n: p.n,
+            n_eq,
+            p,
+            a,
+            settings,
+            solver: None,
+        }
+    }
+
+    /// Number of variables.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Number of constraint rows.
+    pub fn m(&self) -> usize {
+        self.a.m
+    }
+
+    /// The pattern of P.
+    pub fn p_pattern(&self) -> &CscPattern {
+        &self.p
+    }
+
+    /// The pattern of A.
+    pub fn a_pattern(&self) -> &CscPattern {
+        &self.a
+    }
+
+    fn clarabel_settings(&self) -> DefaultSettings<f64> {
+        DefaultSettings {
+            max_iter: self.settings.max_iter,
+            verbose: false,
+            tol_feas: self.settings.tol_feas,
+            tol_gap_abs: self.settings.tol_gap,
+            tol_gap_rel: self.settings.tol_gap,
+            presolve_enable: false,
+            input_sparse_dropzeros: false,
+            equilibrate_enable: self.settings.equilibrate,
+            direct_solve_method: self.settings.direct_solve_method.clone(),
+            max_threads: 1,
+            ..DefaultSettings::default()
+        }
+    }
+
+    /// Solves with the given stored values (`p_nz`, `a_nz` in pattern order).
+    pub fn solve(&mut self, p_nz: &[f64], q: &[f64], a_nz: &[f64], b: &[f64]) -> QpSolution {
+        let t0 = Instant::now();
+        let fail = |status| QpSolution {
+            status,
+            x: vec![0.0; self.n],
+            z: vec![0.0; self.a.m],
+            iterations: 0,
+            setup_time_s: t0.elapsed().as_secs_f64(),
+            solve_time_s: 0.0,
+        };
+        if p_nz.len() != self.p.nnz()
+            || a_nz.len() != self.a.nnz()
+            || q.len() != self.n
+            || b.len() != self.a.m
+        {
+            return fail(QpStatus::SetupFailed);
+        }
+        let mut updated = false;
+        if self.settings.reuse_solver {
+            if let Some(s) = self.solver.as_mut() {
+                updated = s.update_P(&p_nz.to_vec()).is_ok()
+                    && s.update_A(&a_nz.to_vec()).is_ok()
+                    && s.update_q(&q.to_vec()).is_ok()
+                    && s.update_b(&b.to_vec()).is_ok();
+            }
+        }
+        if !updated {
+            let pm = CscMatrix::new(
+                self.n,
+                self.n,
+                self.p.colptr.clone(),
+                self.p.rowval.clone(),
+                p_nz.to_vec(),
+            );
+            let am = CscMatrix::new(
+                self.a.m,
+                self.n,
+                self.a.colptr.clone(),
+                self.a.rowval.clone(),
+                a_nz.to_vec(),
+            );
+            let mut cones: Vec<SupportedConeT<f64>> = Vec::with_capacity(2);
+            if self.n_eq > 0 {
+                cones.push(ZeroConeT(self.n_eq));
+            }
+            if self.a.m > self.n_eq {
+                cones.push(NonnegativeConeT(self.a.m - self.n_eq));
+            }
+            match DefaultSolver::new(&pm, q, &am, b, &cones, self.clarabel_settings()) {
+                Ok(s) => self.solver = Some(s),
+                Err(_) => return fail(QpStatus::SetupFailed),
+            }
+        }
+        let setup_time_s = t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        let Some(solver) = self.solver.as_mut() else {
+            return fail(QpStatus::SetupFailed);
+        };
+        solver.solve();
+        let sol = &solver.solution;
+        let status = match sol.status {
+            SolverStatus::Solved => QpStatus::Solved,
+            SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                QpStatus::PrimalInfeasible
+            }
+            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+                QpStatus::DualInfeasible
+            }
+            SolverStatus::MaxIterations => QpStatus::MaxIterations,
+            SolverStatus::MaxTime => QpStatus::MaxTime,
+            _ => QpStatus::NumericalError,
+        };
+        let finite = sol.x.iter().chain(sol.z.iter()).all(|v| v.is_finite());
+        QpSolution {
+            status: if finite || !status.is_usable() {
+                status
+            } else {
+                QpStatus::NumericalError
+            },
+            x: sol.x.clone(),
+            z: sol.z.clone(),
+            iterations: sol.iterations,
+            setup_time_s,
+            solve_time_s: t1.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Random strictly convex QPs with box and equality constraints: the returned point
+    /// and multipliers satisfy the KKT conditions.
+    fn kkt_check(n: usize, seed: &[f64]) -> Result<(), TestCaseError> {
+        // P = L Lᵀ + I (dense upper), one equality Σ d = 1, bounds −1 ≤ d ≤ 2 as rows
+        let mut k = 0;
+        let mut next = || {
+            k += 1;
+            seed[k % seed.len()] * (1.0 + 0.1 * k as f64).sin()
+        };
+        let mut pd = vec![vec![0.0; n]; n];
+        let l: Vec<Vec<f64>> = (0..n).map(|_| (0..n).map(|_| next()).collect()).collect();
+        for i in 0..n {
+            for j in 0..n {
+                pd[i][j] =
+                    (0..n).map(|t| l[i][t] * l[j][t]).sum::<f64>() + if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        let q: Vec<f64> = (0..n).map(|_| 3.0 * next()).collect();
+        let mut pe = vec![];
+        let mut pv = vec![];
+        for j in 0..n {
+            for i in 0..=j {
+                pe.push((i, j));
+                pv.push(pd[i][j]);
+            }
+        }
+        let mut ae = vec![];
+        let mut av = vec![];
+        let mut b = vec![1.0];
+        for j in 0..n {
+            ae.push((0, j));
+            av.push(1.0);
+        }
+        for j in 0..n {
+            ae.push((1 + j, j));
+            av.push(1.0);
+            ae.push((1 + n + j, j));
+            av.push(-1.0);
+        }
+        b.extend(std::iter::repeat_n(2.0, n));
+        b.extend(std::iter::repeat_n(1.0, n));
+        let pp = CscPattern::new(n, n, &pe);
+        let ap = CscPattern::new(1 + 2 * n, n, &ae);
+        let mut pnz = vec![0.0; pp.nnz()];
+        pp.scatter(&pv, &mut pnz);
+        let mut anz = vec![0.0; ap.nnz()];
+        ap.scatter(&av, &mut anz);
+        let mut s = QpSolver::new(pp.clone(), ap.clone(), 1, QpSettings::default());
+        for _rep in 0..2 {
+            let sol = s.solve(&pnz, &q, &anz, &b);
+            prop_assert!(sol.status.is_usable(), "{:?}", sol.status);
+            // stationarity P d + q + Aᵀ z = 0
+            let mut r = q.clone();
+            for i in 0..n {
+                for j in 0..n {
+                    r[i] += pd[i][j] * sol.x[j];
+                }
+            }
+            ap.mul_t_add(&anz, &sol.z, &mut r);
+            prop_assert!(r.iter().all(|v| v.abs() < 1e-7), "stationarity {:?}", r);
+            let sum: f64 = sol.x.iter().sum();
+            prop_assert!((sum - 1.0).abs() < 1e-7);
+            for j in 0..n {
+                prop_assert!(sol.x[j] <= 2.0 + 1e-7 && sol.x[j] >= -1.0 - 1e-7);
+                let (zu, zl) = (sol.z[1 + j], sol.z[1 + n + j]);
+                prop_assert!(zu >= -1e-9 && zl >= -1e-9);
+                prop_assert!(
+                    (zu * (2.0 - sol.x[j])).abs() < 1e-6 && (zl * (sol.x[j] + 1.0)).abs() < 1e-6,
+                    "rep {} j {} x {:?} z {:?} status {:?}",
+                    _rep,
+                    j,
+                    sol.x,
+                    sol.z,
+                    sol.status
+                );
+            }
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        #[test]
+        fn random_convex_qps_satisfy_kkt(n in 1usize..8, seed in proptest::collection::vec(-2.0f64..2.0, 5..20)) {
+            kkt_check(n, &seed)?;
+        }
+    }
+
+    #[test]
+    fn infeasible_qp_is_reported() {
+        // d ≤ −1 and −d ≤ −1 (d ≥ 1)
+        let pp = CscPattern::new(1, 1, &[(0, 0)]);
+        let ap = CscPattern::new(2, 1, &[(0, 0), (1, 0)]);
+        let mut s = QpSolver::new(pp, ap, 0, QpSettings::default());
+        let sol = s.solve(&[1.0], &[0.0], &[1.0, -1.0], &[-1.0, -1.0]);
+        assert_eq!(sol.status, QpStatus::PrimalInfeasible);
+    }
+}

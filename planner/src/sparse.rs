@@ -1,0 +1,115 @@
+//! Compressed sparse column patterns with a fixed slot for every (row, col) entry, so values
+//! can be assembled in place each iteration.
+
+/// A CSC pattern built from a list of (row, col) entries.
+#[derive(Debug, Clone)]
+pub struct CscPattern {
+    /// Rows.
+    pub m: usize,
+    /// Columns.
+    pub n: usize,
+    /// Column pointers (n + 1).
+    pub colptr: Vec<usize>,
+    /// Row index of each stored entry.
+    pub rowval: Vec<usize>,
+    /// For each input entry, the index of its stored value (duplicates share one).
+    pub slot: Vec<usize>,
+}
+
+impl CscPattern {
+    /// Builds the pattern; entries are sorted by column then row, duplicates merged.
+    ///
+    /// # Panics
+    /// If an entry lies outside m × n (an internal invariant of the callers).
+    pub fn new(m: usize, n: usize, entries: &[(usize, usize)]) -> Self {
+        let mut order: Vec<usize> = (0..entries.len()).collect();
+        for &(r, c) in entries {
+            assert!(
+                r < m && c < n,
+                "invariant: entry ({r}, {c}) outside {m} x {n}"
+            );
+        }
+        order.sort_unstable_by_key(|&k| (entries[k].1, entries[k].0));
+        let mut colptr = vec![0usize; n + 1];
+        let mut rowval = Vec::with_capacity(entries.len());
+        let mut slot = vec![0usize; entries.len()];
+        let mut last: Option<(usize, usize)> = None;
+        for &k in &order {
+            let e = entries[k];
+            if last != Some(e) {
+                rowval.push(e.0);
+                colptr[e.1 + 1] += 1;
+                last = Some(e);
+            }
+            slot[k] = rowval.len() - 1;
+        }
+        for j in 0..n {
+            colptr[j + 1] += colptr[j];
+        }
+        Self {
+            m,
+            n,
+            colptr,
+            rowval,
+            slot,
+        }
+    }
+
+    /// Number of stored entries.
+    pub fn nnz(&self) -> usize {
+        self.rowval.len()
+    }
+
+    /// Scatters `vals` (in input-entry order) into stored values, summing duplicates.
+    pub fn scatter(&self, vals: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &v) in vals.iter().enumerate() {
+            out[self.slot[k]] += v;
+        }
+    }
+
+    /// y += A x for the stored values `nz` (A is m × n).
+    pub fn mul_add(&self, nz: &[f64], x: &[f64], y: &mut [f64]) {
+        for j in 0..self.n {
+            let xj = x[j];
+            if xj != 0.0 {
+                for p in self.colptr[j]..self.colptr[j + 1] {
+                    y[self.rowval[p]] += nz[p] * xj;
+                }
+            }
+        }
+    }
+
+    /// y += Aᵀ x for the stored values `nz`.
+    pub fn mul_t_add(&self, nz: &[f64], x: &[f64], y: &mut [f64]) {
+        for j in 0..self.n {
+            let mut s = 0.0;
+            for p in self.colptr[j]..self.colptr[j + 1] {
+                s += nz[p] * x[self.rowval[p]];
+            }
+            y[j] += s;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn duplicates_are_merged_and_products_match_dense() {
+        let e = [(1, 0), (0, 0), (1, 0), (2, 1), (0, 2)];
+        let p = CscPattern::new(3, 3, &e);
+        assert_eq!(p.nnz(), 4);
+        let mut nz = vec![0.0; p.nnz()];
+        p.scatter(&[1.0, 2.0, 3.0, 4.0, 5.0], &mut nz);
+        // dense: A = [[2,0,5],[4,0,0],[0,4,0]]
+        let x = [1.0, 2.0, 3.0];
+        let mut y = [0.0; 3];
+        p.mul_add(&nz, &x, &mut y);
+        assert_eq!(y, [17.0, 4.0, 8.0]);
+        let mut yt = [0.0; 3];
+        p.mul_t_add(&nz, &x, &mut yt);
+        assert_eq!(yt, [10.0, 12.0, 5.0]);
+    }
+}

@@ -1,0 +1,118 @@
+//! Settings of the SQP solver.
+
+use std::time::Duration;
+
+use crate::qp::QpSettings;
+
+/// SQP settings. Every field has a documented default; override with struct-update syntax:
+/// `SqpSettings { max_iter: 50, ..Default::default() }`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SqpSettings {
+    /// Iteration limit (default 300).
+    pub max_iter: usize,
+    /// Wall-clock limit (default 60 s).
+    pub time_limit: Duration,
+    /// Tolerance on the scaled stationarity residual (default 1e-7).
+    pub tol: f64,
+    /// Tolerance on the largest constraint violation, in scaled units (default 1e-8).
+    pub tol_feas: f64,
+    /// Tolerance on complementarity max |μ_i g_i| (default 1e-7).
+    pub tol_compl: f64,
+    /// Looser tolerance for the `Acceptable` status, applied to all three tests when the
+    /// solver cannot make further progress (default 1e-4 on stationarity and complementarity;
+    /// feasibility must still meet `tol_feas`·100).
+    pub acceptable_tol: f64,
+    /// Smallest eigenvalue of every convexified Hessian block (default 1e-6).
+    pub hessian_reg: f64,
+    /// Armijo constant of the merit line search (default 1e-4).
+    pub armijo: f64,
+    /// Largest number of step halvings (default 40).
+    pub max_backtracks: usize,
+    /// Try a second-order correction when the full step is rejected (default true).
+    pub second_order_correction: bool,
+    /// Initial ℓ1 merit penalty (default 1).
+    pub penalty_init: f64,
+    /// Largest elastic-mode penalty before the problem is declared locally infeasible
+    /// (default 1e8).
+    pub elastic_penalty_max: f64,
+    /// QP multipliers above this magnitude mark a nearly inconsistent linearization, and the
+    /// elastic QP is solved instead (default 1e6).
+    pub elastic_switch_multiplier: f64,
+    /// QP subproblem settings.
+    pub qp: QpSettings,
+}
+
+impl Default for SqpSettings {
+    fn default() -> Self {
+        Self {
+            max_iter: 300,
+            time_limit: Duration::from_secs(60),
+            tol: 1e-7,
+            tol_feas: 1e-8,
+            tol_compl: 1e-7,
+            acceptable_tol: 1e-4,
+            hessian_reg: 1e-6,
+            armijo: 1e-4,
+            max_backtracks: 40,
+            second_order_correction: true,
+            penalty_init: 1.0,
+            elastic_penalty_max: 1e8,
+            elastic_switch_multiplier: 1e6,
+            qp: QpSettings::default(),
+        }
+    }
+}
+
+impl SqpSettings {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// `(field, reason)` of the first invalid setting.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        let pos = |name: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err((name, format!("must be finite and > 0, got {v}")))
+            }
+        };
+        if self.max_iter == 0 {
+            return Err(("max_iter", "must be >= 1".into()));
+        }
+        if self.time_limit.is_zero() {
+            return Err(("time_limit", "must be > 0".into()));
+        }
+        pos("tol", self.tol)?;
+        pos("tol_feas", self.tol_feas)?;
+        pos("tol_compl", self.tol_compl)?;
+        pos("acceptable_tol", self.acceptable_tol)?;
+        pos("hessian_reg", self.hessian_reg)?;
+        pos("penalty_init", self.penalty_init)?;
+        pos("elastic_penalty_max", self.elastic_penalty_max)?;
+        pos("elastic_switch_multiplier", self.elastic_switch_multiplier)?;
+        if !(self.armijo > 0.0 && self.armijo < 0.5) {
+            return Err((
+                "armijo",
+                format!("must be in (0, 0.5), got {}", self.armijo),
+            ));
+        }
+        if self.qp.max_iter == 0 {
+            return Err(("qp.max_iter", "must be >= 1".into()));
+        }
+        pos("qp.tol_feas", self.qp.tol_feas)?;
+        pos("qp.tol_gap", self.qp.tol_gap)?;
+        if !matches!(
+            self.qp.direct_solve_method.as_str(),
+            "qdldl" | "faer" | "auto"
+        ) {
+            return Err((
+                "qp.direct_solve_method",
+                format!(
+                    "must be \"qdldl\", \"faer\" or \"auto\", got {:?}",
+                    self.qp.direct_solve_method
+                ),
+            ));
+        }
+        Ok(())
+    }
+}

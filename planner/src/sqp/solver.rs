@@ -1,0 +1,945 @@
+//! The SQP iteration.
+//!
+//! Each iteration at the point z with multiplier estimates y:
+//!
+//! ```text
+//! 1. KKT test: ‖∇f + Jᵀy + y_b‖∞ / s_d ≤ tol,  max violation ≤ tol_feas,  max |y_i g_i| ≤ tol_compl
+//! 2. B = convexified ∇²L(z, y): each diagonal block's eigenvalues mapped to max(|λ|, δ),
+//!    then the arrow variable's diagonal raised to Σ_b c_bᵀ B_b⁻¹ c_b + δ (Schur complement),
+//!    so B is positive definite with the exact sparsity of ∇²L.
+//! 3. QP  min ½dᵀBd + ∇fᵀd  s.t.  c + J_eq d = 0,  g + J_in d ≤ 0,  lb ≤ z + d ≤ ub
+//!    (Clarabel). If it is infeasible, fails, or needs multipliers above
+//!    `elastic_switch_multiplier` (a nearly inconsistent linearization): the elastic QP, which adds ℓ1 slacks to the
+//!    linearized constraints with penalty ρ (raised ×10 while it does not reduce the
+//!    predicted infeasibility; at ρ_max with no predicted reduction the NLP is declared
+//!    locally infeasible).
+//! 4. Line search on the ℓ1 merit φ = f + ν (Σ|c| + Σ max(g, 0)), ν ≥ 1.1 ‖y_QP‖∞, Armijo
+//!    backtracking, with a second-order correction when the full step is rejected.
+//! 5. z ← z + α d,  y ← y + α (y_QP − y).
+//! ```
+//!
+//! The iterates always satisfy the variable bounds (they are QP constraints and the box is
+//! convex).
+
+use std::time::Instant;
+
+use crate::error::PlannerError;
+use crate::nlp::{HessianStructure, Nlp};
+use crate::qp::{QpSolution, QpSolver};
+use crate::sparse::CscPattern;
+
+use super::eigen::jacobi_eigen;
+use super::settings::SqpSettings;
+use super::stats::{IterRecord, SqpStats, SqpStatus};
+
+/// Result of an SQP solve.
+#[derive(Debug, Clone)]
+pub struct SqpResult {
+    /// How the solve ended.
+    pub status: SqpStatus,
+    /// Final point.
+    pub z: Vec<f64>,
+    /// Multipliers of the equalities.
+    pub y_eq: Vec<f64>,
+    /// Multipliers of the inequalities (≥ 0).
+    pub y_ineq: Vec<f64>,
+    /// Net bound multipliers (upper minus lower) per variable.
+    pub y_bounds: Vec<f64>,
+    /// Final objective.
+    pub objective: f64,
+    /// Final largest constraint violation.
+    pub infeasibility: f64,
+    /// Final scaled stationarity residual.
+    pub stationarity: f64,
+    /// Final complementarity.
+    pub complementarity: f64,
+    /// Iteration history (row 0 is the initial point).
+    pub history: Vec<IterRecord>,
+    /// Counters and timings.
+    pub stats: SqpStats,
+}
+
+/// Convexification data for one Hessian block.
+struct Block {
+    vars: Vec<usize>,
+    /// stored P index of local (a, b), a ≤ b, row-major over the upper triangle
+    slots: Vec<usize>,
+    /// stored P index of (var, arrow), if there is an arrow
+    arrow_slots: Vec<usize>,
+}
+
+/// Fixed structures of one problem.
+struct Workspace {
+    n: usize,
+    m_eq: usize,
+    m_in: usize,
+    lb: Vec<f64>,
+    ub: Vec<f64>,
+    jac: CscPattern,
+    n_jac: usize,
+    hess_nlp_slots: Vec<usize>,
+    n_hess: usize,
+    p: CscPattern,
+    blocks: Vec<Block>,
+    arrow: Option<(usize, usize)>,
+    /// variables with a finite upper / lower bound (bound rows of the QP, in this order)
+    ub_rows: Vec<usize>,
+    lb_rows: Vec<usize>,
+    a_slots: Vec<usize>,
+    qp: QpSolver,
+    elastic: Option<QpSolver>,
+    elastic_a_slots: Vec<usize>,
+    qp_settings: crate::qp::QpSettings,
+}
+
+/// Evaluation of the NLP at a point.
+struct Eval {
+    f: f64,
+    grad: Vec<f64>,
+    c: Vec<f64>,
+    g: Vec<f64>,
+    jac_nz: Vec<f64>,
+}
+
+fn theta1(c: &[f64], g: &[f64]) -> f64 {
+    c.iter().map(|v| v.abs()).sum::<f64>() + g.iter().map(|v| v.max(0.0)).sum::<f64>()
+}
+
+fn theta_inf(c: &[f64], g: &[f64]) -> f64 {
+    c.iter()
+        .map(|v| v.abs())
+        .chain(g.iter().map(|v| v.max(0.0)))
+        .fold(0.0, f64::max)
+}
+
+fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+/// Solves the NLP from `z0` with zero initial multipliers.
+///
+/// # Errors
+/// [`PlannerError`] if the settings are invalid, `z0` has the wrong length, or the problem
+/// functions are non-finite at `z0`. Not converging is not an error: see
+/// [`SqpResult::status`].
+pub fn solve<P: Nlp + ?Sized>(
+    nlp: &P,
+    z0: &[f64],
+    settings: &SqpSettings,
+) -> Result<SqpResult, PlannerError> {
+    solve_warm(nlp, z0, None, settings)
+}
+
+/// Like [`solve`], with optional initial multipliers `(y_eq, y_ineq)`.
+///
+/// # Errors
+/// As [`solve`].
+pub fn solve_warm<P: Nlp + ?Sized>(
+    nlp: &P,
+    z0: &[f64],
+    y0: Option<(&[f64], &[f64])>,
+    settings: &SqpSettings,
+) -> Result<SqpResult, PlannerError> {
+    let t_start = Instant::now();
+    settings
+        .validate()
+        .map_err(|(f, r)| PlannerError::invalid(format!("SqpSettings.{f}"), r))?;
+    let n = nlp.n();
+    if z0.len() != n {
+        return Err(PlannerError::Dimension {
+            what: "initial point",
+            expected: n,
+            got: z0.len(),
+        });
+    }
+    if z0.iter().any(|v| !v.is_finite()) {
+        return Err(PlannerError::NonFinite {
+            what: "initial point",
+            iter: 0,
+        });
+    }
+    let mut ws = Workspace::new(nlp, settings)?;
+    let (m_eq, m_in) = (ws.m_eq, ws.m_in);
+    let mut stats = SqpStats::default();
+
+    // project the start into the bounds
+    let mut z: Vec<f64> = (0..n).map(|i| z0[i].clamp(ws.lb[i], ws.ub[i])).collect();
+    let mut y_eq = vec![0.0; m_eq];
+    let mut y_in = vec![0.0; m_in];
+    if let Some((ye, yi)) = y0 {
+        if ye.len() == m_eq && yi.len() == m_in {
+            y_eq.copy_from_slice(ye);
+            y_in.copy_from_slice(yi);
+        }
+    }
+    let mut y_ub = vec![0.0; ws.ub_rows.len()];
+    let mut y_lb = vec![0.0; ws.lb_rows.len()];
+
+    let td = Instant::now();
+    let mut ev = ws.eval(nlp, &z, true);
+    stats.n_fun_eval += 1;
+    stats.n_deriv_eval += 1;
+    stats.deriv_time_s += td.elapsed().as_secs_f64();
+    if !ev.is_finite() {
+        return Err(PlannerError::NonFinite {
+            what: "problem functions at the initial point",
+            iter: 0,
+        });
+    }
+
+    let mut nu = settings.penalty_init;
+    let mut rho_elastic = 10.0_f64.max(nu);
+    let mut history = Vec::new();
+    let mut hess_vals = vec![0.0; ws.n_hess];
+    let mut p_nz = vec![0.0; ws.p.nnz()];
+    let mut a_nz = vec![0.0; ws.qp.a_pattern().nnz()];
+    let mut b = vec![0.0; ws.qp.m()];
+    let mut status;
+    let mut kkt;
+    let mut iter = 0;
+    loop {
+        kkt = ws.kkt(&z, &ev, &y_eq, &y_in, &y_ub, &y_lb);
+        let (stat, infeas, compl, _) = kkt;
+        let merit = ev.f + nu * theta1(&ev.c, &ev.g);
+        let mut rec = IterRecord {
+            iter,
+            objective: ev.f,
+            infeasibility: infeas,
+            stationarity: stat,
+            complementarity: compl,
+            step_norm: 0.0,
+            alpha: 0.0,
+            merit,
+            penalty: nu,
+            qp_iterations: 0,
+            elastic: false,
+            soc: false,
+        };
+        if stat <= settings.tol && infeas <= settings.tol_feas && compl <= settings.tol_compl {
+            history.push(rec);
+            status = SqpStatus::Converged;
+            break;
+        }
+        if iter >= settings.max_iter {
+            history.push(rec);
+            status = SqpStatus::MaxIterations;
+            break;
+        }
+        if t_start.elapsed() >= settings.time_limit {
+            history.push(rec);
+            status = SqpStatus::MaxTime;
+            break;
+        }
+
+        // Hessian and its convexification
+        let td = Instant::now();
+        let mut yy = Vec::with_capacity(m_eq + m_in);
+        yy.extend_from_slice(&y_eq);
+        yy.extend_from_slice(&y_in);
+        nlp.hessian_values(&z, 1.0, &yy, &mut hess_vals);
+        stats.n_deriv_eval += 1;
+        if hess_vals.iter().any(|v| !v.is_finite()) {
+            history.push(rec);
+            status = SqpStatus::NumericalError;
+            break;
+        }
+        ws.convexify(&hess_vals, settings.hessian_reg, &mut p_nz);
+        stats.deriv_time_s += td.elapsed().as_secs_f64();
+
+        // QP
+        let tq = Instant::now();
+        ws.fill_a(&ev.jac_nz, &mut a_nz);
+        ws.fill_b(&z, &ev.c, &ev.g, &mut b);
+        stats.qp_setup_time_s += tq.elapsed().as_secs_f64();
+        let mut sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
+        stats.n_qp += 1;
+        stats.n_qp_iter += u64::from(sol.iterations);
+        stats.qp_setup_time_s += sol.setup_time_s;
+        stats.qp_solve_time_s += sol.solve_time_s;
+        rec.qp_iterations += sol.iterations;
+        let th1 = theta1(&ev.c, &ev.g);
+        let mut lin_infeas = 0.0; // θ₁ of the linearization at the step
+        let huge_multipliers = sol.status.is_usable()
+            && sol.z[..m_eq + m_in]
+                .iter()
+                .any(|v| v.abs() > settings.elastic_switch_multiplier);
+        if !sol.status.is_usable() || huge_multipliers {
+            // elastic mode
+            rec.elastic = true;
+            rho_elastic = rho_elastic.max(nu).max(10.0 * inf_norm(&yy));
+            let mut tries = 0;
+            loop {
+                let (es, slack) = ws.solve_elastic(&p_nz, &ev, &z, rho_elastic, &mut stats);
+                rec.qp_iterations += es.iterations;
+                if !es.status.is_usable() {
+                    sol = es;
+                    break;
+                }
+                let reduction = th1 - slack;
+                let enough = slack <= settings.tol_feas || reduction >= 0.1 * th1;
+                if enough || rho_elastic >= settings.elastic_penalty_max || tries >= 4 {
+                    sol = es;
+                    lin_infeas = slack;
+                    break;
+                }
+                rho_elastic = (rho_elastic * 10.0).min(settings.elastic_penalty_max);
+                tries += 1;
+            }
+            if !sol.status.is_usable() {
+                history.push(rec);
+                status = SqpStatus::QpFailed(sol.status);
+                break;
+            }
+            let reduction = th1 - lin_infeas;
+            if rho_elastic >= settings.elastic_penalty_max
+                && reduction <= 1e-10 * (1.0 + th1)
+                && infeas > settings.tol_feas
+            {
+                history.push(rec);
+                status = SqpStatus::Infeasible;
+                break;
+            }
+            nu = nu.max(rho_elastic);
+        }
+        let d = &sol.x[..n];
+        let yq_eq = &sol.z[..m_eq];
+        let yq_in = &sol.z[m_eq..m_eq + m_in];
+        let nb = m_eq + m_in;
+        let yq_ub = &sol.z[nb..nb + ws.ub_rows.len()];
+        let yq_lb = &sol.z[nb + ws.ub_rows.len()..nb + ws.ub_rows.len() + ws.lb_rows.len()];
+        let ymax = inf_norm(yq_eq).max(inf_norm(yq_in));
+        if !rec.elastic {
+            nu = nu.max(1.1 * ymax + 1e-8);
+        }
+        let dnorm = inf_norm(d);
+        rec.step_norm = dnorm;
+        rec.penalty = nu;
+
+        // line search
+        let tl = Instant::now();
+        let gd: f64 = ev.grad.iter().zip(d).map(|(a, b)| a * b).sum();
+        let phi0 = ev.f + nu * th1;
+        let dphi = gd - nu * (th1 - lin_infeas);
+        let mut alpha = 1.0;
+        let mut accepted: Option<Vec<f64>> = None;
+        let mut trial = vec![0.0; n];
+        let mut used_soc = false;
+        if dphi >= 0.0 && dnorm <= 1e-12 {
+            // no descent and no step: the QP says we are at a KKT point of the linearization
+            accepted = Some(z.clone());
+        } else {
+            for k in 0..=settings.max_backtracks {
+                for i in 0..n {
+                    trial[i] = (z[i] + alpha * d[i]).clamp(ws.lb[i], ws.ub[i]);
+                }
+                let (ft, th) = ws.merit_parts(nlp, &trial);
+                stats.n_fun_eval += 1;
+                let phit = ft + nu * th;
+                if phit.is_finite() && phit <= phi0 + settings.armijo * alpha * dphi.min(0.0) {
+                    accepted = Some(trial.clone());
+                    break;
+                }
+                if k == 0 && settings.second_order_correction && phit.is_finite() {
+                    // second-order correction: re-solve the QP with the constraint values at z + d
+                    if let Some(zs) =
+                        ws.soc(nlp, &z, d, &ev, &p_nz, &a_nz, &mut b, &mut stats, &mut rec)
+                    {
+                        let (fs, ths) = ws.merit_parts(nlp, &zs);
+                        stats.n_fun_eval += 1;
+                        let phis = fs + nu * ths;
+                        if phis.is_finite() && phis <= phi0 + settings.armijo * dphi.min(0.0) {
+                            accepted = Some(zs);
+                            used_soc = true;
+                            break;
+                        }
+                    }
+                }
+                alpha *= 0.5;
+            }
+        }
+        stats.line_search_time_s += tl.elapsed().as_secs_f64();
+        let Some(znew) = accepted else {
+            history.push(rec);
+            status = SqpStatus::LineSearchFailed;
+            break;
+        };
+        rec.alpha = if used_soc { 1.0 } else { alpha };
+        rec.soc = used_soc;
+        history.push(rec);
+        let a = rec.alpha;
+        for i in 0..m_eq {
+            y_eq[i] += a * (yq_eq[i] - y_eq[i]);
+        }
+        for i in 0..m_in {
+            y_in[i] += a * (yq_in[i] - y_in[i]);
+        }
+        for i in 0..y_ub.len() {
+            y_ub[i] += a * (yq_ub[i] - y_ub[i]);
+        }
+        for i in 0..y_lb.len() {
+            y_lb[i] += a * (yq_lb[i] - y_lb[i]);
+        }
+        let stalled = znew == z;
+        z = znew;
+        iter += 1;
+        let td = Instant::now();
+        ev = ws.eval(nlp, &z, true);
+        stats.n_fun_eval += 1;
+        stats.n_deriv_eval += 1;
+        stats.deriv_time_s += td.elapsed().as_secs_f64();
+        if !ev.is_finite() {
+            status = SqpStatus::NumericalError;
+            break;
+        }
+        if stalled {
+            kkt = ws.kkt(&z, &ev, &y_eq, &y_in, &y_ub, &y_lb);
+            status = SqpStatus::LineSearchFailed;
+            break;
+        }
+    }
+    // a solve that stopped without meeting the tolerances may still be acceptable
+    let (stat, infeas, compl, _) = kkt;
+    if !status.is_success()
+        && matches!(
+            status,
+            SqpStatus::MaxIterations | SqpStatus::LineSearchFailed | SqpStatus::MaxTime
+        )
+        && stat <= settings.acceptable_tol
+        && compl <= settings.acceptable_tol
+        && infeas <= 100.0 * settings.tol_feas
+    {
+        status = SqpStatus::Acceptable;
+    }
+    stats.n_iter = iter;
+    stats.total_time_s = t_start.elapsed().as_secs_f64();
+    let mut y_bounds = vec![0.0; n];
+    for (k, &i) in ws.ub_rows.iter().enumerate() {
+        y_bounds[i] += y_ub[k];
+    }
+    for (k, &i) in ws.lb_rows.iter().enumerate() {
+        y_bounds[i] -= y_lb[k];
+    }
+    Ok(SqpResult {
+        status,
+        objective: ev.f,
+        z,
+        y_eq,
+        y_ineq: y_in,
+        y_bounds,
+        infeasibility: infeas,
+        stationarity: stat,
+        complementarity: compl,
+        history,
+        stats,
+    })
+}
+
+impl Eval {
+    fn is_finite(&self) -> bool {
+        self.f.is_finite()
+            && self.grad.iter().all(|v| v.is_finite())
+            && self.c.iter().all(|v| v.is_finite())
+            && self.g.iter().all(|v| v.is_finite())
+            && self.jac_nz.iter().all(|v| v.is_finite())
+    }
+}
+
+impl Workspace {
+    fn new<P: Nlp + ?Sized>(nlp: &P, settings: &SqpSettings) -> Result<Self, PlannerError> {
+        let n = nlp.n();
+        let (m_eq, m_in) = (nlp.m_eq(), nlp.m_ineq());
+        let mut lb = vec![f64::NEG_INFINITY; n];
+        let mut ub = vec![f64::INFINITY; n];
+        nlp.bounds(&mut lb, &mut ub);
+        for i in 0..n {
+            if lb[i].is_nan() || ub[i].is_nan() || lb[i] > ub[i] {
+                return Err(PlannerError::invalid(
+                    format!("bounds of variable {i}"),
+                    format!("need lb <= ub, got [{}, {}]", lb[i], ub[i]),
+                ));
+            }
+        }
+        let jac_entries = nlp.jacobian_pattern();
+        let m = m_eq + m_in;
+        if let Some(&(r, c)) = jac_entries.iter().find(|&&(r, c)| r >= m || c >= n) {
+            return Err(PlannerError::invalid(
+                "jacobian_pattern",
+                format!("entry ({r}, {c}) outside {m} x {n}"),
+            ));
+        }
+        let jac = CscPattern::new(m, n, &jac_entries);
+        let hess_entries = nlp.hessian_pattern();
+        if let Some(&(r, c)) = hess_entries.iter().find(|&&(r, c)| r > c || c >= n) {
+            return Err(PlannerError::invalid(
+                "hessian_pattern",
+                format!("entry ({r}, {c}) not in the upper triangle of {n} x {n}"),
+            ));
+        }
+        let HessianStructure { mut blocks, arrow } = nlp.hessian_structure();
+        // every variable in exactly one block or the arrow
+        let mut owner = vec![usize::MAX; n];
+        for (bi, blk) in blocks.iter().enumerate() {
+            for &v in blk {
+                if v >= n || owner[v] != usize::MAX || Some(v) == arrow {
+                    return Err(PlannerError::invalid(
+                        "hessian_structure",
+                        format!("variable {v} repeated or out of range"),
+                    ));
+                }
+                owner[v] = bi;
+            }
+        }
+        for v in 0..n {
+            if owner[v] == usize::MAX && Some(v) != arrow {
+                owner[v] = blocks.len();
+                blocks.push(vec![v]);
+            }
+        }
+        for &(r, c) in &hess_entries {
+            let ok = r == c
+                || owner[r] == owner[c] && owner[r] != usize::MAX
+                || Some(r) == arrow
+                || Some(c) == arrow;
+            if !ok {
+                return Err(PlannerError::invalid(
+                    "hessian_structure",
+                    format!("Hessian entry ({r}, {c}) couples two blocks"),
+                ));
+            }
+        }
+        // P pattern: NLP entries, then every block's full upper triangle, the arrow column
+        let mut p_entries = hess_entries.clone();
+        let n_hess = hess_entries.len();
+        let mut block_entry_start = Vec::with_capacity(blocks.len());
+        for blk in &blocks {
+            block_entry_start.push(p_entries.len());
+            for a in 0..blk.len() {
+                for b in a..blk.len() {
+                    let (i, j) = (blk[a].min(blk[b]), blk[a].max(blk[b]));
+                    p_entries.push((i, j));
+                }
+            }
+        }
+        let arrow_start = p_entries.len();
+        if let Some(t) = arrow {
+            for blk in &blocks {
+                for &v in blk {
+                    p_entries.push((v.min(t), v.max(t)));
+                }
+            }
+            p_entries.push((t, t));
+        }
+        let p = CscPattern::new(n, n, &p_entries);
+        let hess_nlp_slots = p.slot[..n_hess].to_vec();
+        let mut k_arrow = arrow_start;
+        let mut bl = Vec::with_capacity(blocks.len());
+        for (bi, blk) in blocks.into_iter().enumerate() {
+            let nb = blk.len();
+            let s0 = block_entry_start[bi];
+            let slots = p.slot[s0..s0 + nb * (nb + 1) / 2].to_vec();
+            let arrow_slots = if arrow.is_some() {
+                let s = p.slot[k_arrow..k_arrow + nb].to_vec();
+                k_arrow += nb;
+                s
+            } else {
+                Vec::new()
+            };
+            bl.push(Block {
+                vars: blk,
+                slots,
+                arrow_slots,
+            });
+        }
+        let arrow = arrow.map(|t| (t, p.slot[k_arrow]));
+
+        // QP constraint matrix: Jacobian rows, then bound rows
+        let ub_rows: Vec<usize> = (0..n).filter(|&i| ub[i].is_finite()).collect();
+        let lb_rows: Vec<usize> = (0..n).filter(|&i| lb[i].is_finite()).collect();
+        let mq = m + ub_rows.len() + lb_rows.len();
+        let mut a_entries = jac_entries.clone();
+        for (k, &i) in ub_rows.iter().enumerate() {
+            a_entries.push((m + k, i));
+        }
+        for (k, &i) in lb_rows.iter().enumerate() {
+            a_entries.push((m + ub_rows.len() + k, i));
+        }
+        let a = CscPattern::new(mq, n, &a_entries);
+        let a_slots = a.slot.clone();
+        let qp = QpSolver::new(p.clone(), a, m_eq, settings.qp.clone());
+        Ok(Self {
+            n,
+            m_eq,
+            m_in,
+            lb,
+            ub,
+            n_jac: jac_entries.len(),
+            jac,
+            hess_nlp_slots,
+            n_hess,
+            p,
+            blocks: bl,
+            arrow,
+            ub_rows,
+            lb_rows,
+            a_slots,
+            qp,
+            elastic: None,
+            elastic_a_slots: Vec::new(),
+            qp_settings: settings.qp.clone(),
+        })
+    }
+
+    fn eval<P: Nlp + ?Sized>(&self, nlp: &P, z: &[f64], derivs: bool) -> Eval {
+        let mut c = vec![0.0; self.m_eq];
+        let mut g = vec![0.0; self.m_in];
+        let f = nlp.objective(z);
+        nlp.constraints(z, &mut c, &mut g);
+        let mut grad = vec![0.0; self.n];
+        let mut jv = vec![0.0; self.n_jac];
+        if derivs {
+            nlp.gradient(z, &mut grad);
+            nlp.jacobian_values(z, &mut jv);
+        }
+        let mut jac_nz = vec![0.0; self.jac.nnz()];
+        self.jac.scatter(&jv, &mut jac_nz);
+        Eval {
+            f,
+            grad,
+            c,
+            g,
+            jac_nz,
+        }
+    }
+
+    fn merit_parts<P: Nlp + ?Sized>(&self, nlp: &P, z: &[f64]) -> (f64, f64) {
+        let mut c = vec![0.0; self.m_eq];
+        let mut g = vec![0.0; self.m_in];
+        let f = nlp.objective(z);
+        nlp.constraints(z, &mut c, &mut g);
+        (f, theta1(&c, &g))
+    }
+
+    /// (scaled stationarity, max violation, complementarity, ‖∇L‖∞)
+    fn kkt(
+        &self,
+        z: &[f64],
+        ev: &Eval,
+        y_eq: &[f64],
+        y_in: &[f64],
+        y_ub: &[f64],
+        y_lb: &[f64],
+    ) -> (f64, f64, f64, f64) {
+        let mut r = ev.grad.clone();
+        let mut y = Vec::with_capacity(self.m_eq + self.m_in);
+        y.extend_from_slice(y_eq);
+        y.extend_from_slice(y_in);
+        self.jac.mul_t_add(&ev.jac_nz, &y, &mut r);
+        for (k, &i) in self.ub_rows.iter().enumerate() {
+            r[i] += y_ub[k];
+        }
+        for (k, &i) in self.lb_rows.iter().enumerate() {
+            r[i] -= y_lb[k];
+        }
+        let grad_l = inf_norm(&r);
+        let m_tot = y.len() + y_ub.len() + y_lb.len();
+        let y1: f64 = y.iter().chain(y_ub).chain(y_lb).map(|v| v.abs()).sum();
+        let s_max = 100.0;
+        let s_d = if m_tot > 0 {
+            (y1 / m_tot as f64).max(s_max) / s_max
+        } else {
+            1.0
+        };
+        let infeas = theta_inf(&ev.c, &ev.g);
+        let mut compl: f64 = 0.0;
+        for j in 0..self.m_in {
+            compl = compl.max((y_in[j] * ev.g[j]).abs());
+        }
+        for (k, &i) in self.ub_rows.iter().enumerate() {
+            compl = compl.max((y_ub[k] * (self.ub[i] - z[i])).abs());
+        }
+        for (k, &i) in self.lb_rows.iter().enumerate() {
+            compl = compl.max((y_lb[k] * (z[i] - self.lb[i])).abs());
+        }
+        (grad_l / s_d, infeas, compl, grad_l)
+    }
+
+    fn convexify(&self, hess_vals: &[f64], delta: f64, p_nz: &mut [f64]) {
+        p_nz.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &v) in hess_vals.iter().enumerate() {
+            p_nz[self.hess_nlp_slots[k]] += v;
+        }
+        let mut schur = 0.0;
+        let mut a = Vec::new();
+        let mut w = Vec::new();
+        let mut vv = Vec::new();
+        for blk in &self.blocks {
+            let nb = blk.vars.len();
+            a.clear();
+            a.resize(nb * nb, 0.0);
+            w.clear();
+            w.resize(nb, 0.0);
+            vv.clear();
+            vv.resize(nb * nb, 0.0);
+            let mut k = 0;
+            for i in 0..nb {
+                for j in i..nb {
+                    let s = blk.slots[k];
+                    k += 1;
+                    a[i * nb + j] = p_nz[s];
+                    a[j * nb + i] = p_nz[s];
+                }
+            }
+            if nb == 1 {
+                w[0] = a[0];
+                vv[0] = 1.0;
+            } else {
+                jacobi_eigen(nb, &mut a, &mut w, &mut vv);
+            }
+            for x in w.iter_mut() {
+                *x = x.abs().max(delta);
+            }
+            // write back V Λ Vᵀ (upper); duplicate slots (same stored entry) get zeroed first
+            for &s in &blk.slots {
+                p_nz[s] = 0.0;
+            }
+            let mut k = 0;
+            for i in 0..nb {
+                for j in i..nb {
+                    let mut sum = 0.0;
+                    for l in 0..nb {
+                        sum += vv[i * nb + l] * w[l] * vv[j * nb + l];
+                    }
+                    p_nz[blk.slots[k]] = sum;
+                    k += 1;
+                }
+            }
+            if !blk.arrow_slots.is_empty() {
+                for l in 0..nb {
+                    let mut proj = 0.0;
+                    for i in 0..nb {
+                        proj += vv[i * nb + l] * p_nz[blk.arrow_slots[i]];
+                    }
+                    schur += proj * proj / w[l];
+                }
+            }
+        }
+        if let Some((_, s)) = self.arrow {
+            let d = p_nz[s];
+            p_nz[s] = d.max(schur * (1.0 + 1e-8) + delta);
+        }
+    }
+
+    fn fill_a(&self, jac_nz: &[f64], a_nz: &mut [f64]) {
+        // the first n_jac entries of A are the Jacobian entries, in the same order
+        a_nz.iter_mut().for_each(|v| *v = 0.0);
+        let mut seen = vec![false; self.jac.nnz()];
+        for k in 0..self.n_jac {
+            let js = self.jac.slot[k];
+            if !seen[js] {
+                seen[js] = true;
+                a_nz[self.a_slots[k]] += jac_nz[js];
+            }
+        }
+        for k in 0..self.ub_rows.len() {
+            a_nz[self.a_slots[self.n_jac + k]] = 1.0;
+        }
+        for k in 0..self.lb_rows.len() {
+            a_nz[self.a_slots[self.n_jac + self.ub_rows.len() + k]] = -1.0;
+        }
+    }
+
+    fn fill_b(&self, z: &[f64], c: &[f64], g: &[f64], b: &mut [f64]) {
+        let (m_eq, m_in) = (self.m_eq, self.m_in);
+        for i in 0..m_eq {
+            b[i] = -c[i];
+        }
+        for j in 0..m_in {
+            b[m_eq + j] = -g[j];
+        }
+        let m = m_eq + m_in;
+        for (k, &i) in self.ub_rows.iter().enumerate() {
+            b[m + k] = self.ub[i] - z[i];
+        }
+        for (k, &i) in self.lb_rows.iter().enumerate() {
+            b[m + self.ub_rows.len() + k] = z[i] - self.lb[i];
+        }
+    }
+
+    /// Second-order correction step: the QP with the constraint values at z + d, shifted by
+    /// the linear part; returns the corrected point if the QP solves.
+    #[allow(clippy::too_many_arguments)]
+    fn soc<P: Nlp + ?Sized>(
+        &mut self,
+        nlp: &P,
+        z: &[f64],
+        d: &[f64],
+        ev: &Eval,
+        p_nz: &[f64],
+        a_nz: &[f64],
+        b: &mut [f64],
+        stats: &mut SqpStats,
+        rec: &mut IterRecord,
+    ) -> Option<Vec<f64>> {
+        let n = self.n;
+        let zd: Vec<f64> = (0..n)
+            .map(|i| (z[i] + d[i]).clamp(self.lb[i], self.ub[i]))
+            .collect();
+        let mut c = vec![0.0; self.m_eq];
+        let mut g = vec![0.0; self.m_in];
+        nlp.constraints(&zd, &mut c, &mut g);
+        stats.n_fun_eval += 1;
+        if c.iter().chain(g.iter()).any(|v| !v.is_finite()) {
+            return None;
+        }
+        let mut jd = vec![0.0; self.m_eq + self.m_in];
+        self.jac.mul_add(&ev.jac_nz, d, &mut jd);
+        for i in 0..self.m_eq {
+            c[i] -= jd[i];
+        }
+        for j in 0..self.m_in {
+            g[j] -= jd[self.m_eq + j];
+        }
+        self.fill_b(z, &c, &g, b);
+        let sol = self.qp.solve(p_nz, &ev.grad, a_nz, b);
+        stats.n_qp += 1;
+        stats.n_qp_iter += u64::from(sol.iterations);
+        stats.qp_setup_time_s += sol.setup_time_s;
+        stats.qp_solve_time_s += sol.solve_time_s;
+        rec.qp_iterations += sol.iterations;
+        if !sol.status.is_usable() {
+            return None;
+        }
+        Some(
+            (0..n)
+                .map(|i| (z[i] + sol.x[i]).clamp(self.lb[i], self.ub[i]))
+                .collect(),
+        )
+    }
+
+    /// The elastic QP: variables (d, p, q, t) with c + J_eq d − p + q = 0, g + J_in d − t ≤ 0,
+    /// p, q, t ≥ 0 and cost ½dᵀBd + ∇fᵀd + ρ Σ(p + q + t). Returns the solution restricted
+    /// to the original rows' multipliers, and the slack sum.
+    fn solve_elastic(
+        &mut self,
+        p_nz: &[f64],
+        ev: &Eval,
+        z: &[f64],
+        rho: f64,
+        stats: &mut SqpStats,
+    ) -> (QpSolution, f64) {
+        let (n, m_eq, m_in) = (self.n, self.m_eq, self.m_in);
+        let ne = n + 2 * m_eq + m_in;
+        let m = m_eq + m_in;
+        let nub = self.ub_rows.len();
+        let nlb = self.lb_rows.len();
+        let tq = Instant::now();
+        if self.elastic.is_none() {
+            // P: same entries (extra variables have no quadratic term)
+            let mut pe = Vec::with_capacity(self.p.nnz());
+            for j in 0..n {
+                for k in self.p.colptr[j]..self.p.colptr[j + 1] {
+                    pe.push((self.p.rowval[k], j));
+                }
+            }
+            let pp = CscPattern::new(ne, ne, &pe);
+            let mut ae = Vec::new();
+            for j in 0..n {
+                for k in self.jac.colptr[j]..self.jac.colptr[j + 1] {
+                    ae.push((self.jac.rowval[k], j));
+                }
+            }
+            for i in 0..m_eq {
+                ae.push((i, n + i));
+                ae.push((i, n + m_eq + i));
+            }
+            for j in 0..m_in {
+                ae.push((m_eq + j, n + 2 * m_eq + j));
+            }
+            for (k, &i) in self.ub_rows.iter().enumerate() {
+                ae.push((m + k, i));
+            }
+            for (k, &i) in self.lb_rows.iter().enumerate() {
+                ae.push((m + nub + k, i));
+            }
+            let r0 = m + nub + nlb;
+            for s in 0..(2 * m_eq + m_in) {
+                ae.push((r0 + s, n + s));
+            }
+            let ap = CscPattern::new(r0 + 2 * m_eq + m_in, ne, &ae);
+            self.elastic_a_slots = ap.slot.clone();
+            self.elastic = Some(QpSolver::new(pp, ap, m_eq, self.qp_settings()));
+        }
+        let Some(eqp) = self.elastic.as_mut() else {
+            unreachable!("invariant: elastic QP built above")
+        };
+        let mut pz = vec![0.0; eqp.p_pattern().nnz()];
+        pz[..p_nz.len()].copy_from_slice(p_nz); // same entry order for the first n columns
+        let mut az = vec![0.0; eqp.a_pattern().nnz()];
+        let nj = self.jac.nnz();
+        for k in 0..nj {
+            az[self.elastic_a_slots[k]] = ev.jac_nz[k];
+        }
+        let mut k = nj;
+        for _ in 0..m_eq {
+            az[self.elastic_a_slots[k]] = -1.0;
+            az[self.elastic_a_slots[k + 1]] = 1.0;
+            k += 2;
+        }
+        for _ in 0..m_in {
+            az[self.elastic_a_slots[k]] = -1.0;
+            k += 1;
+        }
+        for _ in 0..nub {
+            az[self.elastic_a_slots[k]] = 1.0;
+            k += 1;
+        }
+        for _ in 0..nlb {
+            az[self.elastic_a_slots[k]] = -1.0;
+            k += 1;
+        }
+        for _ in 0..(2 * m_eq + m_in) {
+            az[self.elastic_a_slots[k]] = -1.0;
+            k += 1;
+        }
+        let mut q = vec![rho; ne];
+        q[..n].copy_from_slice(&ev.grad);
+        let mut b = vec![0.0; eqp.m()];
+        for i in 0..m_eq {
+            b[i] = -ev.c[i];
+        }
+        for j in 0..m_in {
+            b[m_eq + j] = -ev.g[j];
+        }
+        for (k, &i) in self.ub_rows.iter().enumerate() {
+            b[m + k] = self.ub[i] - z[i];
+        }
+        for (k, &i) in self.lb_rows.iter().enumerate() {
+            b[m + nub + k] = z[i] - self.lb[i];
+        }
+        stats.qp_setup_time_s += tq.elapsed().as_secs_f64();
+        let sol = eqp.solve(&pz, &q, &az, &b);
+        stats.n_qp += 1;
+        stats.n_qp_iter += u64::from(sol.iterations);
+        stats.qp_setup_time_s += sol.setup_time_s;
+        stats.qp_solve_time_s += sol.solve_time_s;
+        let slack: f64 = sol.x[n..].iter().map(|v| v.max(0.0)).sum();
+        // keep the multipliers of the original rows in the regular QP's layout
+        let mut zz = Vec::with_capacity(m + nub + nlb);
+        zz.extend_from_slice(&sol.z[..m + nub + nlb]);
+        (
+            QpSolution {
+                status: sol.status,
+                x: sol.x[..n].to_vec(),
+                z: zz,
+                iterations: sol.iterations,
+                setup_time_s: sol.setup_time_s,
+                solve_time_s: sol.solve_time_s,
+            },
+            slack,
+        )
+    }
+
+    fn qp_settings(&self) -> crate::qp::QpSettings {
+        self.qp_settings.clone()
+    }
+}

@@ -1,0 +1,111 @@
+//! Status, statistics and iteration history of an SQP solve.
+
+use crate::qp::QpStatus;
+
+/// How an SQP solve ended. Only `Converged` and `Acceptable` are plans.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum SqpStatus {
+    /// All KKT tests met at the requested tolerances.
+    Converged,
+    /// KKT tests met at the looser acceptable tolerance; no further progress was possible.
+    Acceptable,
+    /// Iteration limit reached.
+    MaxIterations,
+    /// Time limit reached.
+    MaxTime,
+    /// The constraints could not be satisfied: a stationary point of the infeasibility was
+    /// reached with the elastic penalty at its limit.
+    Infeasible,
+    /// The QP subproblem failed (and the elastic fallback failed too).
+    QpFailed(QpStatus),
+    /// The line search found no acceptable step.
+    LineSearchFailed,
+    /// A non-finite value appeared in the problem functions.
+    NumericalError,
+}
+
+impl SqpStatus {
+    /// True for the statuses that describe a usable solution.
+    pub fn is_success(self) -> bool {
+        matches!(self, SqpStatus::Converged | SqpStatus::Acceptable)
+    }
+
+    /// Lowercase name used in reports (`converged`, `acceptable`, `max_iterations`,
+    /// `max_time`, `infeasible`, `qp_failed`, `numerical_error`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SqpStatus::Converged => "converged",
+            SqpStatus::Acceptable => "acceptable",
+            SqpStatus::MaxIterations => "max_iterations",
+            SqpStatus::MaxTime => "max_time",
+            SqpStatus::Infeasible => "infeasible",
+            SqpStatus::QpFailed(_) => "qp_failed",
+            SqpStatus::LineSearchFailed | SqpStatus::NumericalError => "numerical_error",
+        }
+    }
+}
+
+impl std::fmt::Display for SqpStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SqpStatus::QpFailed(q) => write!(f, "qp_failed ({q:?})"),
+            SqpStatus::LineSearchFailed => write!(f, "numerical_error (line search failed)"),
+            s => f.write_str(s.as_str()),
+        }
+    }
+}
+
+/// One row of the iteration history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterRecord {
+    /// Iteration index (0 = the initial point).
+    pub iter: usize,
+    /// Objective (scaled NLP units).
+    pub objective: f64,
+    /// Largest constraint violation (scaled).
+    pub infeasibility: f64,
+    /// Scaled stationarity residual.
+    pub stationarity: f64,
+    /// Complementarity max |μ_i g_i|.
+    pub complementarity: f64,
+    /// ‖d‖∞ of the step taken from this point (0 for the last record).
+    pub step_norm: f64,
+    /// Step length α.
+    pub alpha: f64,
+    /// ℓ1 merit value at this point.
+    pub merit: f64,
+    /// Merit penalty ν.
+    pub penalty: f64,
+    /// Interior-point iterations of the QP(s) solved at this point.
+    pub qp_iterations: u32,
+    /// The elastic QP was used.
+    pub elastic: bool,
+    /// A second-order correction was accepted.
+    pub soc: bool,
+}
+
+/// Counters and timings of a solve.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SqpStats {
+    /// SQP iterations.
+    pub n_iter: usize,
+    /// QP solves (including elastic and second-order-correction solves).
+    pub n_qp: usize,
+    /// Total interior-point iterations over all QPs.
+    pub n_qp_iter: u64,
+    /// Function evaluations (objective + constraints).
+    pub n_fun_eval: usize,
+    /// Derivative evaluations (gradient + Jacobian + Hessian).
+    pub n_deriv_eval: usize,
+    /// Time in derivative evaluation and Hessian convexification, s.
+    pub deriv_time_s: f64,
+    /// Time assembling QP data and in Clarabel setup/update, s.
+    pub qp_setup_time_s: f64,
+    /// Time in Clarabel solves, s.
+    pub qp_solve_time_s: f64,
+    /// Time in the line search (function evaluations), s.
+    pub line_search_time_s: f64,
+    /// Total wall time, s.
+    pub total_time_s: f64,
+}
