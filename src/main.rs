@@ -1,1 +1,63 @@
-fn main() {}
+//! `auv`: plan optimal, collision-free trajectories for an autonomous underwater vehicle
+//! with the Gauss pseudospectral method and SQP, and check them in a physics simulation.
+//!
+//! This binary only parses the command line and dispatches; each subcommand lives in its own
+//! module under [`commands`], and [`exit`] maps outcomes and errors to exit codes.
+
+#![deny(clippy::float_cmp)]
+
+mod commands;
+mod exit;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Command line of `auv`.
+#[derive(Debug, Parser)]
+#[command(
+    name = "auv",
+    version,
+    about = "Optimal, collision-free trajectory planning for autonomous underwater vehicles",
+    long_about = "Optimal, collision-free trajectory planning for autonomous underwater vehicles.\n\n\
+        A scenario file (TOML) describes the vehicle, the area, start and goal states, bounds, \
+        elliptical obstacles and one or more objectives J = w1*tf + w2*integral(Tu^2+Tv^2+Tr^2) dt. \
+        The planner transcribes the problem with the Gauss pseudospectral method and solves it \
+        by SQP (after Xu et al., \"Trajectory Planning of Autonomous Underwater Vehicles Based \
+        on Gauss Pseudospectral Method\").",
+    after_help = "Exit status: 0 success, 1 internal failure, 2 invalid input (scenario file or \
+        arguments), 3 plan did not converge.\n\n\
+        Start with:\n    auv check scenarios/*.toml\n\n\
+        See README.md for the scenario format."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+enum Command {
+    // Each command's help text sits on its `Args` struct (a doc comment here would
+    // override it).
+    Check(commands::check::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // --help and --version are not errors; usage errors are invalid input (2)
+            let _ = e.print();
+            return if e.use_stderr() {
+                exit::Status::InvalidInput.into()
+            } else {
+                exit::Status::Success.into()
+            };
+        }
+    };
+    let result = match &cli.command {
+        Command::Check(args) => commands::check::run(args),
+    };
+    exit::finish(result)
+}

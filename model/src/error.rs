@@ -48,7 +48,9 @@ impl ScenarioError {
     pub fn field(&self) -> Option<&str> {
         match self {
             ScenarioError::Io { .. } => None,
-            ScenarioError::Parse { field, .. } | ScenarioError::Invalid { field, .. } => Some(field),
+            ScenarioError::Parse { field, .. } | ScenarioError::Invalid { field, .. } => {
+                Some(field)
+            }
         }
     }
 
@@ -56,7 +58,9 @@ impl ScenarioError {
     pub fn reason(&self) -> Option<&str> {
         match self {
             ScenarioError::Io { .. } => None,
-            ScenarioError::Parse { reason, .. } | ScenarioError::Invalid { reason, .. } => Some(reason),
+            ScenarioError::Parse { reason, .. } | ScenarioError::Invalid { reason, .. } => {
+                Some(reason)
+            }
         }
     }
 }

@@ -6,7 +6,7 @@
 //! `[tracker]`) carry settings with documented defaults. Unknown keys are errors.
 //! See `scenarios/paper.toml` and the README for the full format.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -296,8 +296,7 @@ fn bad(field: impl Into<String>, reason: impl Into<String>) -> Bad {
 
 fn valid_name(s: &str) -> bool {
     !s.is_empty()
-        && s
-            .bytes()
+        && s.bytes()
             .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == b'_' || c == b'-')
 }
 
@@ -348,33 +347,47 @@ impl Scenario {
         let line_of = |span: Option<std::ops::Range<usize>>| {
             span.map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
         };
-        let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::Parse {
-            file: file.to_path_buf(),
-            field: ".".into(),
-            reason: format!("invalid TOML: {}", e.message()),
-            line: line_of(e.span()),
+        let de = toml::Deserializer::parse(text).map_err(|e| {
+            let mut reason = format!("invalid TOML: {}", e.message());
+            // name the key a "duplicate key" error is about
+            if let Some(key) = e
+                .span()
+                .and_then(|s| text.get(s))
+                .map(str::trim)
+                .filter(|k| !k.is_empty() && e.message().starts_with("duplicate key"))
+            {
+                reason.push_str(&format!(" `{key}`"));
+            }
+            ScenarioError::Parse {
+                file: file.to_path_buf(),
+                field: ".".into(),
+                reason,
+                line: line_of(e.span()),
+            }
         })?;
         let sc: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
             let reason = inner.message().to_string();
             // serde reports a missing key at the table that lacks it; name the key itself
-            let field = match reason.strip_prefix("missing field `") {
+            let top_level = path == "." || path.is_empty();
+            let (field, line) = match reason.strip_prefix("missing field `") {
                 Some(rest) => {
                     let key = rest.split('`').next().unwrap_or("");
-                    if path == "." || path.is_empty() {
-                        key.to_string()
+                    if top_level {
+                        // the span would be the whole document: no useful line
+                        (key.to_string(), None)
                     } else {
-                        format!("{path}.{key}")
+                        (format!("{path}.{key}"), line_of(inner.span()))
                     }
                 }
-                None => path,
+                None => (path, line_of(inner.span())),
             };
             ScenarioError::Parse {
                 file: file.to_path_buf(),
                 field,
                 reason,
-                line: line_of(inner.span()),
+                line,
             }
         })?;
         sc.validate().map_err(|b| ScenarioError::Invalid {
@@ -424,10 +437,16 @@ impl Scenario {
 
     fn validate(&self) -> Result<(), Bad> {
         if !valid_name(&self.name) {
-            return Err(bad("name", format!("must match [a-z0-9_-]+, got {:?}", self.name)));
+            return Err(bad(
+                "name",
+                format!("must match [a-z0-9_-]+, got {:?}", self.name),
+            ));
         }
         if !(2..=400).contains(&self.nodes) {
-            return Err(bad("nodes", format!("must be in 2..=400, got {}", self.nodes)));
+            return Err(bad(
+                "nodes",
+                format!("must be in 2..=400, got {}", self.nodes),
+            ));
         }
         finite("start", &self.start)?;
         finite("goal", &self.goal)?;
@@ -437,7 +456,10 @@ impl Scenario {
             let f = format!("bounds.{}", STATE_NAMES[i]);
             finite(&f, &[lb[i], ub[i]])?;
             if lb[i] >= ub[i] {
-                return Err(bad(f, format!("lower bound {} must be < upper bound {}", lb[i], ub[i])));
+                return Err(bad(
+                    f,
+                    format!("lower bound {} must be < upper bound {}", lb[i], ub[i]),
+                ));
             }
         }
         finite("bounds.thrust_lb", &b.thrust_lb)?;
@@ -446,19 +468,28 @@ impl Scenario {
             if b.thrust_lb[i] >= b.thrust_ub[i] {
                 return Err(bad(
                     format!("bounds.thrust_lb[{i}]"),
-                    format!("lower bound {} must be < upper bound {}", b.thrust_lb[i], b.thrust_ub[i]),
+                    format!(
+                        "lower bound {} must be < upper bound {}",
+                        b.thrust_lb[i], b.thrust_ub[i]
+                    ),
                 ));
             }
             if b.thrust_lb[i] > 0.0 {
                 return Err(bad(
                     format!("bounds.thrust_lb[{i}]"),
-                    format!("thrust bounds must include zero, lower bound is {}", b.thrust_lb[i]),
+                    format!(
+                        "thrust bounds must include zero, lower bound is {}",
+                        b.thrust_lb[i]
+                    ),
                 ));
             }
             if b.thrust_ub[i] < 0.0 {
                 return Err(bad(
                     format!("bounds.thrust_ub[{i}]"),
-                    format!("thrust bounds must include zero, upper bound is {}", b.thrust_ub[i]),
+                    format!(
+                        "thrust bounds must include zero, upper bound is {}",
+                        b.thrust_ub[i]
+                    ),
                 ));
             }
         }
@@ -479,7 +510,10 @@ impl Scenario {
             return Err(bad(format!("vehicle.{name}"), reason));
         }
         if self.objectives.is_empty() {
-            return Err(bad("objectives", "at least one [[objectives]] entry is required"));
+            return Err(bad(
+                "objectives",
+                "at least one [[objectives]] entry is required",
+            ));
         }
         for (k, o) in self.objectives.iter().enumerate() {
             if !valid_name(&o.name) {
@@ -491,18 +525,30 @@ impl Scenario {
             finite(&format!("objectives[{k}].w1"), &[o.w1])?;
             finite(&format!("objectives[{k}].w2"), &[o.w2])?;
             if o.w1 < 0.0 {
-                return Err(bad(format!("objectives[{k}].w1"), format!("weight must be >= 0, got {}", o.w1)));
+                return Err(bad(
+                    format!("objectives[{k}].w1"),
+                    format!("weight must be >= 0, got {}", o.w1),
+                ));
             }
             if o.w2 < 0.0 {
-                return Err(bad(format!("objectives[{k}].w2"), format!("weight must be >= 0, got {}", o.w2)));
+                return Err(bad(
+                    format!("objectives[{k}].w2"),
+                    format!("weight must be >= 0, got {}", o.w2),
+                ));
             }
             if o.w1 == 0.0 && o.w2 == 0.0 {
-                return Err(bad(format!("objectives[{k}]"), "w1 and w2 are both zero: nothing to minimize"));
+                return Err(bad(
+                    format!("objectives[{k}]"),
+                    "w1 and w2 are both zero: nothing to minimize",
+                ));
             }
             if let Some(j) = self.objectives[..k].iter().position(|p| p.name == o.name) {
                 return Err(bad(
                     format!("objectives[{k}].name"),
-                    format!("duplicate objective name {:?} (also objectives[{j}])", o.name),
+                    format!(
+                        "duplicate objective name {:?} (also objectives[{j}])",
+                        o.name
+                    ),
                 ));
             }
         }
@@ -512,7 +558,10 @@ impl Scenario {
             if e.radii[0] <= 0.0 || e.radii[1] <= 0.0 {
                 return Err(bad(
                     format!("obstacles[{k}].radii"),
-                    format!("semi-axes must be > 0 m, got [{}, {}]", e.radii[0], e.radii[1]),
+                    format!(
+                        "semi-axes must be > 0 m, got [{}, {}]",
+                        e.radii[0], e.radii[1]
+                    ),
                 ));
             }
         }
@@ -520,23 +569,36 @@ impl Scenario {
         finite("hull.length_m", &[h.length_m])?;
         finite("hull.width_m", &[h.width_m])?;
         if h.width_m < 0.0 {
-            return Err(bad("hull.width_m", format!("must be >= 0 m, got {}", h.width_m)));
+            return Err(bad(
+                "hull.width_m",
+                format!("must be >= 0 m, got {}", h.width_m),
+            ));
         }
         if h.length_m < h.width_m {
             return Err(bad(
                 "hull.length_m",
-                format!("must be >= hull.width_m ({} m), got {}", h.width_m, h.length_m),
+                format!(
+                    "must be >= hull.width_m ({} m), got {}",
+                    h.width_m, h.length_m
+                ),
             ));
         }
         let p = &self.planner;
         finite("planner.margin_m", &[p.margin_m])?;
         if p.margin_m < 0.0 {
-            return Err(bad("planner.margin_m", format!("must be >= 0 m, got {}", p.margin_m)));
+            return Err(bad(
+                "planner.margin_m",
+                format!("must be >= 0 m, got {}", p.margin_m),
+            ));
         }
         if p.segments == 0 || p.segments > self.nodes / 2 && p.segments > 1 {
             return Err(bad(
                 "planner.segments",
-                format!("must be 1, or between 1 and nodes/2 = {}, got {}", self.nodes / 2, p.segments),
+                format!(
+                    "must be 1, or between 1 and nodes/2 = {}, got {}",
+                    self.nodes / 2,
+                    p.segments
+                ),
             ));
         }
         if p.max_iter == 0 {
@@ -544,22 +606,34 @@ impl Scenario {
         }
         finite("planner.time_limit_s", &[p.time_limit_s])?;
         if p.time_limit_s <= 0.0 {
-            return Err(bad("planner.time_limit_s", format!("must be > 0 s, got {}", p.time_limit_s)));
+            return Err(bad(
+                "planner.time_limit_s",
+                format!("must be > 0 s, got {}", p.time_limit_s),
+            ));
         }
         finite("planner.tol", &[p.tol])?;
         if !(p.tol > 0.0 && p.tol < 1.0) {
-            return Err(bad("planner.tol", format!("must be in (0, 1), got {}", p.tol)));
+            return Err(bad(
+                "planner.tol",
+                format!("must be in (0, 1), got {}", p.tol),
+            ));
         }
         finite("planner.tf_bounds_s", &p.tf_bounds_s)?;
         if !(p.tf_bounds_s[0] > 0.0 && p.tf_bounds_s[0] < p.tf_bounds_s[1]) {
             return Err(bad(
                 "planner.tf_bounds_s",
-                format!("need 0 < lower < upper, got [{}, {}]", p.tf_bounds_s[0], p.tf_bounds_s[1]),
+                format!(
+                    "need 0 < lower < upper, got [{}, {}]",
+                    p.tf_bounds_s[0], p.tf_bounds_s[1]
+                ),
             ));
         }
         finite("planner.drag_eps", &[p.drag_eps])?;
         if p.drag_eps < 0.0 {
-            return Err(bad("planner.drag_eps", format!("must be >= 0, got {}", p.drag_eps)));
+            return Err(bad(
+                "planner.drag_eps",
+                format!("must be >= 0, got {}", p.drag_eps),
+            ));
         }
         finite("planner.guess_speed_mps", &[p.guess_speed_mps])?;
         if p.guess_speed_mps <= 0.0 {
@@ -571,18 +645,30 @@ impl Scenario {
         let s = &self.sim;
         finite("sim.dt_s", &[s.dt_s])?;
         if !(1e-4..=0.1).contains(&s.dt_s) {
-            return Err(bad("sim.dt_s", format!("must be in [1e-4, 0.1] s, got {}", s.dt_s)));
+            return Err(bad(
+                "sim.dt_s",
+                format!("must be in [1e-4, 0.1] s, got {}", s.dt_s),
+            ));
         }
         finite("sim.current_mps", &s.current_mps)?;
         finite("sim.hydro_scale", &[s.hydro_scale])?;
         if s.hydro_scale <= 0.0 {
-            return Err(bad("sim.hydro_scale", format!("must be > 0, got {}", s.hydro_scale)));
+            return Err(bad(
+                "sim.hydro_scale",
+                format!("must be > 0, got {}", s.hydro_scale),
+            ));
         }
         finite("tracker.kp", &self.tracker.kp)?;
         finite("tracker.kd", &self.tracker.kd)?;
-        for (f, g) in [("tracker.kp", &self.tracker.kp), ("tracker.kd", &self.tracker.kd)] {
+        for (f, g) in [
+            ("tracker.kp", &self.tracker.kp),
+            ("tracker.kd", &self.tracker.kd),
+        ] {
             if let Some(i) = g.iter().position(|&v| v < 0.0) {
-                return Err(bad(format!("{f}[{i}]"), format!("gain must be >= 0, got {}", g[i])));
+                return Err(bad(
+                    format!("{f}[{i}]"),
+                    format!("gain must be >= 0, got {}", g[i]),
+                ));
             }
         }
         // start and goal must be free; in the safe formulation, clear by the safe clearance
@@ -594,7 +680,10 @@ impl Scenario {
             for (k, e) in self.obstacles.iter().enumerate() {
                 let (d, _) = e.signed_distance(st[0], st[1]);
                 if d < 0.0 {
-                    return Err(bad(what, format!("position ({}, {}) is inside obstacles[{k}]", st[0], st[1])));
+                    return Err(bad(
+                        what,
+                        format!("position ({}, {}) is inside obstacles[{k}]", st[0], st[1]),
+                    ));
                 }
                 if d < clear {
                     return Err(bad(
@@ -610,5 +699,215 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml_str(text, Path::new("t.toml"))
+    }
+
+    /// The paper file with `old` replaced by `new` (which must occur).
+    fn paper_with(old: &str, new: &str) -> String {
+        assert!(PAPER_TOML.contains(old), "{old:?} not in paper.toml");
+        PAPER_TOML.replacen(old, new, 1)
+    }
+
+    fn invalid(sc: &Scenario) -> (String, String) {
+        match sc.check(Path::new("t.toml")) {
+            Err(ScenarioError::Invalid { field, reason, .. }) => (field, reason),
+            other => panic!("expected Invalid, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn paper_is_valid_and_matches_design() {
+        let sc = Scenario::paper();
+        assert_eq!(sc.nodes, 50);
+        assert_eq!(sc.obstacles.len(), 4);
+        assert!(sc.check(Path::new("paper")).is_ok());
+    }
+
+    #[test]
+    fn missing_top_level_key_names_the_key_without_a_line() {
+        let text = paper_with("nodes = 50\n", "");
+        match parse(&text) {
+            Err(ScenarioError::Parse {
+                field,
+                reason,
+                line,
+                ..
+            }) => {
+                assert_eq!(field, "nodes");
+                assert!(reason.contains("missing field"), "{reason}");
+                assert_eq!(line, None);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn missing_key_in_a_table_names_the_dotted_path() {
+        let text = paper_with("thrust_ub = [74.0, 74.0, 74.0]\n", "");
+        let e = parse(&text).expect_err("must fail");
+        assert_eq!(e.field(), Some("bounds.thrust_ub"));
+    }
+
+    #[test]
+    fn unknown_key_in_a_table_names_the_key() {
+        let text = paper_with("Nrr = -100.0\n", "Nrr = -100.0\nNrrr = 1.0\n");
+        let e = parse(&text).expect_err("must fail");
+        assert_eq!(e.field(), Some("vehicle.Nrrr"));
+        assert!(e.reason().is_some_and(|r| r.contains("unknown field")));
+    }
+
+    #[test]
+    fn duplicate_key_is_named() {
+        let text = paper_with("nodes = 50\n", "nodes = 50\nnodes = 60\n");
+        match parse(&text) {
+            Err(ScenarioError::Parse {
+                field,
+                reason,
+                line,
+                ..
+            }) => {
+                assert_eq!(field, ".");
+                assert!(reason.contains("duplicate key `nodes`"), "{reason}");
+                assert!(line.is_some());
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn integers_are_accepted_for_floats() {
+        let text = paper_with("x = [0.0, 30.0]", "x = [0, 30]");
+        let sc = parse(&text).expect("integers in float fields are fine");
+        assert_eq!(sc.bounds.x, [0.0, 30.0]);
+    }
+
+    #[test]
+    fn optional_tables_default() {
+        let sc = Scenario::paper();
+        assert_eq!(sc.hull, Hull::default());
+        assert_eq!(sc.planner, PlannerSpec::default());
+        assert_eq!(sc.sim, SimSpec::default());
+        assert_eq!(sc.tracker, TrackerSpec::default());
+        assert!((sc.safe_clearance_m() - 0.55).abs() < 1e-12);
+    }
+
+    #[test]
+    fn settings_out_of_range_are_invalid() {
+        let base = Scenario::paper();
+        let cases: Vec<(Box<dyn Fn(&mut Scenario)>, &str, &str)> = vec![
+            (
+                Box::new(|s| s.planner.segments = 0),
+                "planner.segments",
+                "must be 1",
+            ),
+            (
+                Box::new(|s| s.planner.segments = 26),
+                "planner.segments",
+                "nodes/2",
+            ),
+            (
+                Box::new(|s| s.planner.max_iter = 0),
+                "planner.max_iter",
+                ">= 1",
+            ),
+            (Box::new(|s| s.planner.tol = 0.0), "planner.tol", "(0, 1)"),
+            (
+                Box::new(|s| s.planner.margin_m = -0.1),
+                "planner.margin_m",
+                ">= 0",
+            ),
+            (
+                Box::new(|s| s.planner.time_limit_s = f64::NAN),
+                "planner.time_limit_s",
+                "finite",
+            ),
+            (
+                Box::new(|s| s.planner.tf_bounds_s = [5.0, 5.0]),
+                "planner.tf_bounds_s",
+                "lower < upper",
+            ),
+            (
+                Box::new(|s| s.planner.guess_speed_mps = 0.0),
+                "planner.guess_speed_mps",
+                "> 0",
+            ),
+            (
+                Box::new(|s| s.sim.hydro_scale = 0.0),
+                "sim.hydro_scale",
+                "> 0",
+            ),
+            (
+                Box::new(|s| s.sim.current_mps = [0.0, f64::INFINITY]),
+                "sim.current_mps[1]",
+                "finite",
+            ),
+            (
+                Box::new(|s| s.tracker.kd[2] = -1.0),
+                "tracker.kd[2]",
+                ">= 0",
+            ),
+            (Box::new(|s| s.hull.width_m = -0.1), "hull.width_m", ">= 0"),
+            (
+                Box::new(|s| s.objectives.clear()),
+                "objectives",
+                "at least one",
+            ),
+            (
+                Box::new(|s| s.bounds.thrust_ub[2] = -60.0),
+                "bounds.thrust_lb[2]",
+                "< upper",
+            ),
+            (
+                Box::new(|s| s.bounds.thrust_ub = [74.0, -1.0, 74.0]),
+                "bounds.thrust_ub[1]",
+                "include zero",
+            ),
+            (Box::new(|s| s.goal[5] = 1.0), "goal[5]", "outside bounds.r"),
+            (
+                Box::new(|s| s.vehicle.x_udot = 200.0),
+                "vehicle.Xudot",
+                "> 0",
+            ),
+        ];
+        for (edit, field, fragment) in cases {
+            let mut sc = base.clone();
+            edit(&mut sc);
+            let (f, r) = invalid(&sc);
+            assert_eq!(f, field, "reason was {r:?}");
+            assert!(r.contains(fragment), "{field}: {r:?} lacks {fragment:?}");
+        }
+    }
+
+    #[test]
+    fn start_inside_an_obstacle_is_invalid_in_both_formulations() {
+        let mut sc = Scenario::paper();
+        sc.start[0] = 10.5;
+        sc.start[1] = 10.5;
+        let (f, r) = invalid(&sc);
+        assert_eq!(f, "start");
+        assert!(r.contains("inside obstacles[0]"), "{r}");
+        sc.planner.formulation = Formulation::Paper;
+        assert_eq!(invalid(&sc).0, "start");
+    }
+
+    #[test]
+    fn clearance_applies_to_the_safe_formulation_only() {
+        let mut sc = Scenario::paper();
+        // 0.2 m outside obstacles[0] (centre (10, 10), r 2)
+        sc.goal[0] = 12.2;
+        sc.goal[1] = 10.0;
+        let (f, r) = invalid(&sc);
+        assert_eq!(f, "goal");
+        assert!(r.contains("closer than the safe clearance"), "{r}");
+        sc.planner.formulation = Formulation::Paper;
+        assert!(sc.check(Path::new("t")).is_ok());
     }
 }

@@ -1,0 +1,283 @@
+//! `auv check`: validate scenario files and print a short summary of each.
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use model::{Formulation, Scenario};
+
+use crate::exit::{self, Status};
+
+/// Arguments of `auv check`.
+#[derive(Debug, clap::Args)]
+#[command(
+    about = "Validate scenario files and print a short summary of each",
+    long_about = "Validate scenario files without planning anything.\n\n\
+        Each file is read, parsed and checked (unknown or missing keys, array lengths, finite \
+        numbers, bounds, obstacles, objectives, start and goal clear of obstacles). For every \
+        valid file a short summary is printed on stdout: area, obstacles, objectives with \
+        their weights, nodes, the straight start-goal distance and which obstacles block the \
+        straight line. Every invalid file is reported on stderr as\n\n    \
+        error: <file>: <field>: <reason>\n\n\
+        and checking goes on with the next file.",
+    after_help = "Exit status: 0 all files valid, 2 at least one file invalid or unreadable, \
+        1 internal failure.\n\n\
+        Example:\n    auv check scenarios/*.toml"
+)]
+pub struct Args {
+    /// Scenario files to check (TOML; see README.md for the format).
+    #[arg(required = true, value_name = "SCENARIO.toml")]
+    pub files: Vec<PathBuf>,
+
+    /// Print only the errors, no summaries.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Runs `auv check`.
+///
+/// # Errors
+/// Only for internal failures (stdout cannot be written); invalid files are reported on
+/// stderr and give `Ok(Status::InvalidInput)`.
+pub fn run(args: &Args) -> anyhow::Result<Status> {
+    let stdout = io::stdout();
+    let mut out = stdout.lock();
+    let mut n_invalid = 0usize;
+    let mut n_printed = 0usize;
+    for file in &args.files {
+        match Scenario::from_file(file) {
+            Ok(sc) => {
+                if !args.quiet {
+                    if n_printed > 0 {
+                        writeln!(out).context("writing to stdout")?;
+                    }
+                    write_summary(&mut out, file, &sc).context("writing to stdout")?;
+                    n_printed += 1;
+                }
+            }
+            Err(e) => {
+                n_invalid += 1;
+                exit::print_error(e);
+            }
+        }
+    }
+    out.flush().context("writing to stdout")?;
+    if n_invalid == 0 {
+        Ok(Status::Success)
+    } else {
+        if args.files.len() > 1 {
+            exit::print_error(format_args!(
+                "{n_invalid} of {} scenario files are invalid",
+                args.files.len()
+            ));
+        }
+        Ok(Status::InvalidInput)
+    }
+}
+
+/// Writes the summary of one valid scenario.
+///
+/// # Errors
+/// Only those of `out`.
+pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Result<()> {
+    fn row(out: &mut impl Write, label: &str, value: impl std::fmt::Display) -> io::Result<()> {
+        writeln!(out, "  {:<17}{value}", format!("{label}:"))
+    }
+    let b = &sc.bounds;
+    writeln!(out, "{}: ok", file.display())?;
+    row(out, "name", &sc.name)?;
+    if let Some(d) = &sc.description {
+        row(out, "description", d)?;
+    }
+    row(
+        out,
+        "area",
+        format_args!(
+            "{} m x {} m (x {} .. {} m, y {} .. {} m)",
+            b.x[1] - b.x[0],
+            b.y[1] - b.y[0],
+            b.x[0],
+            b.x[1],
+            b.y[0],
+            b.y[1]
+        ),
+    )?;
+    let n_circles = sc.obstacles.iter().filter(|e| e.is_circle()).count();
+    row(
+        out,
+        "obstacles",
+        format_args!(
+            "{} ({} circles, {} ellipses)",
+            sc.obstacles.len(),
+            n_circles,
+            sc.obstacles.len() - n_circles
+        ),
+    )?;
+    let objectives: Vec<String> = sc
+        .objectives
+        .iter()
+        .map(|o| format!("{} (w1 = {}, w2 = {})", o.name, o.w1, o.w2))
+        .collect();
+    row(out, "objectives", objectives.join(", "))?;
+    row(
+        out,
+        "nodes",
+        format_args!(
+            "{} (initial guess {}, formulation {})",
+            sc.nodes,
+            sc.initial_guess.as_str(),
+            sc.planner.formulation.as_str()
+        ),
+    )?;
+    row(
+        out,
+        "straight line",
+        format_args!(
+            "{:.2} m from ({}, {}) to ({}, {})",
+            sc.straight_distance_m(),
+            sc.start[0],
+            sc.start[1],
+            sc.goal[0],
+            sc.goal[1]
+        ),
+    )?;
+    let blocking = sc.blocking_obstacles();
+    if blocking.is_empty() {
+        row(out, "blocked", "no")?;
+    } else {
+        row(
+            out,
+            "blocked",
+            format_args!("yes, by {}", obstacle_list(sc, &blocking)),
+        )?;
+    }
+    match sc.planner.formulation {
+        Formulation::Safe => {
+            let clear = sc.safe_clearance_m();
+            row(
+                out,
+                "safe clearance",
+                format_args!(
+                    "{clear:.2} m (hull circumradius {:.2} m + planner.margin_m {:.2} m)",
+                    sc.hull.circumradius_m(),
+                    sc.planner.margin_m
+                ),
+            )?;
+            let near = blocked_with_clearance(sc, clear);
+            if near.is_empty() {
+                row(out, "line too close", "no")?;
+            } else {
+                row(
+                    out,
+                    "line too close",
+                    format_args!("yes, to {}", obstacle_list(sc, &near)),
+                )?;
+            }
+        }
+        Formulation::Paper => row(
+            out,
+            "safe clearance",
+            "none (formulation paper: point vehicle, obstacles at the nodes only)",
+        )?,
+    }
+    Ok(())
+}
+
+/// Indices of the obstacles that the straight start-goal segment passes closer than
+/// `clearance_m` to (the obstacle inflated by the clearance is entered).
+fn blocked_with_clearance(sc: &Scenario, clearance_m: f64) -> Vec<usize> {
+    let p0 = [sc.start[0], sc.start[1]];
+    let p1 = [sc.goal[0], sc.goal[1]];
+    sc.obstacles
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.inflated(clearance_m).segment_enters(p0, p1))
+        .map(|(i, _)| i)
+        .collect()
+}
+
+fn obstacle_list(sc: &Scenario, idx: &[usize]) -> String {
+    idx.iter()
+        .map(|&i| {
+            let e = &sc.obstacles[i];
+            format!("obstacles[{i}] at ({}, {})", e.center[0], e.center[1])
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn summary(sc: &Scenario) -> String {
+        let mut buf = Vec::new();
+        write_summary(&mut buf, Path::new("paper.toml"), sc).expect("invariant: Vec write");
+        String::from_utf8(buf).expect("invariant: summary is UTF-8")
+    }
+
+    #[test]
+    fn paper_summary() {
+        let s = summary(&Scenario::paper());
+        assert!(s.starts_with("paper.toml: ok\n"), "{s}");
+        assert!(
+            s.contains("area:            30 m x 30 m (x 0 .. 30 m, y 0 .. 30 m)"),
+            "{s}"
+        );
+        assert!(
+            s.contains("obstacles:       4 (4 circles, 0 ellipses)"),
+            "{s}"
+        );
+        assert!(
+            s.contains("min-time (w1 = 1, w2 = 0), joint (w1 = 1, w2 = 0.0026853)"),
+            "{s}"
+        );
+        assert!(
+            s.contains("nodes:           50 (initial guess spline, formulation safe)"),
+            "{s}"
+        );
+        assert!(
+            s.contains("straight line:   35.36 m from (0, 0) to (25, 25)"),
+            "{s}"
+        );
+        // (10, 10) and (20, 20) lie on the diagonal
+        assert!(
+            s.contains(
+                "blocked:         yes, by obstacles[0] at (10, 10), obstacles[3] at (20, 20)"
+            ),
+            "{s}"
+        );
+        assert!(s.contains("safe clearance:  0.55 m"), "{s}");
+        assert!(s.contains("line too close:  yes, to obstacles[0]"), "{s}");
+    }
+
+    #[test]
+    fn clear_line_and_paper_formulation() {
+        let mut sc = Scenario::paper();
+        sc.obstacles.clear();
+        sc.planner.formulation = Formulation::Paper;
+        let s = summary(&sc);
+        assert!(
+            s.contains("obstacles:       0 (0 circles, 0 ellipses)"),
+            "{s}"
+        );
+        assert!(s.contains("blocked:         no"), "{s}");
+        assert!(s.contains("safe clearance:  none"), "{s}");
+    }
+
+    #[test]
+    fn clearance_catches_a_near_miss() {
+        let mut sc = Scenario::paper();
+        // a circle that the diagonal misses by 0.3 m: not blocked, but inside the clearance
+        let off = (1.0 + 0.3) / std::f64::consts::SQRT_2;
+        sc.obstacles = vec![model::Ellipse::circle([12.0 + off, 12.0 - off], 1.0)];
+        assert!(sc.blocking_obstacles().is_empty());
+        assert_eq!(blocked_with_clearance(&sc, sc.safe_clearance_m()), vec![0]);
+        let s = summary(&sc);
+        assert!(s.contains("blocked:         no"), "{s}");
+        assert!(
+            s.contains("line too close:  yes, to obstacles[0] at"),
+            "{s}"
+        );
+    }
+}

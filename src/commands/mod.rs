@@ -1,0 +1,7 @@
+//! One module per `auv` subcommand.
+//!
+//! Each module exposes an `Args` struct (`clap::Args`, its doc comments are the help text)
+//! and `run(&Args) -> anyhow::Result<crate::exit::Status>`. Adding a command means one file
+//! here, one variant in `Command` and one match arm in `main.rs`.
+
+pub mod check;

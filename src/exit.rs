@@ -1,0 +1,166 @@
+//! Exit codes of `auv` and the mapping from errors to them.
+//!
+//! | code | meaning |
+//! |---|---|
+//! | 0 | success |
+//! | 1 | internal failure (a bug, an I/O error writing output, ...) |
+//! | 2 | invalid input (a scenario file or a command-line argument is wrong) |
+//! | 3 | the plan did not converge (a status, not a crash: results are still written) |
+//!
+//! A command returns `anyhow::Result<Status>`. `Ok(status)` is an outcome the command has
+//! already reported itself (for example `check` prints every invalid file and then returns
+//! [`Status::InvalidInput`]); `Err(e)` is printed here as `error: ...` and mapped to a code
+//! by [`status_of`].
+
+use std::process::ExitCode;
+
+use model::ScenarioError;
+
+/// How a command ended; each variant is one process exit code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Exit 0: everything worked.
+    Success,
+    /// Exit 1: internal failure.
+    Internal,
+    /// Exit 2: invalid input (scenario file or command line).
+    InvalidInput,
+    /// Exit 3: the planner ran but did not converge.
+    #[allow(dead_code)] // used by `plan`/`run`/`paper`, which are being built
+    NotConverged,
+}
+
+impl Status {
+    /// The process exit code.
+    pub fn code(self) -> u8 {
+        match self {
+            Status::Success => 0,
+            Status::Internal => 1,
+            Status::InvalidInput => 2,
+            Status::NotConverged => 3,
+        }
+    }
+}
+
+impl From<Status> for ExitCode {
+    fn from(s: Status) -> Self {
+        ExitCode::from(s.code())
+    }
+}
+
+/// An error caused by the user's input rather than by the program (a bad argument, an
+/// objective name the scenario does not define, ...). Wrap such errors in it, or build them
+/// with [`invalid_input`], so that they exit with code 2.
+#[derive(Debug)]
+pub struct InvalidInput(pub String);
+
+impl std::fmt::Display for InvalidInput {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for InvalidInput {}
+
+/// An [`anyhow::Error`] that maps to exit code 2.
+#[allow(dead_code)] // used by the commands that are being built
+pub fn invalid_input(msg: impl Into<String>) -> anyhow::Error {
+    anyhow::Error::new(InvalidInput(msg.into()))
+}
+
+/// The exit status an error maps to: [`Status::InvalidInput`] when any error in its chain is
+/// a [`ScenarioError`] (unreadable, unparsable or invalid scenario) or an [`InvalidInput`],
+/// otherwise [`Status::Internal`].
+pub fn status_of(err: &anyhow::Error) -> Status {
+    let user_fault = err
+        .chain()
+        .any(|e| e.is::<ScenarioError>() || e.is::<InvalidInput>());
+    if user_fault {
+        Status::InvalidInput
+    } else {
+        Status::Internal
+    }
+}
+
+/// One line for an error and its causes, `outer: cause: ...`, skipping a cause whose text
+/// the message already contains (several errors repeat their source in their own text).
+pub fn message(err: &anyhow::Error) -> String {
+    let mut msg = err.to_string();
+    for cause in err.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg.push_str(": ");
+            msg.push_str(&c);
+        }
+    }
+    msg
+}
+
+/// Prints `error: <msg>` on stderr. Unlike `eprintln!` it never panics: if stderr is gone
+/// there is nobody left to tell.
+pub fn print_error(msg: impl std::fmt::Display) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr().lock(), "error: {msg}");
+}
+
+/// Prints `error: ...` on stderr for an `Err` and turns the result into the exit code.
+pub fn finish(result: anyhow::Result<Status>) -> ExitCode {
+    match result {
+        Ok(status) => status.into(),
+        Err(err) => {
+            print_error(message(&err));
+            status_of(&err).into()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_are_the_documented_ones() {
+        assert_eq!(Status::Success.code(), 0);
+        assert_eq!(Status::Internal.code(), 1);
+        assert_eq!(Status::InvalidInput.code(), 2);
+        assert_eq!(Status::NotConverged.code(), 3);
+    }
+
+    #[test]
+    fn scenario_errors_are_invalid_input_even_with_context() {
+        let e = ScenarioError::Invalid {
+            file: "a.toml".into(),
+            field: "nodes".into(),
+            reason: "must be in 2..=400, got 1".into(),
+        };
+        let err = anyhow::Error::new(e).context("loading the scenario");
+        assert_eq!(status_of(&err), Status::InvalidInput);
+        assert_eq!(
+            message(&err),
+            "loading the scenario: a.toml: nodes: must be in 2..=400, got 1"
+        );
+    }
+
+    #[test]
+    fn other_errors_are_internal() {
+        let err = anyhow::anyhow!("solver workspace mismatch");
+        assert_eq!(status_of(&err), Status::Internal);
+        assert_eq!(
+            status_of(&invalid_input("no objective `x`")),
+            Status::InvalidInput
+        );
+    }
+
+    #[test]
+    fn message_skips_repeated_causes() {
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "not there");
+        let e = ScenarioError::Io {
+            file: "b.toml".into(),
+            source: io,
+        };
+        assert_eq!(
+            message(&anyhow::Error::new(e)),
+            "b.toml: cannot read: not there"
+        );
+    }
+}
