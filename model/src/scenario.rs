@@ -786,7 +786,7 @@ mod tests {
     fn integers_are_accepted_for_floats() {
         let text = paper_with("x = [0.0, 30.0]", "x = [0, 30]");
         let sc = parse(&text).expect("integers in float fields are fine");
-        assert_eq!(sc.bounds.x, [0.0, 30.0]);
+        assert!(sc.bounds.x[0].abs() < 1e-15 && (sc.bounds.x[1] - 30.0).abs() < 1e-15);
     }
 
     #[test]
@@ -802,80 +802,49 @@ mod tests {
     #[test]
     fn settings_out_of_range_are_invalid() {
         let base = Scenario::paper();
-        let cases: Vec<(Box<dyn Fn(&mut Scenario)>, &str, &str)> = vec![
+        type Edit = fn(&mut Scenario);
+        let cases: Vec<(Edit, &str, &str)> = vec![
+            (|s| s.planner.segments = 0, "planner.segments", "must be 1"),
+            (|s| s.planner.segments = 26, "planner.segments", "nodes/2"),
+            (|s| s.planner.max_iter = 0, "planner.max_iter", ">= 1"),
+            (|s| s.planner.tol = 0.0, "planner.tol", "(0, 1)"),
+            (|s| s.planner.margin_m = -0.1, "planner.margin_m", ">= 0"),
             (
-                Box::new(|s| s.planner.segments = 0),
-                "planner.segments",
-                "must be 1",
-            ),
-            (
-                Box::new(|s| s.planner.segments = 26),
-                "planner.segments",
-                "nodes/2",
-            ),
-            (
-                Box::new(|s| s.planner.max_iter = 0),
-                "planner.max_iter",
-                ">= 1",
-            ),
-            (Box::new(|s| s.planner.tol = 0.0), "planner.tol", "(0, 1)"),
-            (
-                Box::new(|s| s.planner.margin_m = -0.1),
-                "planner.margin_m",
-                ">= 0",
-            ),
-            (
-                Box::new(|s| s.planner.time_limit_s = f64::NAN),
+                |s| s.planner.time_limit_s = f64::NAN,
                 "planner.time_limit_s",
                 "finite",
             ),
             (
-                Box::new(|s| s.planner.tf_bounds_s = [5.0, 5.0]),
+                |s| s.planner.tf_bounds_s = [5.0, 5.0],
                 "planner.tf_bounds_s",
                 "lower < upper",
             ),
             (
-                Box::new(|s| s.planner.guess_speed_mps = 0.0),
+                |s| s.planner.guess_speed_mps = 0.0,
                 "planner.guess_speed_mps",
                 "> 0",
             ),
+            (|s| s.sim.hydro_scale = 0.0, "sim.hydro_scale", "> 0"),
             (
-                Box::new(|s| s.sim.hydro_scale = 0.0),
-                "sim.hydro_scale",
-                "> 0",
-            ),
-            (
-                Box::new(|s| s.sim.current_mps = [0.0, f64::INFINITY]),
+                |s| s.sim.current_mps = [0.0, f64::INFINITY],
                 "sim.current_mps[1]",
                 "finite",
             ),
+            (|s| s.tracker.kd[2] = -1.0, "tracker.kd[2]", ">= 0"),
+            (|s| s.hull.width_m = -0.1, "hull.width_m", ">= 0"),
+            (|s| s.objectives.clear(), "objectives", "at least one"),
             (
-                Box::new(|s| s.tracker.kd[2] = -1.0),
-                "tracker.kd[2]",
-                ">= 0",
-            ),
-            (Box::new(|s| s.hull.width_m = -0.1), "hull.width_m", ">= 0"),
-            (
-                Box::new(|s| s.objectives.clear()),
-                "objectives",
-                "at least one",
-            ),
-            (
-                Box::new(|s| s.bounds.thrust_ub[2] = -60.0),
+                |s| s.bounds.thrust_ub[2] = -60.0,
                 "bounds.thrust_lb[2]",
                 "< upper",
             ),
             (
-                Box::new(|s| s.bounds.thrust_ub = [74.0, -1.0, 74.0]),
+                |s| s.bounds.thrust_ub = [74.0, -1.0, 74.0],
                 "bounds.thrust_ub[1]",
                 "include zero",
             ),
-            (Box::new(|s| s.goal[5] = 1.0), "goal[5]", "outside bounds.r"),
-            (
-                Box::new(|s| s.vehicle.x_udot = 200.0),
-                "vehicle.Xudot",
-                "> 0",
-            ),
+            (|s| s.goal[5] = 1.0, "goal[5]", "outside bounds.r"),
+            (|s| s.vehicle.x_udot = 200.0, "vehicle.Xudot", "> 0"),
         ];
         for (edit, field, fragment) in cases {
             let mut sc = base.clone();
