@@ -1,1 +1,35 @@
-//! placeholder
+//! The AUV in a rapier2d world, and exact collision certification of planned paths.
+//!
+//! - [`World`] (`world.rs`): rapier2d-f64 world, no gravity, fixed step, the AUV as a
+//!   dynamic body with a capsule hull, obstacles as static colliders (circles exact,
+//!   ellipses by a circumscribed polygon), collision events and contact pairs recorded.
+//! - [`Hydro`] (`hydro.rs`): the world-frame wrench that makes the rigid body follow the
+//!   one model of crate `model`:
+//!
+//! ```text
+//! F = M_b · R(ψ) · (u̇ − v r,  v̇ + u r),   τ = I_b · ṙ,   (u̇, v̇, ṙ) = model::AuvModel::body_accel
+//! ```
+//!
+//!   integrated per step as the average acceleration of an RK4 step of the model.
+//! - [`SimAuv`] (`auv.rs`): implements [`model::Plant`] for the tracker.
+//! - [`certify()`] (`certify.rs`): minimum hull clearance to every obstacle over the whole
+//!   continuous path, and the first contact, with a bound that cannot miss a contact
+//!   between samples.
+
+#![deny(clippy::float_cmp)]
+
+pub mod auv;
+pub mod certify;
+pub mod error;
+pub mod hydro;
+pub mod obstacles;
+pub mod settings;
+pub mod world;
+
+pub use auv::SimAuv;
+pub use certify::{Certificate, CertifySettings, ObstacleClearance, certify};
+pub use error::SimError;
+pub use hydro::{BodyState, Hydro, Wrench};
+pub use obstacles::{EllipsePolygon, HullShape};
+pub use settings::{ForceScheme, SimSettings};
+pub use world::{CollisionRecord, ContactPairRecord, World};

@@ -1,0 +1,6 @@
+//! Integration tests of the sim crate (one binary).
+
+#![allow(clippy::unwrap_used)]
+
+mod common;
+mod dynamics;
