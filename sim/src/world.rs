@@ -206,13 +206,16 @@ impl World {
                     .iter()
                     .map(|v| Vector::new(v[0], v[1]))
                     .collect();
-                let b = ColliderBuilder::convex_polyline(pts).ok_or_else(|| {
-                    SimError::InvalidObstacle {
-                        index,
-                        reason: "could not build the circumscribed polygon".into(),
-                    }
-                })?;
-                (b, Some(poly))
+                // unmodified: parry's `from_convex_polyline` drops nearly collinear vertices,
+                // which would cut corners off the circumscribed polygon
+                let shape =
+                    ConvexPolygon::from_convex_polyline_unmodified(pts).ok_or_else(|| {
+                        SimError::InvalidObstacle {
+                            index,
+                            reason: "could not build the circumscribed polygon".into(),
+                        }
+                    })?;
+                (ColliderBuilder::new(SharedShape::new(shape)), Some(poly))
             };
             let h = physics.colliders.insert(
                 builder

@@ -1,61 +1,270 @@
-//! The rigid body follows the model: convergence to RK4, steady state, determinism.
+//! The rigid body follows the model: convergence to RK4, steady state, disturbances,
+//! finiteness and determinism.
 
-use model::{Hull, Plant, State};
-use sim::{ForceScheme, SimAuv, SimSettings};
+use approx::assert_relative_eq;
+use model::{AuvModel, Hull, Plant, State, VehicleParams};
+use sim::{ForceScheme, SimAuv, SimError, SimSettings};
 
 use crate::common::{rk4_reference, scenario, thrust_profile};
 
-/// Max position error over [0, t_end] of the sim against a fine RK4, m.
-fn max_position_error(settings: SimSettings, t_end_s: f64) -> f64 {
-    let sc = scenario(vec![], Hull::default());
-    let x0: State = [1.0, 2.0, 0.3, 0.0, 0.0, 0.0];
-    // reference on a 0.125 ms grid (RK4 error ~1e-15 m), recorded at every step
+/// Max position, speed and yaw-rate errors over [0, t_end] of the sim against a fine RK4.
+fn max_errors(settings: SimSettings, params: &VehicleParams, t_end_s: f64) -> [f64; 3] {
+    let mut sc = scenario(vec![], Hull::default());
+    sc.vehicle = *params;
+    let x0: State = [1.0, 2.0, 0.3, 0.1, 0.0, 0.0];
+    // reference on a 0.125 ms grid (RK4 error ~1e-15), recorded at every step; the
+    // reference works with velocities relative to the water
     let h_ref = 1.25e-4;
-    let mut reference = Vec::new();
+    let mut reference: Vec<State> = Vec::new();
+    let model_params = params.with_hydro_scaled(settings.hydro_scale);
+    let c = settings.current_mps;
+    let mut x0_rel = x0;
+    {
+        // start over ground x0: relative = over ground − current in body axes
+        let (s, co) = x0[2].sin_cos();
+        x0_rel[3] -= co * c[0] + s * c[1];
+        x0_rel[4] -= -s * c[0] + co * c[1];
+    }
     rk4_reference(
-        &sc.vehicle,
-        &x0,
+        &model_params,
+        &x0_rel,
         t_end_s,
         h_ref,
-        [0.0, 0.0],
+        c,
         thrust_profile,
         |_, x| reference.push(*x),
     );
     let mut auv = SimAuv::with_start(&sc, &x0, settings).unwrap();
     let n = (t_end_s / settings.dt_s).round() as usize;
-    let mut err: f64 = 0.0;
+    let mut err = [0.0_f64; 3];
     for _ in 0..n {
         auv.set_thrust(thrust_profile(auv.time_s()));
         auv.step().unwrap();
         let k = (auv.time_s() / h_ref).round() as usize;
         let s = auv.state();
         let r = &reference[k];
-        err = err.max((s[0] - r[0]).hypot(s[1] - r[1]));
+        let (sn, co) = r[2].sin_cos();
+        let u_g = r[3] + co * c[0] + sn * c[1];
+        let v_g = r[4] - sn * c[0] + co * c[1];
+        err[0] = err[0].max((s[0] - r[0]).hypot(s[1] - r[1]));
+        err[1] = err[1].max((s[3] - u_g).hypot(s[4] - v_g));
+        err[2] = err[2].max((s[5] - r[5]).abs());
     }
     err
 }
 
+fn orders(scheme: ForceScheme, dts: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let p = VehicleParams::default();
+    let errs: Vec<f64> = dts
+        .iter()
+        .map(|&dt_s| {
+            max_errors(
+                SimSettings {
+                    dt_s,
+                    scheme,
+                    ..Default::default()
+                },
+                &p,
+                60.0,
+            )[0]
+        })
+        .collect();
+    let ord = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    (errs, ord)
+}
+
+/// The default (staggered) scheme is second order and far inside 1e-3 m over 60 s at the
+/// default step.
 #[test]
+fn matches_rk4_with_second_order() {
+    let (errs, ord) = orders(ForceScheme::Staggered, &[0.02, 0.01, 0.005]);
+    println!("staggered: errors {errs:?}, orders {ord:?}");
+    assert!(errs[1] <= 1e-3, "default-step error {} m", errs[1]);
+    assert!(errs[1] <= 1e-5, "default-step error {} m", errs[1]);
+    for o in ord {
+        assert!((1.8..2.3).contains(&o), "order {o}");
+    }
+    // velocity too
+    let e = max_errors(SimSettings::default(), &VehicleParams::default(), 60.0);
+    assert!(e[1] < 1e-5 && e[2] < 1e-5, "velocity errors {e:?}");
+}
+
+/// The plain formula at the start of the step converges too, at first order.
+#[test]
+fn explicit_scheme_is_first_order() {
+    let (errs, ord) = orders(ForceScheme::Explicit, &[0.02, 0.01, 0.005]);
+    println!("explicit: errors {errs:?}, orders {ord:?}");
+    for o in ord {
+        assert!((0.9..1.2).contains(&o), "order {o}");
+    }
+}
+
+/// Prints the convergence table of docs/BENCHMARKS.md
+/// (`cargo test -p sim --test main -- --ignored --nocapture convergence_table`).
+#[test]
+#[ignore]
 fn convergence_table() {
+    let dts = [0.04, 0.02, 0.01, 0.005, 0.0025];
+    println!(
+        "| scheme | solver substeps k | dt = {} |",
+        dts.map(|d| d.to_string()).join(" | dt = ")
+    );
     for scheme in [
         ForceScheme::Explicit,
         ForceScheme::Rk4Target,
         ForceScheme::Staggered,
     ] {
-        for iters in [1, 4, 8] {
-            let mut prev: Option<f64> = None;
-            for dt in [0.04, 0.02, 0.01, 0.005, 0.0025] {
-                let st = SimSettings {
-                    dt_s: dt,
-                    scheme,
-                    solver_iterations: iters,
-                    ..Default::default()
-                };
-                let e = max_position_error(st, 60.0);
-                let order = prev.map(|p| (p / e).log2());
-                println!("{scheme:?} iters {iters} dt {dt}: max err {e:.3e} order {order:?}");
-                prev = Some(e);
-            }
+        for k in [1, 4, 8] {
+            let e: Vec<f64> = dts
+                .iter()
+                .map(|&dt_s| {
+                    let st = SimSettings {
+                        dt_s,
+                        scheme,
+                        solver_iterations: k,
+                        ..Default::default()
+                    };
+                    max_errors(st, &VehicleParams::default(), 60.0)[0]
+                })
+                .collect();
+            let o = (e[e.len() - 2] / e[e.len() - 1]).log2();
+            let cells: Vec<String> = e.iter().map(|v| format!("{v:.2e}")).collect();
+            println!("| {scheme:?} | {k} | {} | order {o:.2}", cells.join(" | "));
         }
     }
+}
+
+#[test]
+fn follows_the_model_in_a_current_and_with_scaled_coefficients() {
+    let p = VehicleParams::default();
+    let st = SimSettings {
+        current_mps: [0.2, -0.1],
+        hydro_scale: 1.3,
+        ..Default::default()
+    };
+    let e = max_errors(st, &p, 30.0);
+    assert!(e[0] < 1e-5 && e[1] < 1e-5 && e[2] < 1e-5, "errors {e:?}");
+}
+
+#[test]
+fn steady_surge_speed() {
+    let sc = scenario(vec![], Hull::default());
+    let mut auv = SimAuv::from_scenario(&sc).unwrap();
+    auv.set_thrust([74.0, 0.0, 0.0]);
+    for _ in 0..6000 {
+        auv.step().unwrap();
+    }
+    let s = auv.state();
+    let u_ss = AuvModel::new(sc.vehicle).steady_surge_mps(74.0);
+    assert_relative_eq!(u_ss, 0.579, epsilon = 1e-3);
+    assert_relative_eq!(s[3], u_ss, epsilon = 1e-9);
+    assert!(
+        s[4].abs() < 1e-12 && s[5].abs() < 1e-12,
+        "v {} r {}",
+        s[4],
+        s[5]
+    );
+    assert_relative_eq!(s[2], sc.start[2], epsilon = 1e-12);
+}
+
+/// Runs the paper scenario with the thrust profile and returns every state.
+fn paper_run(n_steps: usize) -> Vec<State> {
+    let sc = model::Scenario::paper();
+    let mut auv = SimAuv::from_scenario(&sc).unwrap();
+    let mut out = Vec::with_capacity(n_steps);
+    for _ in 0..n_steps {
+        auv.set_thrust(thrust_profile(auv.time_s()));
+        auv.step().unwrap();
+        let s = auv.state();
+        assert!(
+            s.iter().all(|v| v.is_finite()),
+            "non-finite state at t = {}",
+            auv.time_s()
+        );
+        out.push(s);
+    }
+    out
+}
+
+#[test]
+fn finite_every_step_and_bit_identical_reruns() {
+    let a = paper_run(3000);
+    let b = paper_run(3000);
+    for (k, (sa, sb)) in a.iter().zip(&b).enumerate() {
+        for i in 0..6 {
+            assert_eq!(sa[i].to_bits(), sb[i].to_bits(), "step {k} component {i}");
+        }
+    }
+}
+
+#[test]
+fn bad_settings_and_inputs_are_errors() {
+    let sc = model::Scenario::paper();
+    for st in [
+        SimSettings {
+            dt_s: 0.0,
+            ..Default::default()
+        },
+        SimSettings {
+            dt_s: 0.5,
+            ..Default::default()
+        },
+        SimSettings {
+            dt_s: f64::NAN,
+            ..Default::default()
+        },
+        SimSettings {
+            substeps: 0,
+            ..Default::default()
+        },
+        SimSettings {
+            solver_iterations: 0,
+            ..Default::default()
+        },
+        SimSettings {
+            current_mps: [f64::INFINITY, 0.0],
+            ..Default::default()
+        },
+        SimSettings {
+            hydro_scale: 0.0,
+            ..Default::default()
+        },
+        SimSettings {
+            ellipse_vertices: 3,
+            ..Default::default()
+        },
+    ] {
+        assert!(
+            matches!(SimAuv::new(&sc, st), Err(SimError::InvalidSettings { .. })),
+            "{st:?}"
+        );
+    }
+    let mut bad_start = sc.start;
+    bad_start[0] = f64::NAN;
+    assert!(SimAuv::with_start(&sc, &bad_start, SimSettings::default()).is_err());
+    let mut auv = SimAuv::from_scenario(&sc).unwrap();
+    auv.set_thrust([f64::NAN, 0.0, 0.0]);
+    assert!(matches!(
+        auv.step(),
+        Err(model::PlantError::NonFinite { step: 0 })
+    ));
+}
+
+#[test]
+fn substeps_and_plant_time() {
+    let sc = model::Scenario::paper();
+    let st = SimSettings {
+        dt_s: 0.02,
+        substeps: 4,
+        ..Default::default()
+    };
+    let mut auv = SimAuv::new(&sc, st).unwrap();
+    auv.set_thrust([50.0, 0.0, 10.0]);
+    for _ in 0..50 {
+        auv.step().unwrap();
+    }
+    assert_relative_eq!(auv.time_s(), 1.0, epsilon = 1e-12);
+    assert_relative_eq!(auv.world().time_s(), 1.0, epsilon = 1e-12);
+    assert_eq!(auv.world().n_steps(), 200);
+    assert!((auv.dt_s() - 0.02).abs() < 1e-15);
 }

@@ -2,5 +2,8 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod certify;
 mod common;
 mod dynamics;
+mod geometry;
+mod world;
