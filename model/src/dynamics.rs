@@ -134,7 +134,13 @@ impl AuvModel {
     }
 
     /// Jacobians `dfdx[i][j] = ∂f_i/∂X_j` and `dfdu[i][j] = ∂f_i/∂T_j` (dense).
-    pub fn jacobians(&self, x: &State, _t: &Control, dfdx: &mut [[f64; NX]; NX], dfdu: &mut [[f64; NU]; NX]) {
+    pub fn jacobians(
+        &self,
+        x: &State,
+        _t: &Control,
+        dfdx: &mut [[f64; NX]; NX],
+        dfdu: &mut [[f64; NU]; NX],
+    ) {
         let p = &self.params;
         let (s, c) = x[2].sin_cos();
         let (u, v, r) = (x[3], x[4], x[5]);
@@ -191,9 +197,10 @@ impl AuvModel {
         h[5][5] = lambda[5] * p.n_rr * gr2 / mr;
         h[3][4] = lambda[5] * muv / mr;
         // symmetrize
-        for i in 0..NX {
-            for j in 0..i {
-                h[i][j] = h[j][i];
+        for i in 1..NX {
+            let (upper, lower) = h.split_at_mut(i);
+            for (j, row) in upper.iter().enumerate() {
+                lower[0][j] = row[i];
             }
         }
     }
@@ -296,7 +303,11 @@ mod tests {
         let m = model(DragForm::Abs);
         let u = m.steady_surge_mps(74.0);
         // 100 u² + 70 u − 74 = 0
-        assert_relative_eq!(u, (-70.0 + (4900.0_f64 + 400.0 * 74.0).sqrt()) / 200.0, epsilon = 1e-14);
+        assert_relative_eq!(
+            u,
+            (-70.0 + (4900.0_f64 + 400.0 * 74.0).sqrt()) / 200.0,
+            epsilon = 1e-14
+        );
         assert!((u - 0.579).abs() < 1e-3);
         let f = m.rhs(&[0.0, 0.0, 0.0, u, 0.0, 0.0], &[74.0, 0.0, 0.0]);
         assert!(f[3].abs() < 1e-13);
@@ -318,7 +329,14 @@ mod tests {
             let (fp, fm) = (m.rhs(&xp, &t), m.rhs(&xm, &t));
             for i in 0..NX {
                 let fd = (fp[i] - fm[i]) / (2.0 * h);
-                prop_assert!((fd - jx[i][j]).abs() < 1e-6 * (1.0 + fd.abs()), "dfdx[{}][{}] {} vs fd {}", i, j, jx[i][j], fd);
+                prop_assert!(
+                    (fd - jx[i][j]).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "dfdx[{}][{}] {} vs fd {}",
+                    i,
+                    j,
+                    jx[i][j],
+                    fd
+                );
             }
         }
         for j in 0..NU {
@@ -347,7 +365,14 @@ mod tests {
                 for i in 0..NX {
                     fd += lam[i] * (jp[i][k] - jm[i][k]) / (2.0 * h);
                 }
-                prop_assert!((fd - hh[k][j]).abs() < 1e-5 * (1.0 + fd.abs()), "H[{}][{}] {} vs fd {}", k, j, hh[k][j], fd);
+                prop_assert!(
+                    (fd - hh[k][j]).abs() < 1e-5 * (1.0 + fd.abs()),
+                    "H[{}][{}] {} vs fd {}",
+                    k,
+                    j,
+                    hh[k][j],
+                    fd
+                );
             }
         }
         Ok(())

@@ -27,7 +27,8 @@ impl Ellipse {
 
     /// True when both semi-axes are equal (a circle).
     pub fn is_circle(&self) -> bool {
-        (self.radii[0] - self.radii[1]).abs() <= 1e-12 * self.radii[0].abs().max(self.radii[1].abs())
+        (self.radii[0] - self.radii[1]).abs()
+            <= 1e-12 * self.radii[0].abs().max(self.radii[1].abs())
     }
 
     /// An ellipse with the same centre that contains every point within `margin_m` of this
@@ -78,7 +79,10 @@ impl Ellipse {
     #[inline]
     pub fn grad(&self, x: f64, y: f64) -> [f64; 2] {
         let (a, b) = (self.radii[0], self.radii[1]);
-        [2.0 * (x - self.center[0]) / (a * a), 2.0 * (y - self.center[1]) / (b * b)]
+        [
+            2.0 * (x - self.center[0]) / (a * a),
+            2.0 * (y - self.center[1]) / (b * b),
+        ]
     }
 
     /// Hessian diagonal (∂²h/∂x², ∂²h/∂y²), 1/m²; the mixed term is zero.
@@ -93,6 +97,16 @@ impl Ellipse {
     pub fn signed_distance(&self, x: f64, y: f64) -> (f64, [f64; 2]) {
         let px = x - self.center[0];
         let py = y - self.center[1];
+        if self.is_circle() {
+            let r = self.radii[0];
+            let d = px.hypot(py);
+            let q = if d > 0.0 {
+                [self.center[0] + r * px / d, self.center[1] + r * py / d]
+            } else {
+                [self.center[0] + r, self.center[1]]
+            };
+            return (d - r, q);
+        }
         // Work in the first quadrant with the larger semi-axis first.
         let swap = self.radii[1] > self.radii[0];
         let (e0, e1, y0, y1) = if swap {
@@ -111,7 +125,10 @@ impl Ellipse {
     /// Point on the boundary at parameter angle `theta_rad`.
     pub fn boundary_point(&self, theta_rad: f64) -> [f64; 2] {
         let (s, c) = theta_rad.sin_cos();
-        [self.center[0] + self.radii[0] * c, self.center[1] + self.radii[1] * s]
+        [
+            self.center[0] + self.radii[0] * c,
+            self.center[1] + self.radii[1] * s,
+        ]
     }
 }
 
@@ -163,7 +180,8 @@ fn root_bisect(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
     let mut s = 0.0;
     for _ in 0..200 {
         s = 0.5 * (s0 + s1);
-        if s == s0 || s == s1 {
+        // the bracket cannot shrink any further in f64
+        if !(s > s0 && s < s1) {
             break;
         }
         let ratio0 = n0 / (s + r0);
@@ -178,6 +196,29 @@ fn root_bisect(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
         }
     }
     s
+}
+
+impl Ellipse {
+    /// True when the straight segment from `p0` to `p1` enters the ellipse's interior.
+    ///
+    /// h along the segment is a quadratic in the segment parameter s ∈ [0, 1], so the test is
+    /// exact: its minimum over [0, 1] is negative.
+    pub fn segment_enters(&self, p0: [f64; 2], p1: [f64; 2]) -> bool {
+        let (a, b) = (self.radii[0], self.radii[1]);
+        let qx = (p0[0] - self.center[0]) / a;
+        let qy = (p0[1] - self.center[1]) / b;
+        let dx = (p1[0] - p0[0]) / a;
+        let dy = (p1[1] - p0[1]) / b;
+        // h(s) = |q + s d|² − 1
+        let dd = dx * dx + dy * dy;
+        let s = if dd > 0.0 {
+            (-(qx * dx + qy * dy) / dd).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (ex, ey) = (qx + s * dx, qy + s * dy);
+        ex * ex + ey * ey - 1.0 < 0.0
+    }
 }
 
 #[cfg(test)]
@@ -215,8 +256,16 @@ mod tests {
         assert_relative_eq!(e.h(1.0, 2.0), -1.0);
         let (x, y, h) = (2.3, 1.1, 1e-6);
         let g = e.grad(x, y);
-        assert_relative_eq!(g[0], (e.h(x + h, y) - e.h(x - h, y)) / (2.0 * h), epsilon = 1e-7);
-        assert_relative_eq!(g[1], (e.h(x, y + h) - e.h(x, y - h)) / (2.0 * h), epsilon = 1e-6);
+        assert_relative_eq!(
+            g[0],
+            (e.h(x + h, y) - e.h(x - h, y)) / (2.0 * h),
+            epsilon = 1e-7
+        );
+        assert_relative_eq!(
+            g[1],
+            (e.h(x, y + h) - e.h(x, y - h)) / (2.0 * h),
+            epsilon = 1e-6
+        );
         let hd = e.hess_diag();
         assert_relative_eq!(hd[0], 0.5);
         assert_relative_eq!(hd[1], 8.0);
@@ -243,28 +292,5 @@ mod tests {
             let p = e.inflated(c).boundary_point(th);
             prop_assert!(e.signed_distance(p[0], p[1]).0 >= c - 1e-9);
         }
-    }
-}
-
-impl Ellipse {
-    /// True when the straight segment from `p0` to `p1` enters the ellipse's interior.
-    ///
-    /// h along the segment is a quadratic in the segment parameter s ∈ [0, 1], so the test is
-    /// exact: its minimum over [0, 1] is negative.
-    pub fn segment_enters(&self, p0: [f64; 2], p1: [f64; 2]) -> bool {
-        let (a, b) = (self.radii[0], self.radii[1]);
-        let qx = (p0[0] - self.center[0]) / a;
-        let qy = (p0[1] - self.center[1]) / b;
-        let dx = (p1[0] - p0[0]) / a;
-        let dy = (p1[1] - p0[1]) / b;
-        // h(s) = |q + s d|² − 1
-        let dd = dx * dx + dy * dy;
-        let s = if dd > 0.0 {
-            (-(qx * dx + qy * dy) / dd).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let (ex, ey) = (qx + s * dx, qy + s * dy);
-        ex * ex + ey * ey - 1.0 < 0.0
     }
 }

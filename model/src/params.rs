@@ -132,13 +132,22 @@ impl VehicleParams {
             return Err(("Iz", format!("inertia must be > 0 kg*m^2, got {}", self.iz)));
         }
         if self.m_u() <= 0.0 {
-            return Err(("Xudot", format!("m - Xudot must be > 0, got {}", self.m_u())));
+            return Err((
+                "Xudot",
+                format!("m - Xudot must be > 0, got {}", self.m_u()),
+            ));
         }
         if self.m_v() <= 0.0 {
-            return Err(("Yvdot", format!("m - Yvdot must be > 0, got {}", self.m_v())));
+            return Err((
+                "Yvdot",
+                format!("m - Yvdot must be > 0, got {}", self.m_v()),
+            ));
         }
         if self.m_r() <= 0.0 {
-            return Err(("Nrdot", format!("Iz - Nrdot must be > 0, got {}", self.m_r())));
+            return Err((
+                "Nrdot",
+                format!("Iz - Nrdot must be > 0, got {}", self.m_r()),
+            ));
         }
         for (name, v) in [
             ("Xu", self.x_u),

@@ -1,6 +1,6 @@
 //! Sampled trajectories: the common currency between planner, simulation and tracker.
 
-use crate::dynamics::{Control, NU, NX, State};
+use crate::dynamics::{Control, State};
 
 /// A trajectory as samples `(t_s, state, control)` with strictly increasing times.
 ///
@@ -90,19 +90,18 @@ impl Trajectory {
     /// # Panics
     /// If the trajectory is empty.
     pub fn sample(&self, t_s: f64) -> (State, Control) {
-        assert!(!self.is_empty(), "invariant: sample() on an empty trajectory");
+        assert!(
+            !self.is_empty(),
+            "invariant: sample() on an empty trajectory"
+        );
         if self.len() == 1 {
             return (self.states[0], self.controls[0]);
         }
         let (k, w) = self.locate(t_s);
-        let mut x = [0.0; NX];
-        let mut u = [0.0; NU];
-        for i in 0..NX {
-            x[i] = (1.0 - w) * self.states[k][i] + w * self.states[k + 1][i];
-        }
-        for i in 0..NU {
-            u[i] = (1.0 - w) * self.controls[k][i] + w * self.controls[k + 1][i];
-        }
+        let (x0, x1) = (&self.states[k], &self.states[k + 1]);
+        let (u0, u1) = (&self.controls[k], &self.controls[k + 1]);
+        let x = std::array::from_fn(|i| (1.0 - w) * x0[i] + w * x1[i]);
+        let u = std::array::from_fn(|i| (1.0 - w) * u0[i] + w * u1[i]);
         (x, u)
     }
 }

@@ -12,16 +12,19 @@
 //!
 //! is transcribed at N Legendre-Gauss points ([`gpm`]), solved by SQP ([`sqp`]) whose QP
 //! subproblems are solved by Clarabel ([`qp`]), starting from a linear or a spline initial
-//! guess ([`guess`]). [`plan`] ties it together for a scenario.
+//! guess ([`guess`]). [`plan()`] ties it together for a scenario.
 
 #![deny(clippy::float_cmp)]
 
 pub mod error;
 pub mod gpm;
+pub mod guess;
 pub mod nlp;
+pub mod plan;
 pub mod qp;
 pub mod samples;
 pub mod sparse;
 pub mod sqp;
 
 pub use error::PlannerError;
+pub use plan::{GuessChoice, Plan, PlanOptions, SafeRound, plan};

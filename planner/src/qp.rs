@@ -199,13 +199,13 @@ impl QpSolver {
             return fail(QpStatus::SetupFailed);
         }
         let mut updated = false;
-        if self.settings.reuse_solver {
-            if let Some(s) = self.solver.as_mut() {
-                updated = s.update_P(&p_nz.to_vec()).is_ok()
-                    && s.update_A(&a_nz.to_vec()).is_ok()
-                    && s.update_q(&q.to_vec()).is_ok()
-                    && s.update_b(&b.to_vec()).is_ok();
-            }
+        if self.settings.reuse_solver
+            && let Some(s) = self.solver.as_mut()
+        {
+            updated = s.update_P(&p_nz.to_vec()).is_ok()
+                && s.update_A(&a_nz.to_vec()).is_ok()
+                && s.update_q(&q.to_vec()).is_ok()
+                && s.update_b(&b.to_vec()).is_ok();
         }
         if !updated {
             let pm = CscMatrix::new(

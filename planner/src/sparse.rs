@@ -97,6 +97,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::float_cmp)] // small integers: the products are exact in f64
     fn duplicates_are_merged_and_products_match_dense() {
         let e = [(1, 0), (0, 0), (1, 0), (2, 1), (0, 2)];
         let p = CscPattern::new(3, 3, &e);

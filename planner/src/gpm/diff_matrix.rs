@@ -88,6 +88,8 @@ impl LgBasis {
     /// `out` (length N + 1). Exact at the support points.
     pub fn lagrange_at(&self, tau: f64, out: &mut [f64]) {
         let m = self.support.len();
+        // exact equality is intended: the barycentric formula divides by (τ − τ_j)
+        #[allow(clippy::float_cmp)]
         if let Some(j) = self.support.iter().position(|&s| s == tau) {
             out[..m].iter_mut().for_each(|v| *v = 0.0);
             out[j] = 1.0;

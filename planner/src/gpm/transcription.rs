@@ -94,6 +94,12 @@ impl<D: Dynamics> OcpProblem<D> {
                 });
             }
         }
+        if !self.obstacles.is_empty() && nx < 2 {
+            return Err(PlannerError::invalid(
+                "obstacles",
+                "need states 0 and 1 to be the position (nx >= 2)",
+            ));
+        }
         for (what, v) in [("x0", &self.x0), ("xf", &self.xf)] {
             if v.iter().any(|x| !x.is_finite()) {
                 return Err(PlannerError::NonFinite { what, iter: 0 });
@@ -197,7 +203,7 @@ impl<D: Dynamics> GpmTranscription<D> {
         cost_ref: f64,
     ) -> Result<Self, PlannerError> {
         problem.validate()?;
-        if segments == 0 || nodes_per_segment < 2 || nodes_per_segment > 400 {
+        if segments == 0 || !(2..=400).contains(&nodes_per_segment) {
             return Err(PlannerError::invalid(
                 "mesh",
                 format!(
@@ -586,6 +592,9 @@ impl<D: Dynamics> GpmTranscription<D> {
                 }
             }
         }
+        if self.problem.obstacles.is_empty() {
+            return;
+        }
         for k in 0..self.segments {
             for i in 0..n {
                 let b = self.node(k, i);
@@ -788,6 +797,9 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
                 }
                 c_eq[self.row_quad(k, s)] = (e - s0[s] - 0.5 * a * tf * q) / self.x_scale[s];
             }
+        }
+        if self.problem.obstacles.is_empty() {
+            return;
         }
         for k in 0..self.segments {
             for i in 0..n {

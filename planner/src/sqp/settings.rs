@@ -22,8 +22,16 @@ pub struct SqpSettings {
     /// solver cannot make further progress (default 1e-4 on stationarity and complementarity;
     /// feasibility must still meet `tol_feas`·100).
     pub acceptable_tol: f64,
-    /// Smallest eigenvalue of every convexified Hessian block (default 1e-6).
+    /// Initial smallest eigenvalue δ of every convexified Hessian block (default 1e-2).
     pub hessian_reg: f64,
+    /// Lower limit of the adaptive δ (default 1e-7).
+    pub hessian_reg_min: f64,
+    /// Upper limit of the adaptive δ (default 1e4).
+    pub hessian_reg_max: f64,
+    /// Factor (< 1) on δ after a full step (default 0.2).
+    pub hessian_reg_decrease: f64,
+    /// Factor (> 1) on δ after a step shorter than ½ (default 10).
+    pub hessian_reg_increase: f64,
     /// Armijo constant of the merit line search (default 1e-4).
     pub armijo: f64,
     /// Largest number of step halvings (default 40).
@@ -51,7 +59,11 @@ impl Default for SqpSettings {
             tol_feas: 1e-8,
             tol_compl: 1e-7,
             acceptable_tol: 1e-4,
-            hessian_reg: 1e-6,
+            hessian_reg: 1e-2,
+            hessian_reg_min: 1e-7,
+            hessian_reg_max: 1e4,
+            hessian_reg_decrease: 0.2,
+            hessian_reg_increase: 10.0,
             armijo: 1e-4,
             max_backtracks: 40,
             second_order_correction: true,
@@ -87,6 +99,22 @@ impl SqpSettings {
         pos("tol_compl", self.tol_compl)?;
         pos("acceptable_tol", self.acceptable_tol)?;
         pos("hessian_reg", self.hessian_reg)?;
+        pos("hessian_reg_min", self.hessian_reg_min)?;
+        if self.hessian_reg_max < self.hessian_reg_min {
+            return Err(("hessian_reg_max", "must be >= hessian_reg_min".into()));
+        }
+        if !(self.hessian_reg_decrease > 0.0 && self.hessian_reg_decrease <= 1.0) {
+            return Err((
+                "hessian_reg_decrease",
+                format!("must be in (0, 1], got {}", self.hessian_reg_decrease),
+            ));
+        }
+        if !(self.hessian_reg_increase >= 1.0 && self.hessian_reg_increase.is_finite()) {
+            return Err((
+                "hessian_reg_increase",
+                format!("must be >= 1, got {}", self.hessian_reg_increase),
+            ));
+        }
         pos("penalty_init", self.penalty_init)?;
         pos("elastic_penalty_max", self.elastic_penalty_max)?;
         pos("elastic_switch_multiplier", self.elastic_switch_multiplier)?;

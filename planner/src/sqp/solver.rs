@@ -4,9 +4,11 @@
 //!
 //! ```text
 //! 1. KKT test: ‖∇f + Jᵀy + y_b‖∞ / s_d ≤ tol,  max violation ≤ tol_feas,  max |y_i g_i| ≤ tol_compl
-//! 2. B = convexified ∇²L(z, y): each diagonal block's eigenvalues mapped to max(|λ|, δ),
-//!    then the arrow variable's diagonal raised to Σ_b c_bᵀ B_b⁻¹ c_b + δ (Schur complement),
-//!    so B is positive definite with the exact sparsity of ∇²L.
+//! 2. B = convexified ∇²L(z, y): each diagonal block's eigenvalues mapped to max(|λ|, δ)
+//!    (δ adaptive: multiplied by `hessian_reg_decrease` after a full (or corrected) step, multiplied by
+//!    `hessian_reg_increase` after a step shorter than ½, a proximal trust mechanism),
+//!    where each block is extended by the arrow variable (tf) with its share of the tf–tf
+//!    entry, so B is a sum of positive definite pieces with the exact sparsity of ∇²L.
 //! 3. QP  min ½dᵀBd + ∇fᵀd  s.t.  c + J_eq d = 0,  g + J_in d ≤ 0,  lb ≤ z + d ≤ ub
 //!    (Clarabel). If it is infeasible, fails, or needs multipliers above
 //!    `elastic_switch_multiplier` (a nearly inconsistent linearization): the elastic QP, which adds ℓ1 slacks to the
@@ -166,11 +168,12 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     let mut z: Vec<f64> = (0..n).map(|i| z0[i].clamp(ws.lb[i], ws.ub[i])).collect();
     let mut y_eq = vec![0.0; m_eq];
     let mut y_in = vec![0.0; m_in];
-    if let Some((ye, yi)) = y0 {
-        if ye.len() == m_eq && yi.len() == m_in {
-            y_eq.copy_from_slice(ye);
-            y_in.copy_from_slice(yi);
-        }
+    if let Some((ye, yi)) = y0
+        && ye.len() == m_eq
+        && yi.len() == m_in
+    {
+        y_eq.copy_from_slice(ye);
+        y_in.copy_from_slice(yi);
     }
     let mut y_ub = vec![0.0; ws.ub_rows.len()];
     let mut y_lb = vec![0.0; ws.lb_rows.len()];
@@ -188,6 +191,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     }
 
     let mut nu = settings.penalty_init;
+    let mut delta = settings.hessian_reg;
     let mut rho_elastic = 10.0_f64.max(nu);
     let mut history = Vec::new();
     let mut hess_vals = vec![0.0; ws.n_hess];
@@ -214,6 +218,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             qp_iterations: 0,
             elastic: false,
             soc: false,
+            hessian_reg: delta,
         };
         if stat <= settings.tol && infeas <= settings.tol_feas && compl <= settings.tol_compl {
             history.push(rec);
@@ -243,7 +248,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             status = SqpStatus::NumericalError;
             break;
         }
-        ws.convexify(&hess_vals, settings.hessian_reg, &mut p_nz);
+        ws.convexify(&hess_vals, delta, &mut p_nz);
         stats.deriv_time_s += td.elapsed().as_secs_f64();
 
         // QP
@@ -364,6 +369,13 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             break;
         };
         rec.alpha = if used_soc { 1.0 } else { alpha };
+        rec.hessian_reg = delta;
+        // adaptive proximal regularization: relax after full steps, tighten after short ones
+        if used_soc || alpha >= 1.0 {
+            delta = (delta * settings.hessian_reg_decrease).max(settings.hessian_reg_min);
+        } else if alpha < 0.5 {
+            delta = (delta * settings.hessian_reg_increase).min(settings.hessian_reg_max);
+        }
         rec.soc = used_soc;
         history.push(rec);
         let a = rec.alpha;
@@ -663,17 +675,37 @@ impl Workspace {
         (grad_l / s_d, infeas, compl, grad_l)
     }
 
+    /// Makes the Hessian positive definite block by block. With an arrow variable t, each
+    /// block b is extended by t: the (n_b + 1)-square matrix [[H_b, c_b], [c_bᵀ, d/B]] (d the
+    /// t–t entry shared equally among the B blocks) has its eigenvalues mapped to
+    /// max(|λ|, δ); the sum of these positive definite pieces is positive definite and keeps
+    /// the arrow sparsity.
     fn convexify(&self, hess_vals: &[f64], delta: f64, p_nz: &mut [f64]) {
         p_nz.iter_mut().for_each(|v| *v = 0.0);
         for (k, &v) in hess_vals.iter().enumerate() {
             p_nz[self.hess_nlp_slots[k]] += v;
         }
-        let mut schur = 0.0;
+        let d_share = match self.arrow {
+            Some((_, s)) => {
+                let d = p_nz[s];
+                p_nz[s] = 0.0;
+                d / self
+                    .blocks
+                    .iter()
+                    .filter(|b| !b.arrow_slots.is_empty())
+                    .count()
+                    .max(1) as f64
+            }
+            None => 0.0,
+        };
+        let mut tt = 0.0;
         let mut a = Vec::new();
         let mut w = Vec::new();
         let mut vv = Vec::new();
         for blk in &self.blocks {
-            let nb = blk.vars.len();
+            let nb0 = blk.vars.len();
+            let with_arrow = !blk.arrow_slots.is_empty();
+            let nb = nb0 + usize::from(with_arrow);
             a.clear();
             a.resize(nb * nb, 0.0);
             w.clear();
@@ -681,13 +713,21 @@ impl Workspace {
             vv.clear();
             vv.resize(nb * nb, 0.0);
             let mut k = 0;
-            for i in 0..nb {
-                for j in i..nb {
+            for i in 0..nb0 {
+                for j in i..nb0 {
                     let s = blk.slots[k];
                     k += 1;
                     a[i * nb + j] = p_nz[s];
                     a[j * nb + i] = p_nz[s];
                 }
+            }
+            if with_arrow {
+                for i in 0..nb0 {
+                    let c = p_nz[blk.arrow_slots[i]];
+                    a[i * nb + nb0] = c;
+                    a[nb0 * nb + i] = c;
+                }
+                a[nb0 * nb + nb0] = d_share;
             }
             if nb == 1 {
                 w[0] = a[0];
@@ -698,34 +738,31 @@ impl Workspace {
             for x in w.iter_mut() {
                 *x = x.abs().max(delta);
             }
-            // write back V Λ Vᵀ (upper); duplicate slots (same stored entry) get zeroed first
+            let entry = |i: usize, j: usize| -> f64 {
+                (0..nb)
+                    .map(|l| vv[i * nb + l] * w[l] * vv[j * nb + l])
+                    .sum()
+            };
+            // duplicate slots (same stored entry) are zeroed first, then written once
             for &s in &blk.slots {
                 p_nz[s] = 0.0;
             }
             let mut k = 0;
-            for i in 0..nb {
-                for j in i..nb {
-                    let mut sum = 0.0;
-                    for l in 0..nb {
-                        sum += vv[i * nb + l] * w[l] * vv[j * nb + l];
-                    }
-                    p_nz[blk.slots[k]] = sum;
+            for i in 0..nb0 {
+                for j in i..nb0 {
+                    p_nz[blk.slots[k]] = entry(i, j);
                     k += 1;
                 }
             }
-            if !blk.arrow_slots.is_empty() {
-                for l in 0..nb {
-                    let mut proj = 0.0;
-                    for i in 0..nb {
-                        proj += vv[i * nb + l] * p_nz[blk.arrow_slots[i]];
-                    }
-                    schur += proj * proj / w[l];
+            if with_arrow {
+                for i in 0..nb0 {
+                    p_nz[blk.arrow_slots[i]] = entry(i, nb0);
                 }
+                tt += entry(nb0, nb0);
             }
         }
         if let Some((_, s)) = self.arrow {
-            let d = p_nz[s];
-            p_nz[s] = d.max(schur * (1.0 + 1e-8) + delta);
+            p_nz[s] = tt.max(delta);
         }
     }
 

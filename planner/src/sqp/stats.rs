@@ -83,6 +83,8 @@ pub struct IterRecord {
     pub elastic: bool,
     /// A second-order correction was accepted.
     pub soc: bool,
+    /// Hessian regularization δ used for this step.
+    pub hessian_reg: f64,
 }
 
 /// Counters and timings of a solve.

@@ -1,0 +1,132 @@
+//! Optimal control problems with analytic solutions, for checking the transcription.
+//!
+//! [`ScalarTransfer`]: minimum energy ∫u² dt for ẋ = a·x + u, x(0) = 1, x(1) = 0, tf = 1.
+//! Pontryagin: u = −λ/2 with λ̇ = −aλ, so
+//!
+//! ```text
+//! u*(t) = −c·e^{−a t},   x*(t) = e^{a t} − c·e^{a t}(1 − e^{−2 a t})/(2a),
+//! c = 2a / (1 − e^{−2a}),   J* = c·(1 − e^{−2a})·c/(2a) = 2a/(1 − e^{−2a}).
+//! ```
+//!
+//! The solution is not a polynomial, so the GPM error decays spectrally with N (the
+//! double-integrator minimum-energy transfer is a cubic and is exact for N ≥ 3, which tests
+//! nothing).
+
+use super::dynamics::Dynamics;
+use super::transcription::{FinalTime, OcpProblem};
+
+/// ẋ = a·x + u.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScalarTransfer {
+    /// The open-loop pole a (1/s); a > 0 is unstable.
+    pub a: f64,
+}
+
+impl Dynamics for ScalarTransfer {
+    fn nx(&self) -> usize {
+        1
+    }
+    fn nu(&self) -> usize {
+        1
+    }
+    fn f(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
+        out[0] = self.a * x[0] + u[0];
+    }
+    fn jacobians(&self, _x: &[f64], _u: &[f64], jx: &mut [f64], ju: &mut [f64]) {
+        jx[0] = self.a;
+        ju[0] = 1.0;
+    }
+    fn hessian_xx(&self, _x: &[f64], _u: &[f64], _l: &[f64], h: &mut [f64]) {
+        h[0] = 0.0;
+    }
+}
+
+impl ScalarTransfer {
+    /// The OCP: x(0) = 1, x(1) = 0, tf = 1 fixed, minimize ∫u².
+    pub fn problem(&self) -> OcpProblem<ScalarTransfer> {
+        OcpProblem {
+            dynamics: *self,
+            x0: vec![1.0],
+            xf: vec![0.0],
+            x_lb: vec![f64::NEG_INFINITY],
+            x_ub: vec![f64::INFINITY],
+            u_lb: vec![-1e3],
+            u_ub: vec![1e3],
+            final_time: FinalTime::Fixed(1.0),
+            w_time: 0.0,
+            w_energy: 1.0,
+            obstacles: Vec::new(),
+        }
+    }
+
+    fn c(&self) -> f64 {
+        2.0 * self.a / (1.0 - (-2.0 * self.a).exp())
+    }
+
+    /// Optimal control u*(t).
+    pub fn u_star(&self, t: f64) -> f64 {
+        -self.c() * (-self.a * t).exp()
+    }
+
+    /// Optimal state x*(t).
+    pub fn x_star(&self, t: f64) -> f64 {
+        let a = self.a;
+        (a * t).exp() - self.c() * (a * t).exp() * (1.0 - (-2.0 * a * t).exp()) / (2.0 * a)
+    }
+
+    /// Optimal cost J*.
+    pub fn cost_star(&self) -> f64 {
+        self.c()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpm::GpmTranscription;
+    use crate::nlp::Nlp;
+    use crate::sqp::{SqpSettings, SqpStatus, solve};
+
+    /// Largest error of state and control at the LG points, and of the cost.
+    fn errors(n: usize) -> (f64, f64) {
+        let p = ScalarTransfer { a: 2.0 };
+        let t = GpmTranscription::new(p.problem(), 1, n, 1.0, 1.0).unwrap();
+        let z0 = vec![0.0; t.n()];
+        let r = solve(&t, &z0, &SqpSettings::default()).unwrap();
+        assert_eq!(r.status, SqpStatus::Converged);
+        let v = t.unpack(&r.z);
+        let times = t.node_times(1.0, 0);
+        let mut e: f64 = 0.0;
+        for (i, &ti) in times.iter().enumerate() {
+            e = e.max((v.seg_states[0][i + 1][0] - p.x_star(ti)).abs());
+            e = e.max((v.seg_controls[0][i][0] - p.u_star(ti)).abs());
+        }
+        let (j, _) = t.physical_cost(&r.z);
+        (e, (j - p.cost_star()).abs())
+    }
+
+    #[test]
+    fn analytic_solution_checks_itself() {
+        let p = ScalarTransfer { a: 2.0 };
+        assert!((p.x_star(0.0) - 1.0).abs() < 1e-14 && p.x_star(1.0).abs() < 1e-13);
+        // ẋ = a x + u at a few times
+        for &t in &[0.1, 0.5, 0.9] {
+            let h = 1e-6;
+            let xd = (p.x_star(t + h) - p.x_star(t - h)) / (2.0 * h);
+            assert!((xd - (p.a * p.x_star(t) + p.u_star(t))).abs() < 1e-7);
+        }
+    }
+
+    /// Spectral convergence: the error falls at least tenfold from N = 5 to N = 15 (in fact
+    /// by many orders of magnitude; the table is in docs/NUMERICS.md).
+    #[test]
+    fn spectral_convergence_on_analytic_problem() {
+        let (e5, j5) = errors(5);
+        let (e10, _) = errors(10);
+        let (e15, j15) = errors(15);
+        assert!(e15 * 10.0 <= e5, "e5 {e5} e15 {e15}");
+        assert!(e10 < e5 && e15 < e10, "not monotone: {e5} {e10} {e15}");
+        assert!(j15 < 1e-9 && j15 <= j5, "cost errors {j5} {j15}");
+        assert!(e15 < 1e-7, "e15 {e15}");
+    }
+}

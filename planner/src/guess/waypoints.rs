@@ -1,0 +1,114 @@
+//! A shortest path around the obstacles: the visibility graph of the obstacles inflated by
+//! a margin (each approximated by a circumscribed polygon), searched with Dijkstra.
+
+use model::Ellipse;
+
+/// Vertices per inflated obstacle polygon.
+const POLY_VERTICES: usize = 24;
+
+/// Shortest polyline from `start` to `goal` that avoids every obstacle grown by `margin_m`
+/// and stays in the box `[lo, hi]`. Returns the waypoints (start and goal included); falls
+/// back to the straight segment when no path exists in the graph.
+pub fn shortest_path(
+    start: [f64; 2],
+    goal: [f64; 2],
+    obstacles: &[Ellipse],
+    margin_m: f64,
+    lo: [f64; 2],
+    hi: [f64; 2],
+) -> Vec<[f64; 2]> {
+    let grown: Vec<Ellipse> = obstacles.iter().map(|e| e.inflated(margin_m)).collect();
+    // polygon vertices slightly outside each grown ellipse (circumscribed polygon: vertex
+    // radius factor 1/cos(π/n)), kept inside the box
+    let scale = 1.0 / (std::f64::consts::PI / POLY_VERTICES as f64).cos() * 1.001;
+    let mut pts = vec![start, goal];
+    for e in &grown {
+        for k in 0..POLY_VERTICES {
+            let th = 2.0 * std::f64::consts::PI * k as f64 / POLY_VERTICES as f64;
+            let p = [
+                e.center[0] + scale * e.radii[0] * th.cos(),
+                e.center[1] + scale * e.radii[1] * th.sin(),
+            ];
+            let inside_box = p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
+            let free = grown.iter().all(|o| o.h(p[0], p[1]) >= 0.0);
+            if inside_box && free {
+                pts.push(p);
+            }
+        }
+    }
+    let n = pts.len();
+    let visible = |a: [f64; 2], b: [f64; 2]| grown.iter().all(|o| !o.segment_enters(a, b));
+    let mut dist = vec![f64::INFINITY; n];
+    let mut prev = vec![usize::MAX; n];
+    let mut done = vec![false; n];
+    dist[0] = 0.0;
+    for _ in 0..n {
+        let mut u = usize::MAX;
+        let mut best = f64::INFINITY;
+        for i in 0..n {
+            if !done[i] && dist[i] < best {
+                best = dist[i];
+                u = i;
+            }
+        }
+        if u == usize::MAX || u == 1 {
+            break;
+        }
+        done[u] = true;
+        for v in 0..n {
+            if done[v] || v == u {
+                continue;
+            }
+            let d = (pts[u][0] - pts[v][0]).hypot(pts[u][1] - pts[v][1]);
+            if dist[u] + d < dist[v] && visible(pts[u], pts[v]) {
+                dist[v] = dist[u] + d;
+                prev[v] = u;
+            }
+        }
+    }
+    if !dist[1].is_finite() {
+        return vec![start, goal];
+    }
+    let mut path = vec![goal];
+    let mut k = 1;
+    while prev[k] != usize::MAX {
+        k = prev[k];
+        path.push(pts[k]);
+    }
+    path.reverse();
+    path
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn path_avoids_obstacles_and_is_short() {
+        let obs = [Ellipse::circle([5.0, 5.0], 2.0)];
+        let p = shortest_path(
+            [0.0, 0.0],
+            [10.0, 10.0],
+            &obs,
+            0.5,
+            [-5.0, -5.0],
+            [15.0, 15.0],
+        );
+        assert!(p.len() >= 3);
+        for w in p.windows(2) {
+            assert!(!obs[0].inflated(0.49).segment_enters(w[0], w[1]));
+        }
+        let len: f64 = p
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum();
+        // straight line is 14.14; going around a 2.5 m circle costs a little more
+        assert!(len > 14.15 && len < 16.0, "len {len}");
+    }
+
+    #[test]
+    fn free_space_gives_straight_line() {
+        let p = shortest_path([0.0, 0.0], [10.0, 0.0], &[], 0.5, [-1.0, -1.0], [11.0, 1.0]);
+        assert_eq!(p.len(), 2);
+    }
+}

@@ -1,0 +1,506 @@
+//! Planning a scenario end to end: guess → transcription → SQP → continuous solution →
+//! clearance check (and, in the safe formulation, re-solves until the continuous path keeps
+//! the clearance).
+//!
+//! Clearance is measured from the vehicle's reference point: the signed Euclidean distance
+//! to each obstacle minus the radius the formulation reserves for the vehicle (the hull's
+//! circumradius in the safe formulation, 0 for the paper's point vehicle). The exact
+//! hull-shape certification is the sim crate's job.
+//!
+//! Safe formulation: each obstacle is replaced by an ellipse that contains all points within
+//! c = circumradius + margin of it ([`model::Ellipse::inflated`]), enforced at the LG points.
+//! After the solve the continuous state polynomial is scanned (20 samples per LG interval,
+//! refined by golden-section search around each minimum); where it comes closer than c to
+//! an obstacle, that obstacle's inflation is increased by the deficit plus 2 cm and the
+//! problem is re-solved from the previous solution (at most 5 rounds).
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use model::{DragForm, Ellipse, Formulation, Scenario, Trajectory};
+
+use crate::error::PlannerError;
+use crate::gpm::{
+    AuvDynamics, ContinuousSolution, FinalTime, GpmTranscription, NodeValues, OcpProblem,
+};
+use crate::guess::{self, Guess};
+use crate::nlp::Nlp;
+use crate::sqp::{self, IterRecord, SqpSettings, SqpStats, SqpStatus};
+
+/// Which initial guess to start from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GuessChoice {
+    /// Linear in time (eq. 18).
+    Linear,
+    /// Spline around the obstacles (eq. 19).
+    Spline,
+    /// Node values from a CSV file.
+    File(PathBuf),
+}
+
+impl GuessChoice {
+    /// Parses `linear`, `spline`, or a path to a CSV file.
+    pub fn parse(s: &str) -> Self {
+        match s {
+            "linear" => GuessChoice::Linear,
+            "spline" => GuessChoice::Spline,
+            other => GuessChoice::File(PathBuf::from(other)),
+        }
+    }
+}
+
+/// Options of one planning run; `None` fields take the scenario's value.
+#[derive(Debug, Clone, Default)]
+pub struct PlanOptions {
+    /// Objective name (default: the scenario's first objective).
+    pub objective: Option<String>,
+    /// Initial guess (default: the scenario's `initial_guess`).
+    pub guess: Option<GuessChoice>,
+    /// Total number of LG points (default: the scenario's `nodes`).
+    pub nodes: Option<usize>,
+    /// Number of segments (default: `planner.segments`).
+    pub segments: Option<usize>,
+    /// Formulation (default: `planner.formulation`).
+    pub formulation: Option<Formulation>,
+    /// SQP settings (default: from `[planner]`).
+    pub sqp: Option<SqpSettings>,
+}
+
+/// One solve of the safe-formulation loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SafeRound {
+    /// Inflation (m) of each obstacle in this round.
+    pub inflation_m: Vec<f64>,
+    /// Status of the solve.
+    pub status: SqpStatus,
+    /// SQP iterations.
+    pub iterations: usize,
+    /// Minimum clearance over the continuous path after the solve, m.
+    pub min_clearance_path_m: f64,
+}
+
+/// A planning result. Only `status.is_success()` results are plans.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Scenario name.
+    pub scenario: String,
+    /// Objective name.
+    pub objective: String,
+    /// Objective weights (w1, w2).
+    pub weights: (f64, f64),
+    /// Guess label (`linear`, `spline` or the file name).
+    pub guess: String,
+    /// Formulation used.
+    pub formulation: Formulation,
+    /// Total LG points.
+    pub nodes: usize,
+    /// Segments.
+    pub segments: usize,
+    /// Final status (of the last solve).
+    pub status: SqpStatus,
+    /// SQP iterations, summed over all rounds.
+    pub iterations: usize,
+    /// Wall time of the whole plan (guess, all solves, checks), s.
+    pub solve_time_s: f64,
+    /// Final time, s.
+    pub tf_s: f64,
+    /// J = w1 tf + w2 energy.
+    pub cost: f64,
+    /// ∫(Tu² + Tv² + Tr²) dt by Gauss quadrature, N²·s.
+    pub energy: f64,
+    /// Mean surge thrust over the LG points, N.
+    pub mean_tu_n: f64,
+    /// Radius reserved for the vehicle in the clearance numbers, m.
+    pub vehicle_radius_m: f64,
+    /// Minimum clearance at the LG points, m.
+    pub min_clearance_nodes_m: f64,
+    /// Minimum clearance over the continuous state polynomial, m.
+    pub min_clearance_path_m: f64,
+    /// Per obstacle: minimum clearance over the continuous path, m.
+    pub clearance_per_obstacle_m: Vec<f64>,
+    /// Largest constraint violation of the NLP (scaled: state defects divided by the
+    /// state's bound magnitude; obstacle h is dimensionless).
+    pub max_violation: f64,
+    /// Continuous solution.
+    pub solution: ContinuousSolution,
+    /// Statistics of the last solve.
+    pub stats: SqpStats,
+    /// Iteration history of the last solve.
+    pub history: Vec<IterRecord>,
+    /// The rounds of the safe loop (one round for the paper formulation).
+    pub rounds: Vec<SafeRound>,
+}
+
+impl Plan {
+    /// The node values as a trajectory: t = 0 (start), every LG point, t = tf (goal). At the
+    /// two ends the thrust of the nearest LG point is given.
+    pub fn node_trajectory(&self) -> Trajectory {
+        let s = &self.solution;
+        let mut tr = Trajectory::default();
+        let to6 = |v: &[f64]| [v[0], v[1], v[2], v[3], v[4], v[5]];
+        let to3 = |v: &[f64]| [v[0], v[1], v[2]];
+        tr.t_s.push(0.0);
+        tr.states.push(to6(&s.seg_states[0][0]));
+        tr.controls.push(to3(&s.node_u[0]));
+        for k in 0..s.node_t_s.len() {
+            tr.t_s.push(s.node_t_s[k]);
+            tr.states.push(to6(&s.node_x[k]));
+            tr.controls.push(to3(&s.node_u[k]));
+        }
+        tr.t_s.push(s.tf_s);
+        tr.states.push(to6(&s.x_final));
+        tr.controls.push(to3(&s.node_u[s.node_u.len() - 1]));
+        tr
+    }
+
+    /// The continuous trajectory sampled at `n ≥ 2` equally spaced times over [0, tf]
+    /// (state polynomial, control interpolant). The last sample is the enforced goal state.
+    pub fn dense(&self, n: usize) -> Trajectory {
+        let s = &self.solution;
+        let n = n.max(2);
+        let mut tr = Trajectory::default();
+        let mut x = [0.0; 6];
+        let mut u = [0.0; 3];
+        for k in 0..n {
+            let t = s.tf_s * k as f64 / (n - 1) as f64;
+            s.state_at(t, &mut x);
+            s.control_at(t, &mut u);
+            if k == n - 1 {
+                x.copy_from_slice(&s.x_final);
+            }
+            tr.t_s.push(t);
+            tr.states.push(x);
+            tr.controls.push(u);
+        }
+        tr
+    }
+}
+
+fn sqp_settings_from(sc: &Scenario) -> SqpSettings {
+    SqpSettings {
+        max_iter: sc.planner.max_iter,
+        time_limit: Duration::from_secs_f64(sc.planner.time_limit_s),
+        tol: sc.planner.tol,
+        tol_compl: sc.planner.tol,
+        ..Default::default()
+    }
+}
+
+/// Builds the OCP of a scenario for given obstacle inflations.
+fn ocp(sc: &Scenario, w: (f64, f64), obstacles: Vec<Ellipse>) -> OcpProblem<AuvDynamics> {
+    let drag = if sc.planner.drag_eps > 0.0 {
+        DragForm::Smooth {
+            eps: sc.planner.drag_eps,
+        }
+    } else {
+        DragForm::Abs
+    };
+    let (x_lb, x_ub) = sc.bounds.state_bounds();
+    OcpProblem {
+        dynamics: AuvDynamics(model::AuvModel {
+            params: sc.vehicle,
+            drag,
+        }),
+        x0: sc.start.to_vec(),
+        xf: sc.goal.to_vec(),
+        x_lb: x_lb.to_vec(),
+        x_ub: x_ub.to_vec(),
+        u_lb: sc.bounds.thrust_lb.to_vec(),
+        u_ub: sc.bounds.thrust_ub.to_vec(),
+        final_time: FinalTime::Free {
+            lb_s: sc.planner.tf_bounds_s[0],
+            ub_s: sc.planner.tf_bounds_s[1],
+        },
+        w_time: w.0,
+        w_energy: w.1,
+        obstacles,
+    }
+}
+
+/// Samples a guess trajectory at the transcription's node times.
+fn node_values_from_guess(t: &GpmTranscription<AuvDynamics>, g: &Guess) -> NodeValues {
+    let k = t.segments();
+    let n = t.nodes_per_segment();
+    let tf = g.tf_s;
+    let mut seg_states = Vec::with_capacity(k);
+    let mut seg_controls = Vec::with_capacity(k);
+    for s in 0..k {
+        let t0 = tf * s as f64 / k as f64;
+        let mut xs = vec![g.trajectory.sample(t0).0.to_vec()];
+        let mut us = Vec::with_capacity(n);
+        for &ti in &t.node_times(tf, s) {
+            let (x, u) = g.trajectory.sample(ti);
+            xs.push(x.to_vec());
+            us.push(u.to_vec());
+        }
+        seg_states.push(xs);
+        seg_controls.push(us);
+    }
+    NodeValues {
+        tf_s: tf,
+        seg_states,
+        seg_controls,
+        x_final: t.problem().xf.clone(),
+    }
+}
+
+fn guess_energy(g: &Guess) -> f64 {
+    let tr = &g.trajectory;
+    let mut e = 0.0;
+    for k in 1..tr.len() {
+        let dt = tr.t_s[k] - tr.t_s[k - 1];
+        let a: f64 = tr.controls[k - 1].iter().map(|v| v * v).sum();
+        let b: f64 = tr.controls[k].iter().map(|v| v * v).sum();
+        e += 0.5 * dt * (a + b);
+    }
+    e
+}
+
+/// Minimum signed distance from the continuous path to each obstacle (m), by dense sampling
+/// of the state polynomial refined with golden-section search; and the minimum at the nodes.
+pub fn path_clearance(
+    sol: &ContinuousSolution,
+    obstacles: &[Ellipse],
+    samples_per_interval: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let nn = sol.node_t_s.len();
+    let mut node_min = vec![f64::INFINITY; obstacles.len()];
+    for x in &sol.node_x {
+        for (o, e) in obstacles.iter().enumerate() {
+            node_min[o] = node_min[o].min(e.signed_distance(x[0], x[1]).0);
+        }
+    }
+    // sample times: [0, t_1, …, t_N, tf] subdivided
+    let mut knots = vec![0.0];
+    knots.extend_from_slice(&sol.node_t_s);
+    knots.push(sol.tf_s);
+    let mut ts = Vec::with_capacity((nn + 1) * samples_per_interval + 1);
+    for w in knots.windows(2) {
+        for j in 0..samples_per_interval {
+            ts.push(w[0] + (w[1] - w[0]) * j as f64 / samples_per_interval as f64);
+        }
+    }
+    ts.push(sol.tf_s);
+    let mut x = vec![0.0; 6];
+    let mut dist = |t: f64, e: &Ellipse| {
+        sol.state_at(t, &mut x);
+        e.signed_distance(x[0], x[1]).0
+    };
+    let mut path_min = vec![f64::INFINITY; obstacles.len()];
+    for (o, e) in obstacles.iter().enumerate() {
+        let d: Vec<f64> = ts.iter().map(|&t| dist(t, e)).collect();
+        let mut best = d.iter().cloned().fold(f64::INFINITY, f64::min);
+        // refine every local minimum of the samples
+        for k in 0..d.len() {
+            let left = if k > 0 { d[k - 1] } else { f64::INFINITY };
+            let right = if k + 1 < d.len() {
+                d[k + 1]
+            } else {
+                f64::INFINITY
+            };
+            if d[k] <= left && d[k] <= right && d[k] < best + 0.5 {
+                let (mut a, mut b) = (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
+                let g = 0.5 * (5f64.sqrt() - 1.0);
+                let (mut c, mut dd) = (b - g * (b - a), a + g * (b - a));
+                let (mut fc, mut fd) = (dist(c, e), dist(dd, e));
+                for _ in 0..40 {
+                    if fc < fd {
+                        b = dd;
+                        dd = c;
+                        fd = fc;
+                        c = b - g * (b - a);
+                        fc = dist(c, e);
+                    } else {
+                        a = c;
+                        c = dd;
+                        fc = fd;
+                        dd = a + g * (b - a);
+                        fd = dist(dd, e);
+                    }
+                }
+                best = best.min(fc).min(fd);
+            }
+        }
+        path_min[o] = best;
+    }
+    (node_min, path_min)
+}
+
+/// Plans one objective of a scenario.
+///
+/// # Errors
+/// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
+/// settings. A solve that does not converge is **not** an error: check `status`.
+pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+    let t_start = Instant::now();
+    let obj = match &opts.objective {
+        Some(name) => sc.objective(name).ok_or_else(|| {
+            PlannerError::invalid(
+                "objective",
+                format!(
+                    "no objective named {name:?} in scenario {:?} (has: {})",
+                    sc.name,
+                    sc.objectives
+                        .iter()
+                        .map(|o| o.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })?,
+        None => &sc.objectives[0],
+    };
+    let w = (obj.w1, obj.w2);
+    let formulation = opts.formulation.unwrap_or(sc.planner.formulation);
+    let nodes = opts.nodes.unwrap_or(sc.nodes);
+    let segments = opts.segments.unwrap_or(sc.planner.segments);
+    if segments == 0 || !nodes.is_multiple_of(segments) || nodes / segments < 2 {
+        return Err(PlannerError::invalid(
+            "segments",
+            format!(
+                "{nodes} nodes cannot be split into {segments} equal segments of >= 2 LG points"
+            ),
+        ));
+    }
+    if !(2..=400).contains(&nodes) {
+        return Err(PlannerError::invalid(
+            "nodes",
+            format!("must be in 2..=400, got {nodes}"),
+        ));
+    }
+    let settings = opts.sqp.clone().unwrap_or_else(|| sqp_settings_from(sc));
+    let (vehicle_radius, margin) = match formulation {
+        Formulation::Safe => (sc.hull.circumradius_m(), sc.planner.margin_m),
+        Formulation::Paper => (0.0, 0.0),
+    };
+    let clearance = vehicle_radius + margin;
+    let choice = opts.guess.clone().unwrap_or(match sc.initial_guess {
+        model::GuessKind::Linear => GuessChoice::Linear,
+        model::GuessKind::Spline => GuessChoice::Spline,
+    });
+    let g = match &choice {
+        GuessChoice::Linear => guess::linear(sc),
+        // the spline's waypoints keep the safe clearance plus 0.5 m
+        GuessChoice::Spline => guess::spline(sc, clearance + 0.5),
+        GuessChoice::File(p) => guess::from_csv(p)?,
+    };
+    let tf_ref = g.tf_s;
+    let cost_ref = (w.0 * g.tf_s + w.1 * guess_energy(&g)).max(1e-3);
+    let mut inflation = vec![clearance; sc.obstacles.len()];
+    let mut rounds = Vec::new();
+    let mut z_prev: Option<Vec<f64>> = None;
+    let mut y_prev: Option<(Vec<f64>, Vec<f64>)> = None;
+    let mut iterations = 0;
+    let max_rounds = if formulation == Formulation::Safe {
+        5
+    } else {
+        1
+    };
+    loop {
+        let obstacles: Vec<Ellipse> = sc
+            .obstacles
+            .iter()
+            .zip(&inflation)
+            .map(|(e, &c)| e.inflated(c))
+            .collect();
+        let tr = GpmTranscription::new(
+            ocp(sc, w, obstacles),
+            segments,
+            nodes / segments,
+            tf_ref,
+            cost_ref,
+        )?;
+        let z0 = match &z_prev {
+            Some(z) => z.clone(),
+            None => tr.pack(&node_values_from_guess(&tr, &g))?,
+        };
+        let y0 = y_prev.as_ref().map(|(a, b)| (a.as_slice(), b.as_slice()));
+        let res = sqp::solve_warm(&tr, &z0, y0, &settings)?;
+        iterations += res.stats.n_iter;
+        let values = tr.unpack(&res.z);
+        let sol = ContinuousSolution::new(tr.basis(), &values);
+        let (node_min, path_min) = path_clearance(&sol, &sc.obstacles, 20);
+        let path_clear = path_min
+            .iter()
+            .map(|d| d - vehicle_radius)
+            .fold(f64::INFINITY, f64::min);
+        rounds.push(SafeRound {
+            inflation_m: inflation.clone(),
+            status: res.status,
+            iterations: res.stats.n_iter,
+            min_clearance_path_m: path_clear,
+        });
+        let violated: Vec<usize> = (0..sc.obstacles.len())
+            .filter(|&o| path_min[o] - vehicle_radius < margin - 1e-9)
+            .collect();
+        let done = !res.status.is_success()
+            || formulation == Formulation::Paper
+            || violated.is_empty()
+            || rounds.len() >= max_rounds;
+        if done {
+            let (cost, energy) = tr.physical_cost(&res.z);
+            let mean_tu_n = sol.node_u.iter().map(|u| u[0]).sum::<f64>() / sol.node_u.len() as f64;
+            let node_clear = node_min
+                .iter()
+                .map(|d| d - vehicle_radius)
+                .fold(f64::INFINITY, f64::min);
+            let plan = Plan {
+                scenario: sc.name.clone(),
+                objective: obj.name.clone(),
+                weights: w,
+                guess: g.label.clone(),
+                formulation,
+                nodes,
+                segments,
+                status: res.status,
+                iterations,
+                solve_time_s: t_start.elapsed().as_secs_f64(),
+                tf_s: values.tf_s,
+                cost,
+                energy,
+                mean_tu_n,
+                vehicle_radius_m: vehicle_radius,
+                min_clearance_nodes_m: if sc.obstacles.is_empty() {
+                    f64::INFINITY
+                } else {
+                    node_clear
+                },
+                min_clearance_path_m: if sc.obstacles.is_empty() {
+                    f64::INFINITY
+                } else {
+                    path_clear
+                },
+                clearance_per_obstacle_m: path_min.iter().map(|d| d - vehicle_radius).collect(),
+                max_violation: res.infeasibility,
+                solution: sol,
+                stats: res.stats,
+                history: res.history,
+                rounds,
+            };
+            check_finite(&plan)?;
+            return Ok(plan);
+        }
+        for &o in &violated {
+            inflation[o] += margin - (path_min[o] - vehicle_radius) + 0.02;
+        }
+        z_prev = Some(res.z.clone());
+        y_prev = Some((res.y_eq.clone(), res.y_ineq.clone()));
+        let _ = tr.n();
+    }
+}
+
+fn check_finite(p: &Plan) -> Result<(), PlannerError> {
+    let ok = p.tf_s.is_finite()
+        && p.cost.is_finite()
+        && p.energy.is_finite()
+        && p.solution.node_x.iter().flatten().all(|v| v.is_finite())
+        && p.solution.node_u.iter().flatten().all(|v| v.is_finite());
+    if ok {
+        Ok(())
+    } else {
+        Err(PlannerError::NonFinite {
+            what: "plan result",
+            iter: p.iterations,
+        })
+    }
+}
