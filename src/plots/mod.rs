@@ -1,0 +1,1 @@
+//! Figures (PNG and SVG) of plans and tracked runs, drawn with plotters.
