@@ -1,1 +1,61 @@
 //! Figures (PNG and SVG) of plans and tracked runs, drawn with plotters.
+//!
+//! Every figure function writes the same picture twice, as `<stem>.png` (a bitmap for
+//! reports) and `<stem>.svg` (vector, for papers), and returns the two paths in that order:
+//!
+//! - [`trajectory_figure`]: the x–y plane (m, equal aspect) with the area bounds, the filled
+//!   obstacle ellipses, start and goal, planned paths (solid), tracked paths (dashed) and hull
+//!   outlines along the first planned path (the paper's Figure 1 type);
+//! - [`thrust_figure`]: Tu, Tv (N) and Tr (N·m) against time with the thrust bounds
+//!   (Figure 2 type);
+//! - [`velocity_figure`]: u, v (m/s) and r (rad/s) against time (Figure 3 type);
+//! - [`bar_figure`]: one bar per scenario or objective, e.g. average thrust or speed
+//!   (Figures 4 and 5 type).
+//!
+//! Input is checked before anything is drawn: an empty list of series, an empty or
+//! non-finite trajectory, a non-finite bound or value, or a directory that does not exist is a
+//! [`PlotError`] naming the file and the reason; nothing panics on bad data. Both pictures
+//! are rendered completely (the PNG into a temporary file next to the target) before either
+//! target is replaced, so a failure leaves no partial figure behind.
+//!
+//! Text is drawn with the Ubuntu Light face from `epaint_default_fonts`, registered with
+//! plotters once per process, so no system fonts (and no display) are needed.
+
+mod bars;
+mod error;
+mod geometry;
+mod output;
+mod style;
+mod timeseries;
+mod trajectory;
+mod validate;
+
+#[cfg(test)]
+mod test_util;
+
+pub use bars::{MAX_BARS, bar_figure};
+pub use error::PlotError;
+pub use timeseries::{thrust_figure, velocity_figure};
+pub use trajectory::{MAX_HULL_OUTLINES, trajectory_figure};
+
+use model::Trajectory;
+
+/// One drawn trajectory and its legend label.
+#[derive(Debug, Clone, Copy)]
+pub struct Series<'a> {
+    /// Legend label (may be empty: then the series has no legend entry).
+    pub label: &'a str,
+    /// The samples to draw; must pass [`Trajectory::check`].
+    pub traj: &'a Trajectory,
+}
+
+/// One bar of a [`bar_figure`].
+#[derive(Debug, Clone, Copy)]
+pub struct Bar<'a> {
+    /// Label under the bar (scenario or objective name).
+    pub label: &'a str,
+    /// Bar height in the unit named by the figure's y label; must be finite.
+    pub value: f64,
+}
+#[cfg(test)]
+mod tests;
