@@ -15,6 +15,15 @@
 //! - [`certify()`] (`certify.rs`): minimum hull clearance to every obstacle over the whole
 //!   continuous path, and the first contact, with a bound that cannot miss a contact
 //!   between samples.
+//!
+//! # Step
+//!
+//! One plant step is [`SimSettings::dt_s`] (default 0.01 s, allowed 1e-4 ..= 0.1 s), split
+//! into [`SimSettings::substeps`] rapier steps (default 1, allowed 1 ..= 100), each with
+//! [`SimSettings::solver_iterations`] solver substeps (default 4, allowed 1 ..= 64). At the
+//! defaults the position follows an RK4 integration of the model to 4e-6 m over 60 s, at
+//! second order in the step; measured speed and the convergence table are in
+//! `docs/BENCHMARKS.md`.
 
 #![deny(clippy::float_cmp)]
 

@@ -106,9 +106,10 @@ fn explicit_scheme_is_first_order() {
 fn convergence_table() {
     let dts = [0.04, 0.02, 0.01, 0.005, 0.0025];
     println!(
-        "| scheme | solver substeps k | dt = {} |",
+        "| scheme | solver iterations k | dt = {} | order |",
         dts.map(|d| d.to_string()).join(" | dt = ")
     );
+    println!("|---|---|{}", "---|".repeat(dts.len() + 1));
     for scheme in [
         ForceScheme::Explicit,
         ForceScheme::Rk4Target,
@@ -129,7 +130,7 @@ fn convergence_table() {
                 .collect();
             let o = (e[e.len() - 2] / e[e.len() - 1]).log2();
             let cells: Vec<String> = e.iter().map(|v| format!("{v:.2e}")).collect();
-            println!("| {scheme:?} | {k} | {} | order {o:.2}", cells.join(" | "));
+            println!("| {scheme:?} | {k} | {} | {o:.2} |", cells.join(" | "));
         }
     }
 }
