@@ -14,8 +14,6 @@
 
 use std::process::ExitCode;
 
-use model::ScenarioError;
-
 /// How a command ended; each variant is one process exit code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
@@ -26,7 +24,6 @@ pub enum Status {
     /// Exit 2: invalid input (scenario file or command line).
     InvalidInput,
     /// Exit 3: the planner ran but did not converge.
-    #[allow(dead_code)] // used by `plan`/`run`/`paper`, which are being built
     NotConverged,
 }
 
@@ -48,34 +45,12 @@ impl From<Status> for ExitCode {
     }
 }
 
-/// An error caused by the user's input rather than by the program (a bad argument, an
-/// objective name the scenario does not define, ...). Wrap such errors in it, or build them
-/// with [`invalid_input`], so that they exit with code 2.
-#[derive(Debug)]
-pub struct InvalidInput(pub String);
-
-impl std::fmt::Display for InvalidInput {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for InvalidInput {}
-
-/// An [`anyhow::Error`] that maps to exit code 2.
-#[allow(dead_code)] // used by the commands that are being built
-pub fn invalid_input(msg: impl Into<String>) -> anyhow::Error {
-    anyhow::Error::new(InvalidInput(msg.into()))
-}
-
-/// The exit status an error maps to: [`Status::InvalidInput`] when any error in its chain is
-/// a [`ScenarioError`] (unreadable, unparsable or invalid scenario) or an [`InvalidInput`],
-/// otherwise [`Status::Internal`].
+/// The exit status an error maps to: [`Status::InvalidInput`] when the error is the user's
+/// fault ([`auv::error::is_user_error`]: an unreadable, unparsable or invalid scenario, an
+/// invalid option or guess file, an output directory in the way), otherwise
+/// [`Status::Internal`].
 pub fn status_of(err: &anyhow::Error) -> Status {
-    let user_fault = err
-        .chain()
-        .any(|e| e.is::<ScenarioError>() || e.is::<InvalidInput>());
-    if user_fault {
+    if auv::error::is_user_error(err) {
         Status::InvalidInput
     } else {
         Status::Internal
@@ -117,6 +92,8 @@ pub fn finish(result: anyhow::Result<Status>) -> ExitCode {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use auv::error::invalid_input;
+    use model::ScenarioError;
 
     #[test]
     fn codes_are_the_documented_ones() {

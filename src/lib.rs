@@ -1,8 +1,22 @@
-//! Library side of the `auv` package: the parts of the command line that tests and other
-//! front ends (the optional viewer) reuse.
+//! Library side of the `auv` package: the pipeline behind the command line, which tests and
+//! other front ends (the optional viewer) reuse.
 //!
+//! - [`pipeline`]: one case end to end (plan → certify → track in both modes).
+//! - [`report`]: the CSV files and the text of a plan.
+//! - [`output`]: writing outputs whole or not at all (temporary names, then rename).
+//! - [`progress`]: a progress bar on a terminal, plain lines otherwise.
+//! - [`paper`]: the paper's three scenarios, its published numbers and the IPOPT reference.
+//! - [`error`]: which errors are the user's fault (exit code 2).
 //! - [`plots`]: figures (PNG and SVG) of plans and tracked runs.
 
 #![deny(clippy::float_cmp)]
 
+pub mod artifacts;
+pub mod error;
+pub mod figures;
+pub mod output;
+pub mod paper;
+pub mod pipeline;
 pub mod plots;
+pub mod progress;
+pub mod report;

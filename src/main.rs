@@ -27,7 +27,7 @@ use clap::{Parser, Subcommand};
         on Gauss Pseudospectral Method\").",
     after_help = "Exit status: 0 success, 1 internal failure, 2 invalid input (scenario file or \
         arguments), 3 plan did not converge.\n\n\
-        Start with:\n    auv check scenarios/*.toml\n\n\
+        Start with:\n    auv check scenarios/*.toml\n    auv paper\n\n\
         See README.md for the scenario format."
 )]
 struct Cli {
@@ -41,6 +41,9 @@ enum Command {
     // Each command's help text sits on its `Args` struct (a doc comment here would
     // override it).
     Check(commands::check::Args),
+    Plan(commands::plan::Args),
+    Run(commands::run::Args),
+    Paper(commands::paper::Args),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +61,9 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Check(args) => commands::check::run(args),
+        Command::Plan(args) => commands::plan::run(args),
+        Command::Run(args) => commands::run::run(args),
+        Command::Paper(args) => commands::paper::run(args),
     };
     exit::finish(result)
 }

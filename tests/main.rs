@@ -4,8 +4,12 @@
 #![deny(clippy::float_cmp)]
 
 mod cli;
+mod paper;
+mod plan;
+mod run;
 mod scenarios;
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -51,4 +55,86 @@ pub fn assert_no_panic(stdout: &str, stderr: &str) {
             "the binary panicked:\n{text}"
         );
     }
+}
+
+/// A fresh, empty scratch directory for one test (removed first if a previous run left it).
+pub fn scratch_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("auv-e2e-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir)
+        .unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+    dir
+}
+
+/// A CSV file: its header line's cells and its rows as column → cell maps.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<HashMap<String, String>>) {
+    let mut r = csv::Reader::from_path(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let header: Vec<String> = r
+        .headers()
+        .unwrap_or_else(|e| panic!("{}: no header: {e}", path.display()))
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            let rec = rec.unwrap_or_else(|e| panic!("{}: bad row: {e}", path.display()));
+            header
+                .iter()
+                .cloned()
+                .zip(rec.iter().map(str::to_string))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// A cell parsed as a number, with the file and column in the panic message.
+pub fn num(row: &HashMap<String, String>, column: &str) -> f64 {
+    let cell = row
+        .get(column)
+        .unwrap_or_else(|| panic!("no column {column:?} in {row:?}"));
+    cell.parse()
+        .unwrap_or_else(|_| panic!("column {column:?}: not a number: {cell:?}"))
+}
+
+/// The first line of a file.
+pub fn first_line(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
+/// The paper scenario's text with `nodes` replaced and extra TOML appended (tables only:
+/// the built-in file ends with an array of tables).
+pub fn paper_variant(nodes: usize, extra: &str) -> String {
+    let text = model::scenario::PAPER_TOML.replace("nodes = 50\n", &format!("nodes = {nodes}\n"));
+    assert!(
+        text.contains(&format!("nodes = {nodes}\n")),
+        "nodes line not found"
+    );
+    format!("{text}\n{extra}\n")
+}
+
+/// The exact header of plan.csv and plan_dense.csv.
+pub const TRAJECTORY_HEADER: &str = "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,tv_n,tr_nm";
+
+/// The exact header of `auv plan`'s summary.csv.
+pub const PLAN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,nodes,status,\
+iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\
+min_clearance_path_m,max_violation";
+
+/// The exact header of `auv run`'s and `auv paper`'s summary.csv.
+pub const RUN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,nodes,status,\
+iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\
+min_clearance_path_m,max_violation,tracker,terminal_pos_err_m,terminal_heading_err_rad,\
+rms_cross_track_m,max_cross_track_m,min_clearance_sim_m,collisions,energy_used";
+
+/// A successful planner status.
+pub fn is_success(status: &str) -> bool {
+    status == "converged" || status == "acceptable"
 }

@@ -4,4 +4,8 @@
 //! and `run(&Args) -> anyhow::Result<crate::exit::Status>`. Adding a command means one file
 //! here, one variant in `Command` and one match arm in `main.rs`.
 
+pub mod args;
 pub mod check;
+pub mod paper;
+pub mod plan;
+pub mod run;

@@ -1,0 +1,110 @@
+//! The files of one case in an output directory, and the one-line account of a case.
+//!
+//! ```text
+//! <dir>/plan.csv              node values               (report::TRAJECTORY_HEADER)
+//! <dir>/plan_dense.csv        Plan::dense(1000)         (same columns)
+//! <dir>/track_open-loop.csv   tracked run, open loop    (tracker::CSV_HEADER)
+//! <dir>/track_pd.csv          tracked run, PD           (tracker::CSV_HEADER)
+//! <dir>/trajectory.{png,svg}  plane with obstacles, hull outlines, planned and tracked paths
+//! <dir>/thrust.{png,svg}      planned and PD-applied thrust against time
+//! <dir>/velocity.{png,svg}    planned and PD-tracked u, v, r against time
+//! ```
+//!
+//! A plan that did not converge gets `plan.csv`, `plan_dense.csv` and the figures of the
+//! plan only (it is not tracked).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use model::Scenario;
+use tracker::Mode;
+
+use crate::figures;
+use crate::pipeline::{self, CaseResult};
+use crate::report;
+
+/// File name of the tracked run of `mode`: `track_open-loop.csv`, `track_pd.csv`.
+pub fn track_file(mode: Mode) -> String {
+    format!("track_{}.csv", mode.as_str())
+}
+
+/// The CSV files a converged case writes, in order.
+pub fn csv_files() -> Vec<String> {
+    let mut v = vec!["plan.csv".to_string(), "plan_dense.csv".to_string()];
+    v.extend(Mode::ALL.iter().map(|&m| track_file(m)));
+    v
+}
+
+fn write(path: &Path, content: &[u8]) -> anyhow::Result<PathBuf> {
+    fs::write(path, content).with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(path.to_path_buf())
+}
+
+/// Writes a case's files into `dir` (created), titled `title` in the figures; returns the
+/// paths written.
+///
+/// # Errors
+/// I/O errors, and figure errors.
+pub fn write_case(
+    dir: &Path,
+    sc: &Scenario,
+    title: &str,
+    case: &CaseResult,
+) -> anyhow::Result<Vec<PathBuf>> {
+    fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create directory", dir.display()))?;
+    let mut written = vec![
+        write(
+            &dir.join("plan.csv"),
+            report::trajectory_csv(&case.plan.node_trajectory()).as_bytes(),
+        )?,
+        write(
+            &dir.join("plan_dense.csv"),
+            report::trajectory_csv(&case.plan.dense(pipeline::DENSE_CSV_SAMPLES)).as_bytes(),
+        )?,
+    ];
+    for run in &case.tracks {
+        let mut buf = Vec::new();
+        run.write_csv(&mut buf)
+            .context("formatting a tracked run")?;
+        written.push(write(&dir.join(track_file(run.metrics.mode)), &buf)?);
+    }
+    written.extend(figures::case_figures(dir, sc, title, case)?);
+    Ok(written)
+}
+
+/// One line on a case: plan, certifier, tracking.
+pub fn case_line(name: &str, case: &CaseResult) -> String {
+    let p = &case.plan;
+    let mut s = format!(
+        "{name}: {} after {} iterations in {:.2} s, tf {:.3} s, J {:.4}; certifier: {}",
+        p.status.as_str(),
+        p.iterations,
+        p.solve_time_s,
+        p.tf_s,
+        p.cost,
+        report::certification_text(&case.certification)
+    );
+    if case.tracks.is_empty() {
+        s.push_str("; not tracked (the plan did not converge)");
+    }
+    for run in &case.tracks {
+        let m = &run.metrics;
+        s.push_str(&format!(
+            "; {}: terminal error {:.4} m, {} collisions",
+            m.mode,
+            m.terminal().pos_err_m,
+            m.n_collisions()
+        ));
+    }
+    s
+}
+
+/// The summary rows of a case: one per tracker mode.
+pub fn summary_rows(case: &CaseResult) -> Vec<Vec<String>> {
+    Mode::ALL
+        .iter()
+        .map(|&mode| report::run_values(&case.plan, mode, case.track(mode).map(|r| &r.metrics)))
+        .collect()
+}

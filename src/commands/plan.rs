@@ -1,0 +1,124 @@
+//! `auv plan`: plan one objective of one scenario and write the plan.
+
+use std::io::Write as _;
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use auv::{output, pipeline, report};
+use planner::PlanOptions;
+
+use super::args::{self, FormulationArg};
+use crate::exit::{self, Status};
+
+/// Arguments of `auv plan`.
+#[derive(Debug, clap::Args)]
+#[command(
+    about = "Plan a trajectory for one scenario and objective, and write it as CSV",
+    long_about = "Plan a trajectory for one scenario and objective.\n\n\
+        Prints the solver status, SQP iterations, solve time, final time tf, the cost J, the \
+        thrust energy, the mean surge thrust Tu, the minimum clearance at the nodes and over \
+        the continuous path, and the largest constraint violation. Writes three files into \
+        the output directory:\n\n  \
+        plan.csv        node values (start, every Legendre-Gauss point, goal)\n  \
+        plan_dense.csv  the continuous solution sampled at 1000 equally spaced times\n  \
+        summary.csv     one row: scenario,objective,guess,formulation,nodes,status,\n                  \
+        iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,\n                  \
+        min_clearance_nodes_m,min_clearance_path_m,max_violation\n\n\
+        The trajectory files have the columns t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,\
+        tv_n,tr_nm. A plan that did not converge is still written, with its status \
+        (max_iterations, max_time, infeasible, qp_failed, numerical_error) in summary.csv, \
+        and the command exits with 3. Clearances are distances to the obstacles minus the \
+        hull circumradius (formulation safe) or of the point vehicle (formulation paper).",
+    after_help = "Exit status: 0 the plan converged (status converged or acceptable), 3 it did \
+        not (files written anyway), 2 invalid input (scenario file, option, guess file), \
+        1 internal failure.\n\n\
+        Examples:\n    auv plan scenarios/paper.toml\n    \
+        auv plan scenarios/paper.toml --objective joint --guess linear --out /tmp/joint\n    \
+        auv plan scenarios/paper.toml --guess reports/plan/paper/min-time/plan.csv"
+)]
+pub struct Args {
+    /// Scenario file (TOML; see README.md for the format).
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: PathBuf,
+
+    /// Objective to plan for, by name (default: the scenario's first objective).
+    #[arg(long, value_name = "NAME")]
+    pub objective: Option<String>,
+
+    /// Initial guess: `linear`, `spline`, or a CSV of node values with the columns of
+    /// plan.csv (default: the scenario's `initial_guess`).
+    #[arg(long, value_name = "linear|spline|FILE.csv")]
+    pub guess: Option<String>,
+
+    /// Number of Legendre-Gauss points, 2..=400 (default: the scenario's `nodes`).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(2..=400))]
+    pub nodes: Option<u16>,
+
+    /// Obstacle formulation (default: the scenario's `planner.formulation`).
+    #[arg(long, value_enum)]
+    pub formulation: Option<FormulationArg>,
+
+    /// Output directory, created if needed; the three files in it are replaced
+    /// [default: reports/plan/<scenario>/<objective>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `auv plan`.
+///
+/// # Errors
+/// Invalid input (scenario, objective, guess file, output path) and internal failures; a
+/// plan that did not converge is `Ok(Status::NotConverged)`.
+pub fn run(a: &Args) -> anyhow::Result<Status> {
+    let sc = args::load(&a.scenario)?;
+    let objective = args::objective(&sc, &a.scenario, a.objective.as_deref())?.to_string();
+    let guess = args::guess(a.guess.as_deref())?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| args::case_dir(&PathBuf::from("reports/plan"), &sc.name, &objective));
+    if out.exists() && !out.is_dir() {
+        return Err(auv::error::invalid_input(format!(
+            "--out {}: exists and is not a directory",
+            out.display()
+        )));
+    }
+    let opts = PlanOptions {
+        objective: Some(objective),
+        guess,
+        nodes: a.nodes.map(usize::from),
+        formulation: a.formulation.map(Into::into),
+        ..Default::default()
+    };
+    let plan = pipeline::plan(&sc, &opts)?;
+    let nodes = report::trajectory_csv(&plan.node_trajectory());
+    let dense = report::trajectory_csv(&plan.dense(pipeline::DENSE_CSV_SAMPLES));
+    let summary = report::table_csv(&report::PLAN_COLUMNS, &[report::plan_values(&plan)])
+        .context("formatting summary.csv")?;
+    output::write_files(
+        &out,
+        &[
+            ("plan.csv", nodes.as_bytes()),
+            ("plan_dense.csv", dense.as_bytes()),
+            ("summary.csv", &summary),
+        ],
+    )?;
+    let mut stdout = std::io::stdout().lock();
+    write!(stdout, "{}", report::plan_text(&plan)).context("writing to stdout")?;
+    writeln!(
+        stdout,
+        "  wrote             {}/{{plan.csv, plan_dense.csv, summary.csv}}",
+        out.display()
+    )
+    .context("writing to stdout")?;
+    stdout.flush().context("writing to stdout")?;
+    if plan.status.is_success() {
+        Ok(Status::Success)
+    } else {
+        exit::print_error(format_args!(
+            "the plan did not converge (status {}); the files were written with that status",
+            plan.status.as_str()
+        ));
+        Ok(Status::NotConverged)
+    }
+}

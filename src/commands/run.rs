@@ -1,0 +1,193 @@
+//! `auv run`: plan, certify and track every objective of one or more scenarios.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use auv::artifacts;
+use auv::error::invalid_input;
+use auv::output::StagedDir;
+use auv::pipeline::{self, CaseResult};
+use auv::progress::Progress;
+use auv::report;
+use model::Scenario;
+use planner::PlanOptions;
+
+use super::args;
+use crate::exit::{self, Status};
+
+/// Arguments of `auv run`.
+#[derive(Debug, clap::Args)]
+#[command(
+    about = "Plan, certify and track scenarios in the simulation; write CSVs, figures and a summary",
+    long_about = "For each scenario file and each of its objectives (or only --objective): plan the \
+        trajectory, certify the continuous planned path against the obstacles with the exact \
+        hull geometry, and track the plan in the rapier2d simulation twice, open loop (the \
+        planned thrust only) and with the PD corrector.\n\n\
+        Output, written under a temporary name next to DIR and renamed into place at the end \
+        (all or nothing):\n\n  \
+        DIR/summary.csv        one row per scenario x objective x tracker mode: the columns \
+        of `auv plan`'s summary.csv, then tracker,terminal_pos_err_m,terminal_heading_err_rad,\
+        rms_cross_track_m,max_cross_track_m,min_clearance_sim_m,collisions,energy_used\n  \
+        DIR/certificates.csv   per plan: the certifier's hull contact and clearances\n  \
+        DIR/<scenario>/<objective>/  plan.csv, plan_dense.csv, track_open-loop.csv, \
+        track_pd.csv, trajectory/thrust/velocity figures (.png and .svg)\n\n\
+        A plan that did not converge is reported with its status, certified but not tracked \
+        (its tracker columns are empty), and the command exits with 3. An existing non-empty \
+        DIR is refused unless --force is given; then it is replaced whole.",
+    after_help = "Exit status: 0 every plan converged, 3 some did not (results written anyway), \
+        2 invalid input (scenario file, option, guess file, DIR in the way), 1 internal failure.\n\n\
+        Example:\n    auv run scenarios/*.toml --out reports/run --force"
+)]
+pub struct Args {
+    /// Scenario files (TOML; see README.md for the format).
+    #[arg(required = true, value_name = "SCENARIO.toml")]
+    pub scenarios: Vec<PathBuf>,
+
+    /// Plan only this objective (every scenario must have it; default: all objectives).
+    #[arg(long, value_name = "NAME")]
+    pub objective: Option<String>,
+
+    /// Initial guess: `linear`, `spline`, or a CSV of node values with the columns of
+    /// plan.csv (default: each scenario's `initial_guess`).
+    #[arg(long, value_name = "linear|spline|FILE.csv")]
+    pub guess: Option<String>,
+
+    /// Output directory [default: reports/run].
+    #[arg(long, value_name = "DIR", default_value = "reports/run")]
+    pub out: PathBuf,
+
+    /// Replace an existing non-empty output directory whole.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Loads every file; reports every invalid one before giving up.
+fn load_all(files: &[PathBuf]) -> anyhow::Result<Vec<Scenario>> {
+    let mut scenarios = Vec::with_capacity(files.len());
+    let mut errors = Vec::new();
+    for f in files {
+        match args::load(f) {
+            Ok(sc) => scenarios.push(sc),
+            Err(e) => errors.push(e),
+        }
+    }
+    match errors.len() {
+        0 => Ok(scenarios),
+        1 => Err(errors.remove(0)),
+        n => {
+            for e in &errors {
+                exit::print_error(exit::message(e));
+            }
+            Err(invalid_input(format!(
+                "{n} of {} scenario files are invalid",
+                files.len()
+            )))
+        }
+    }
+}
+
+/// Runs `auv run`.
+///
+/// # Errors
+/// Invalid input before any work starts; internal failures abort the run and leave DIR
+/// untouched.
+pub fn run(a: &Args) -> anyhow::Result<Status> {
+    let scenarios = load_all(&a.scenarios)?;
+    let mut seen = HashSet::new();
+    let mut cases: Vec<(usize, String)> = Vec::new();
+    for (k, sc) in scenarios.iter().enumerate() {
+        if !seen.insert(sc.name.as_str()) {
+            return Err(invalid_input(format!(
+                "{}: name: scenario name {:?} is used by another file on the command line; \
+                 outputs go to DIR/<scenario>/, so names must differ",
+                a.scenarios[k].display(),
+                sc.name
+            )));
+        }
+        match &a.objective {
+            Some(name) => {
+                args::objective(sc, &a.scenarios[k], Some(name))?;
+                cases.push((k, name.clone()));
+            }
+            None => cases.extend(sc.objectives.iter().map(|o| (k, o.name.clone()))),
+        }
+    }
+    let guess = args::guess(a.guess.as_deref())?;
+    let staged = StagedDir::new(&a.out, a.force)?;
+    let mut progress = Progress::new(cases.len());
+    let mut results: Vec<CaseResult> = Vec::with_capacity(cases.len());
+    for (k, objective) in &cases {
+        let sc = &scenarios[*k];
+        let name = format!("{}/{objective}", sc.name);
+        let opts = PlanOptions {
+            objective: Some(objective.clone()),
+            guess: guess.clone(),
+            ..Default::default()
+        };
+        let case = pipeline::run_case(sc, &opts, &mut |stage| progress.stage(&name, stage))?;
+        let dir = args::case_dir(staged.path(), &sc.name, objective);
+        artifacts::write_case(&dir, sc, &name, &case)?;
+        progress.line(&artifacts::case_line(&name, &case));
+        progress.inc();
+        results.push(case);
+    }
+    progress.finish();
+    write_tables(staged.path(), &results)?;
+    let out = staged.commit()?;
+    finish(&out, &results)
+}
+
+/// `summary.csv` and `certificates.csv` of a set of cases.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_tables(dir: &Path, results: &[CaseResult]) -> anyhow::Result<()> {
+    let rows: Vec<Vec<String>> = results.iter().flat_map(artifacts::summary_rows).collect();
+    let summary =
+        report::table_csv(&report::run_columns(), &rows).context("formatting summary.csv")?;
+    let path = dir.join("summary.csv");
+    std::fs::write(&path, summary).with_context(|| format!("{}: cannot write", path.display()))?;
+    let rows: Vec<Vec<String>> = results
+        .iter()
+        .map(|c| report::certificate_values(&c.plan, &c.certification))
+        .collect();
+    let certs = report::table_csv(&report::CERTIFICATE_COLUMNS, &rows)
+        .context("formatting certificates.csv")?;
+    let path = dir.join("certificates.csv");
+    std::fs::write(&path, certs).with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(())
+}
+
+/// The closing line and the exit status.
+pub fn finish(out: &Path, results: &[CaseResult]) -> anyhow::Result<Status> {
+    let failed: Vec<String> = results
+        .iter()
+        .filter(|c| !c.converged())
+        .map(|c| {
+            format!(
+                "{}/{} ({})",
+                c.plan.scenario,
+                c.plan.objective,
+                c.plan.status.as_str()
+            )
+        })
+        .collect();
+    println!(
+        "wrote {} ({} plans, {} converged; summary.csv, certificates.csv)",
+        out.display(),
+        results.len(),
+        results.len() - failed.len()
+    );
+    if failed.is_empty() {
+        Ok(Status::Success)
+    } else {
+        exit::print_error(format_args!(
+            "{} of {} plans did not converge: {}",
+            failed.len(),
+            results.len(),
+            failed.join(", ")
+        ));
+        Ok(Status::NotConverged)
+    }
+}

@@ -1,0 +1,165 @@
+//! Which figures the pipeline draws, through [`crate::plots`].
+//!
+//! Per case ([`case_figures`]): `trajectory` (obstacles, hull outlines along the plan, the
+//! planned path and both tracked paths), `thrust` (planned and PD-applied Tu, Tv, Tr with
+//! the bounds) and `velocity` (planned and PD-tracked u, v, r). Tracked runs are thinned to
+//! at most [`MAX_TRACK_SAMPLES`] samples for drawing.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use model::{Scenario, Trajectory};
+use tracker::Mode;
+
+use crate::pipeline::{self, CaseResult};
+use crate::plots::{self, Bar, Series};
+
+/// Most samples of a tracked run drawn in a figure.
+pub const MAX_TRACK_SAMPLES: usize = 2000;
+
+/// Interval between hull outlines on the trajectory figure: about 12 outlines per plan,
+/// at least 2 s apart.
+pub fn hull_every_s(tf_s: f64) -> f64 {
+    (tf_s / 12.0).max(2.0)
+}
+
+/// The per-case file stems, without extension.
+pub const CASE_FIGURES: [&str; 3] = ["trajectory", "thrust", "velocity"];
+
+/// Draws the figures of one case into `dir`; returns the files written.
+///
+/// # Errors
+/// The figure module's, with the file named.
+pub fn case_figures(
+    dir: &Path,
+    sc: &Scenario,
+    title: &str,
+    case: &CaseResult,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let planned = case.plan.dense(pipeline::DENSE_CSV_SAMPLES);
+    let tracked: Vec<(Mode, Trajectory)> = case
+        .tracks
+        .iter()
+        .map(|r| {
+            (
+                r.metrics.mode,
+                pipeline::tracked_trajectory(r, MAX_TRACK_SAMPLES),
+            )
+        })
+        .collect();
+    let labels: Vec<String> = tracked
+        .iter()
+        .map(|(m, _)| format!("tracked ({m})"))
+        .collect();
+    let plan_series = [Series {
+        label: "planned",
+        traj: &planned,
+    }];
+    let tracked_series: Vec<Series<'_>> = tracked
+        .iter()
+        .zip(&labels)
+        .map(|((_, t), l)| Series { label: l, traj: t })
+        .collect();
+    let mut written = Vec::new();
+    written.extend(
+        plots::trajectory_figure(
+            &dir.join("trajectory"),
+            &format!("{title}: trajectory"),
+            sc,
+            &plan_series,
+            &tracked_series,
+            hull_every_s(case.plan.tf_s),
+        )
+        .context("drawing the trajectory figure")?,
+    );
+    // planned and PD: the open-loop thrust is the plan's
+    let mut ts = plan_series.to_vec();
+    ts.extend(
+        tracked
+            .iter()
+            .zip(&labels)
+            .filter(|((m, _), _)| *m == Mode::Pd)
+            .map(|((_, t), l)| Series { label: l, traj: t }),
+    );
+    written.extend(
+        plots::thrust_figure(
+            &dir.join("thrust"),
+            &format!("{title}: thrust"),
+            &ts,
+            sc.bounds.thrust_lb,
+            sc.bounds.thrust_ub,
+        )
+        .context("drawing the thrust figure")?,
+    );
+    written.extend(
+        plots::velocity_figure(&dir.join("velocity"), &format!("{title}: velocities"), &ts)
+            .context("drawing the velocity figure")?,
+    );
+    Ok(written)
+}
+
+/// A trajectory figure of several plans on one plane (no hull outlines).
+///
+/// # Errors
+/// The figure module's.
+pub fn plans_figure(
+    stem: &Path,
+    title: &str,
+    sc: &Scenario,
+    plans: &[(&str, &Trajectory)],
+) -> anyhow::Result<Vec<PathBuf>> {
+    let series: Vec<Series<'_>> = plans
+        .iter()
+        .map(|(label, traj)| Series { label, traj })
+        .collect();
+    Ok(plots::trajectory_figure(stem, title, sc, &series, &[], 0.0)
+        .with_context(|| format!("drawing {}", stem.display()))?
+        .to_vec())
+}
+
+/// A thrust figure of several plans.
+///
+/// # Errors
+/// The figure module's.
+pub fn thrust_compare(
+    stem: &Path,
+    title: &str,
+    sc: &Scenario,
+    plans: &[(&str, &Trajectory)],
+) -> anyhow::Result<Vec<PathBuf>> {
+    let series: Vec<Series<'_>> = plans
+        .iter()
+        .map(|(label, traj)| Series { label, traj })
+        .collect();
+    Ok(plots::thrust_figure(
+        stem,
+        title,
+        &series,
+        sc.bounds.thrust_lb,
+        sc.bounds.thrust_ub,
+    )
+    .with_context(|| format!("drawing {}", stem.display()))?
+    .to_vec())
+}
+
+/// A bar chart.
+///
+/// # Errors
+/// The figure module's.
+pub fn bars(
+    stem: &Path,
+    title: &str,
+    y_label: &str,
+    bars: &[(String, f64)],
+) -> anyhow::Result<Vec<PathBuf>> {
+    let b: Vec<Bar<'_>> = bars
+        .iter()
+        .map(|(label, value)| Bar {
+            label,
+            value: *value,
+        })
+        .collect();
+    Ok(plots::bar_figure(stem, title, y_label, &b)
+        .with_context(|| format!("drawing {}", stem.display()))?
+        .to_vec())
+}

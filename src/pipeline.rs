@@ -1,0 +1,241 @@
+//! One case end to end: plan a scenario's objective, certify the continuous path, track
+//! the plan in the simulation in both modes.
+//!
+//! ```text
+//! planner::plan ──► Plan ──► reference = Plan::dense(n)      (n: one sample per ≤ 20 ms)
+//!                              ├─► sim::certify(reference, hull)     exact hull clearance
+//!                              ├─► sim::certify(reference, point)    does the path itself cut in?
+//!                              └─► tracker::track(SimAuv, reference, open-loop | pd)
+//! ```
+//!
+//! The certifier proves the clearance of the piecewise-linear path through the reference
+//! samples (see [`sim::certify()`]); at 20 ms spacing that path is within a few micrometres
+//! of the planner's state polynomial. The tracked runs use the same reference, the
+//! scenario's `[sim]` and `[tracker]` settings and the exact hull–obstacle distance of the
+//! sim crate as their clearance. A plan that did not converge is certified but not
+//! tracked.
+
+use anyhow::Context as _;
+use model::{Hull, Scenario, State, Trajectory};
+use planner::{Plan, PlanOptions};
+use sim::{Certificate, CertifySettings, HullShape, SimAuv};
+use tracker::{Mode, TrackResult, TrackSettings};
+
+/// Sample spacing of the reference trajectory, s.
+pub const REFERENCE_SPACING_S: f64 = 0.02;
+
+/// Fewest samples of the reference trajectory.
+pub const REFERENCE_MIN_SAMPLES: usize = 1000;
+
+/// Most samples of the reference trajectory (a 2000 s plan at 20 ms).
+pub const REFERENCE_MAX_SAMPLES: usize = 100_001;
+
+/// Samples of `plan.dense` in `plan_dense.csv`.
+pub const DENSE_CSV_SAMPLES: usize = 1000;
+
+/// Path point below which the reference point counts as inside an obstacle, m: deeper than
+/// the planner's feasibility tolerance at an active node constraint.
+pub const CUT_TOL_M: f64 = 1e-6;
+
+/// Plans one objective of a scenario.
+///
+/// # Errors
+/// The planner's errors, with context naming the scenario; invalid options (unknown
+/// objective, bad node count, unreadable guess file) count as invalid input
+/// ([`crate::error::is_user_error`]). Not converging is not an error.
+pub fn plan(sc: &Scenario, opts: &PlanOptions) -> anyhow::Result<Plan> {
+    planner::plan(sc, opts).with_context(|| {
+        format!(
+            "planning scenario {:?}, objective {:?}",
+            sc.name,
+            opts.objective
+                .as_deref()
+                .unwrap_or_else(|| sc.objectives[0].name.as_str())
+        )
+    })
+}
+
+/// The plan sampled for certification and tracking: one sample per
+/// [`REFERENCE_SPACING_S`] or less, between [`REFERENCE_MIN_SAMPLES`] and
+/// [`REFERENCE_MAX_SAMPLES`].
+pub fn reference(plan: &Plan) -> Trajectory {
+    let n = (plan.tf_s / REFERENCE_SPACING_S).ceil() + 1.0;
+    let n = if n.is_finite() { n as usize } else { 0 };
+    plan.dense(n.clamp(REFERENCE_MIN_SAMPLES, REFERENCE_MAX_SAMPLES))
+}
+
+/// What the certifier says about a path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Certification {
+    /// Samples of the certified path.
+    pub samples: usize,
+    /// With the scenario's hull.
+    pub hull: Certificate,
+    /// With a point vehicle at the body origin: the path itself.
+    pub point: Certificate,
+}
+
+impl Certification {
+    /// True when the hull touches no obstacle anywhere on the path.
+    pub fn hull_clear(&self) -> bool {
+        self.hull.is_clear()
+    }
+
+    /// The smallest hull clearance, m (`None` without obstacles).
+    pub fn hull_min_clearance_m(&self) -> Option<f64> {
+        self.hull.min_clearance.map(|c| c.clearance_m)
+    }
+
+    /// The smallest clearance of the path itself (point vehicle), m.
+    pub fn point_min_clearance_m(&self) -> Option<f64> {
+        self.point.min_clearance.map(|c| c.clearance_m)
+    }
+
+    /// True when the path itself enters an obstacle by more than [`CUT_TOL_M`]: a plan
+    /// whose obstacle constraints hold only at the nodes cuts in between them.
+    pub fn path_cuts_obstacle(&self) -> bool {
+        self.point_min_clearance_m().is_some_and(|c| c < -CUT_TOL_M)
+    }
+}
+
+/// Certifies the continuous path of `reference` for the scenario's hull and for a point.
+///
+/// # Errors
+/// The certifier's, for a malformed trajectory (a bug here).
+pub fn certify(sc: &Scenario, reference: &Trajectory) -> anyhow::Result<Certification> {
+    let settings = CertifySettings::default();
+    let hull = sim::certify(
+        reference,
+        &HullShape::from_hull(&sc.hull),
+        &sc.obstacles,
+        &settings,
+    )
+    .context("certifying the planned path")?;
+    let point = sim::certify(
+        reference,
+        &HullShape::from_hull(&Hull::POINT),
+        &sc.obstacles,
+        &settings,
+    )
+    .context("certifying the planned path (point vehicle)")?;
+    Ok(Certification {
+        samples: reference.len(),
+        hull,
+        point,
+    })
+}
+
+/// Tracks `reference` with the simulated AUV of the scenario in `mode`.
+///
+/// # Errors
+/// The sim's or the tracker's, for settings they reject or a state that stops being finite.
+pub fn track(sc: &Scenario, reference: &Trajectory, mode: Mode) -> anyhow::Result<TrackResult> {
+    let mut auv = SimAuv::from_scenario(sc).context("building the simulation")?;
+    let hull = HullShape::from_hull(&sc.hull);
+    let obstacles = sc.obstacles.clone();
+    let clearance = move |x: &State| -> Vec<f64> {
+        obstacles
+            .iter()
+            .map(|e| hull.clearance_m(x[0], x[1], x[2], e))
+            .collect()
+    };
+    tracker::track(
+        &mut auv,
+        reference,
+        mode,
+        &TrackSettings::from_scenario(sc),
+        &clearance,
+    )
+    .with_context(|| format!("tracking the plan ({mode})"))
+}
+
+/// Everything one case produced.
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    /// The plan.
+    pub plan: Plan,
+    /// The reference the path was certified and tracked with.
+    pub reference: Trajectory,
+    /// The certifier's findings.
+    pub certification: Certification,
+    /// One run per [`Mode::ALL`], in that order; empty when the plan did not converge.
+    pub tracks: Vec<TrackResult>,
+}
+
+impl CaseResult {
+    /// The run of `mode`, if tracked.
+    pub fn track(&self, mode: Mode) -> Option<&TrackResult> {
+        self.tracks.iter().find(|t| t.metrics.mode == mode)
+    }
+
+    /// True when the plan converged.
+    pub fn converged(&self) -> bool {
+        self.plan.status.is_success()
+    }
+}
+
+/// What [`run_case`] is doing, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Planning.
+    Plan,
+    /// Certifying the path.
+    Certify,
+    /// Tracking in a mode.
+    Track(Mode),
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Stage::Plan => f.write_str("planning"),
+            Stage::Certify => f.write_str("certifying"),
+            Stage::Track(m) => write!(f, "tracking {m}"),
+        }
+    }
+}
+
+/// Plans, certifies and (when the plan converged) tracks in both modes.
+///
+/// # Errors
+/// Those of [`plan`], [`certify`] and [`track`].
+pub fn run_case(
+    sc: &Scenario,
+    opts: &PlanOptions,
+    on_stage: &mut dyn FnMut(Stage),
+) -> anyhow::Result<CaseResult> {
+    on_stage(Stage::Plan);
+    let plan = plan(sc, opts)?;
+    let reference = reference(&plan);
+    on_stage(Stage::Certify);
+    let certification = certify(sc, &reference)?;
+    let mut tracks = Vec::new();
+    if plan.status.is_success() {
+        for mode in Mode::ALL {
+            on_stage(Stage::Track(mode));
+            tracks.push(track(sc, &reference, mode)?);
+        }
+    }
+    Ok(CaseResult {
+        plan,
+        reference,
+        certification,
+        tracks,
+    })
+}
+
+/// A tracked run as a trajectory (state and applied thrust), keeping at most `max_samples`
+/// evenly spaced samples and always the last, for figures.
+pub fn tracked_trajectory(run: &TrackResult, max_samples: usize) -> Trajectory {
+    let n = run.samples.len();
+    let every = n.div_ceil(max_samples.max(2)).max(1);
+    let mut tr = Trajectory::default();
+    for (k, s) in run.samples.iter().enumerate() {
+        if k % every == 0 || k + 1 == n {
+            tr.t_s.push(s.t_s);
+            tr.states.push(s.state);
+            tr.controls.push(s.thrust);
+        }
+    }
+    tr
+}

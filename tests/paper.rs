@@ -1,0 +1,156 @@
+//! `auv paper`: end to end into a scratch directory, every promised file, and the report's
+//! contents against the written summary. Expensive: six plans (three cases, two
+//! formulations) and twelve simulated runs.
+
+use std::path::Path;
+
+use crate::{
+    RUN_SUMMARY_HEADER, assert_no_panic, auv, first_line, is_success, num, outcome, read_csv,
+    scratch_dir,
+};
+
+fn non_empty_file(p: &Path) -> bool {
+    std::fs::metadata(p).is_ok_and(|m| m.is_file() && m.len() > 0)
+}
+
+#[test]
+fn paper_runs_end_to_end_and_writes_every_promised_file() {
+    let dir = scratch_dir("paper");
+    let out = dir.join("report");
+    let o = out.to_string_lossy().into_owned();
+    let started = std::time::Instant::now();
+    let (code, stdout, stderr) = outcome(&auv(&["paper", "--out", &o]));
+    eprintln!(
+        "auv paper took {:.1} s\n{stdout}{stderr}",
+        started.elapsed().as_secs_f64()
+    );
+    assert_no_panic(&stdout, &stderr);
+    assert!(code == Some(0) || code == Some(3), "{stderr}");
+    let mut missing = Vec::new();
+    let mut need = |p: &Path| {
+        if !non_empty_file(p) {
+            missing.push(p.display().to_string());
+        }
+    };
+    for f in ["paper.md", "summary.csv", "certificates.csv"] {
+        need(&out.join(f));
+    }
+    let cases = [
+        "s1-min-time-spline",
+        "s2-min-time-linear",
+        "s3-joint-spline",
+    ];
+    for formulation in ["paper", "safe"] {
+        for case in cases {
+            let d = out.join(formulation).join(case);
+            for f in [
+                "plan.csv",
+                "plan_dense.csv",
+                "track_open-loop.csv",
+                "track_pd.csv",
+                "trajectory.png",
+                "trajectory.svg",
+                "thrust.png",
+                "thrust.svg",
+                "velocity.png",
+                "velocity.svg",
+            ] {
+                need(&d.join(f));
+            }
+        }
+        for stem in [
+            "trajectories",
+            "fig3a-mean-thrust",
+            "fig3b-mean-speed",
+            "fig5-thrust-s1-s3",
+        ] {
+            for ext in ["png", "svg"] {
+                need(
+                    &out.join("figures")
+                        .join(format!("{formulation}-{stem}.{ext}")),
+                );
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "missing or empty:\n  {}",
+        missing.join("\n  ")
+    );
+    // nothing staged is left next to the report
+    let entries: Vec<_> = std::fs::read_dir(&dir).expect("list").collect();
+    assert_eq!(entries.len(), 1, "{entries:?}");
+
+    assert_eq!(first_line(&out.join("summary.csv")), RUN_SUMMARY_HEADER);
+    let (_, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(rows.len(), 12, "3 cases × 2 formulations × 2 trackers");
+    let (_, certs) = read_csv(&out.join("certificates.csv"));
+    assert_eq!(certs.len(), 6);
+    let md = std::fs::read_to_string(out.join("paper.md")).expect("paper.md");
+    // the paper's and IPOPT's numbers, with their sources
+    for needle in [
+        "73.002",
+        "70.713",
+        "199.305",
+        "16.581",
+        "24.763",
+        "16.427",
+        "14.291",
+        "54.517",
+        "54.281",
+        "53.039",
+        "IPOPT",
+        "shared/reference/README.md",
+        "Gauss Pseudospectral Method",
+    ] {
+        assert!(md.contains(needle), "paper.md lacks {needle:?}");
+    }
+    // our numbers, as the summary has them
+    for r in rows.iter().filter(|r| r["tracker"] == "pd") {
+        let tf = format!("{:.3}", num(r, "tf_s"));
+        assert!(md.contains(&tf), "paper.md lacks tf {tf} of {r:?}");
+        let tu = format!("{:.2}", num(r, "mean_tu_n"));
+        assert!(md.contains(&tu), "paper.md lacks mean Tu {tu} of {r:?}");
+        if is_success(&r["status"]) {
+            let e = format!("{:.4}", num(r, "terminal_pos_err_m"));
+            assert!(
+                md.contains(&e),
+                "paper.md lacks the PD terminal error {e} of {r:?}"
+            );
+        }
+    }
+    // the certifier's findings are in the report: as many "path cuts" yes as certificates say
+    let cuts = certs
+        .iter()
+        .filter(|c| c["path_cuts_obstacle"] == "yes")
+        .count();
+    let contact = certs.iter().filter(|c| c["hull_contact"] == "yes").count();
+    let section = md
+        .split("## Certification")
+        .nth(1)
+        .and_then(|s| s.split("## Tracking").next())
+        .expect("a certification section");
+    assert_eq!(
+        section.matches("**yes**").count(),
+        cuts + contact,
+        "{section}"
+    );
+    // the paper's formulation reserves nothing for the hull: the hull touches an obstacle
+    for c in certs.iter().filter(|c| c["formulation"] == "paper") {
+        assert_eq!(c["hull_contact"], "yes", "{c:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn paper_refuses_a_non_empty_out_dir() {
+    let dir = scratch_dir("paper-exists");
+    std::fs::write(dir.join("x"), "old").expect("write");
+    let o = dir.to_string_lossy().into_owned();
+    let (code, stdout, stderr) = outcome(&auv(&["paper", "--out", &o]));
+    assert_no_panic(&stdout, &stderr);
+    assert_eq!(code, Some(2), "{stdout}{stderr}");
+    assert!(stderr.contains("--force"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(dir.join("x")).expect("kept"), "old");
+    let _ = std::fs::remove_dir_all(&dir);
+}

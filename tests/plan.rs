@@ -1,0 +1,289 @@
+//! `auv plan`: the files it writes, the exit code of a plan that did not converge, and bad
+//! input. Planning runs at 10 nodes in the paper formulation (well under a second), the
+//! rest of the pipeline is the same at any size.
+
+use std::path::Path;
+
+use crate::{
+    PLAN_SUMMARY_HEADER, TRAJECTORY_HEADER, assert_no_panic, auv, first_line, is_success, num,
+    outcome, paper_variant, read_csv, scratch_dir,
+};
+
+fn path_str(p: &Path) -> String {
+    p.to_string_lossy().into_owned()
+}
+
+/// Rows of a trajectory CSV as numbers, checking the header and the row width.
+fn trajectory_rows(path: &Path) -> Vec<Vec<f64>> {
+    assert_eq!(first_line(path), TRAJECTORY_HEADER, "{}", path.display());
+    let (_, rows) = read_csv(path);
+    rows.iter()
+        .map(|r| {
+            TRAJECTORY_HEADER
+                .split(',')
+                .map(|c| num(r, c))
+                .collect::<Vec<f64>>()
+        })
+        .collect()
+}
+
+fn assert_close(what: &str, got: f64, want: f64, tol: f64) {
+    assert!(
+        (got - want).abs() <= tol,
+        "{what}: got {got}, want {want} ± {tol}"
+    );
+}
+
+#[test]
+fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
+    let dir = scratch_dir("plan-ok");
+    let out = dir.join("out");
+    let (code, stdout, stderr) = outcome(&auv(&[
+        "plan",
+        "scenarios/paper.toml",
+        "--objective",
+        "min-time",
+        "--nodes",
+        "10",
+        "--formulation",
+        "paper",
+        "--out",
+        &path_str(&out),
+    ]));
+    assert_no_panic(&stdout, &stderr);
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    for label in [
+        "status:",
+        "iterations:",
+        "solve time:",
+        "tf:",
+        "J:",
+        "energy:",
+        "mean Tu:",
+        "clearance nodes:",
+        "clearance path:",
+        "max violation:",
+    ] {
+        assert!(stdout.contains(label), "stdout lacks {label:?}:\n{stdout}");
+    }
+    // summary.csv: exact header, one row describing this plan
+    assert_eq!(first_line(&out.join("summary.csv")), PLAN_SUMMARY_HEADER);
+    let (_, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(rows.len(), 1);
+    let row = &rows[0];
+    assert!(is_success(&row["status"]), "{row:?}");
+    assert!(
+        stdout.contains(&format!("status:           {}", row["status"])),
+        "{stdout}"
+    );
+    for (column, want) in [
+        ("scenario", "paper"),
+        ("objective", "min-time"),
+        ("guess", "spline"),
+        ("formulation", "paper"),
+        ("nodes", "10"),
+    ] {
+        assert_eq!(row[column], want, "{column}");
+    }
+    assert!(num(row, "iterations") >= 1.0);
+    assert!(num(row, "solve_time_s") > 0.0);
+    assert!(num(row, "max_violation") <= 1e-6, "{row:?}");
+    // min time: J = tf, Tu mostly at its bound
+    assert_eq!(num(row, "cost").to_bits(), num(row, "tf_s").to_bits());
+    assert!(num(row, "mean_tu_n") > 0.0 && num(row, "mean_tu_n") <= 74.0 + 1e-6);
+    // paper formulation: the point vehicle at the nodes is outside every obstacle
+    assert!(num(row, "min_clearance_nodes_m") >= -1e-6, "{row:?}");
+    assert!(num(row, "min_clearance_path_m") <= num(row, "min_clearance_nodes_m"));
+    // plan.csv: start, 10 LG points, goal; times increasing from 0 to tf
+    let sc = model::Scenario::paper();
+    let nodes = trajectory_rows(&out.join("plan.csv"));
+    assert_eq!(nodes.len(), 12);
+    let tf = num(row, "tf_s");
+    assert_eq!(nodes[0][0].to_bits(), 0.0_f64.to_bits());
+    assert_close("last t_s", nodes[11][0], tf, 1e-9 * tf);
+    assert!(nodes.windows(2).all(|w| w[1][0] > w[0][0]));
+    for i in 0..6 {
+        assert_close(
+            &format!("start state {i}"),
+            nodes[0][1 + i],
+            sc.start[i],
+            1e-6,
+        );
+        assert_close(
+            &format!("goal state {i}"),
+            nodes[11][1 + i],
+            sc.goal[i],
+            1e-6,
+        );
+    }
+    // plan_dense.csv: 1000 samples over [0, tf], thrust inside the bounds
+    let dense = trajectory_rows(&out.join("plan_dense.csv"));
+    assert_eq!(dense.len(), 1000);
+    assert_close("dense end", dense[999][0], tf, 1e-9 * tf);
+    for r in &dense {
+        for j in 0..3 {
+            assert!(
+                r[7 + j] >= sc.bounds.thrust_lb[j] - 1e-6
+                    && r[7 + j] <= sc.bounds.thrust_ub[j] + 1e-6,
+                "thrust {j} out of bounds: {r:?}"
+            );
+        }
+    }
+    // no temporary files left behind
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .expect("list out")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["plan.csv", "plan_dense.csv", "summary.csv"]);
+
+    // warm start from the plan just written: same optimum, few iterations
+    let out2 = dir.join("warm");
+    let guess = path_str(&out.join("plan.csv"));
+    let (code, stdout, stderr) = outcome(&auv(&[
+        "plan",
+        "scenarios/paper.toml",
+        "--nodes",
+        "10",
+        "--formulation",
+        "paper",
+        "--guess",
+        &guess,
+        "--out",
+        &path_str(&out2),
+    ]));
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    let (_, warm) = read_csv(&out2.join("summary.csv"));
+    assert!(is_success(&warm[0]["status"]), "{warm:?}");
+    assert_eq!(warm[0]["guess"], "plan.csv");
+    assert_close("warm-started tf", num(&warm[0], "tf_s"), tf, 1e-4 * tf);
+    assert!(
+        num(&warm[0], "iterations") <= num(row, "iterations"),
+        "warm start took more iterations than the cold one: {warm:?} vs {row:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn plan_that_does_not_converge_exits_3_and_is_written_with_its_status() {
+    let dir = scratch_dir("plan-max-iter");
+    let file = dir.join("one_iteration.toml");
+    std::fs::write(&file, paper_variant(10, "[planner]\nmax_iter = 1")).expect("write scenario");
+    let out = dir.join("out");
+    let (code, stdout, stderr) =
+        outcome(&auv(&["plan", &path_str(&file), "--out", &path_str(&out)]));
+    assert_no_panic(&stdout, &stderr);
+    assert_eq!(code, Some(3), "{stdout}{stderr}");
+    assert!(stderr.contains("did not converge"), "{stderr}");
+    assert_eq!(first_line(&out.join("summary.csv")), PLAN_SUMMARY_HEADER);
+    let (_, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(rows.len(), 1);
+    let status = &rows[0]["status"];
+    assert!(!is_success(status), "{status}");
+    assert_eq!(status, "max_iterations");
+    assert_eq!(rows[0]["iterations"], "1");
+    assert!(
+        stdout.contains("status:           max_iterations"),
+        "{stdout}"
+    );
+    assert_eq!(first_line(&out.join("plan.csv")), TRAJECTORY_HEADER);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_plan_input_exits_2_naming_the_culprit_and_writes_nothing() {
+    let dir = scratch_dir("plan-bad");
+    let out = dir.join("out");
+    let o = path_str(&out);
+    let missing_guess = path_str(&dir.join("no_such_guess.csv"));
+    let bad_guess = dir.join("bad_guess.csv");
+    std::fs::write(&bad_guess, "t_s,x_m\n0,1\n").expect("write guess");
+    let bad_guess = path_str(&bad_guess);
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (
+            vec!["--objective", "fastest"],
+            vec![
+                "scenarios/paper.toml",
+                "objective",
+                "\"fastest\"",
+                "min-time, joint",
+            ],
+        ),
+        (vec!["--nodes", "1"], vec!["--nodes", "1"]),
+        (vec!["--nodes", "401"], vec!["--nodes", "401"]),
+        (vec!["--nodes", "many"], vec!["--nodes", "many"]),
+        (
+            vec!["--formulation", "exact"],
+            vec!["--formulation", "exact"],
+        ),
+        (
+            vec!["--guess", &missing_guess],
+            vec![&missing_guess, "cannot read"],
+        ),
+        (
+            vec!["--guess", &bad_guess],
+            vec![&bad_guess, "missing column"],
+        ),
+    ];
+    for (extra, needles) in cases {
+        let mut args = vec!["plan", "scenarios/paper.toml", "--out", &o];
+        args.extend(&extra);
+        let (code, stdout, stderr) = outcome(&auv(&args));
+        assert_no_panic(&stdout, &stderr);
+        assert_eq!(code, Some(2), "auv {args:?}: {stdout}{stderr}");
+        assert!(stderr.contains("error:"), "auv {args:?}: {stderr}");
+        for n in needles {
+            assert!(
+                stderr.contains(n),
+                "auv {args:?}: stderr lacks {n:?}:\n{stderr}"
+            );
+        }
+        assert!(!out.exists(), "auv {args:?} created {o}");
+    }
+    // an invalid scenario file: the error of `auv check`
+    let (code, _, stderr) = outcome(&auv(&[
+        "plan",
+        "scenarios/invalid/radii_zero.toml",
+        "--out",
+        &o,
+    ]));
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("error: scenarios/invalid/radii_zero.toml: obstacles[1].radii:"),
+        "{stderr}"
+    );
+    // --out is a file
+    let file = dir.join("a_file");
+    std::fs::write(&file, "x").expect("write");
+    let (code, _, stderr) = outcome(&auv(&[
+        "plan",
+        "scenarios/paper.toml",
+        "--out",
+        &path_str(&file),
+    ]));
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(stderr.contains("not a directory"), "{stderr}");
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn plan_help_documents_outputs_and_default_directory() {
+    let (code, out, err) = outcome(&auv(&["plan", "--help"]));
+    assert_eq!(code, Some(0), "{err}");
+    for needle in [
+        "Usage: auv plan [OPTIONS] <SCENARIO.toml>",
+        "--objective <NAME>",
+        "--guess <linear|spline|FILE.csv>",
+        "--nodes <N>",
+        "--formulation <FORMULATION>",
+        "--out <DIR>",
+        "reports/plan/<scenario>/<objective>",
+        "plan.csv",
+        "plan_dense.csv",
+        "summary.csv",
+        "3 it did not",
+    ] {
+        assert!(out.contains(needle), "plan --help lacks {needle:?}:\n{out}");
+    }
+}

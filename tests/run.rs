@@ -1,0 +1,270 @@
+//! `auv run`: the must-holds of the pipeline on every shipped scenario (issue 5), the
+//! certifier's report of a paper-formulation plan that cuts an obstacle, and bad input.
+//!
+//! [`every_scenario_plans_certifies_and_tracks`] runs the binary once over all of
+//! `scenarios/*.toml` (every objective, default formulation) and checks the written
+//! summary; it is the expensive test of the suite (minutes: one plan per scenario ×
+//! objective plus two simulated runs of each).
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use crate::{
+    RUN_SUMMARY_HEADER, TRAJECTORY_HEADER, assert_no_panic, auv, first_line, is_success, num,
+    outcome, paper_variant, read_csv, repo_path, scratch_dir, toml_files,
+};
+
+fn path_str(p: &Path) -> String {
+    p.to_string_lossy().into_owned()
+}
+
+/// Files every tracked case directory holds.
+const CASE_FILES: [&str; 10] = [
+    "plan.csv",
+    "plan_dense.csv",
+    "track_open-loop.csv",
+    "track_pd.csv",
+    "trajectory.png",
+    "trajectory.svg",
+    "thrust.png",
+    "thrust.svg",
+    "velocity.png",
+    "velocity.svg",
+];
+
+/// Header of the tracked time series.
+const TRACK_HEADER: &str = "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,tv_n,tr_nm,\
+x_ref_m,y_ref_m,psi_ref_rad,u_ref_mps,v_ref_mps,r_ref_radps,\
+pos_err_m,cross_track_m,along_track_m,min_clearance_m,sat_tu,sat_tv,sat_tr,saturated";
+
+/// Largest PD (and smooth-plan open-loop) terminal position error, m (issue 5).
+const ARRIVAL_TOL_M: f64 = 0.1;
+
+fn key(row: &HashMap<String, String>) -> (String, String) {
+    (row["scenario"].clone(), row["objective"].clone())
+}
+
+#[test]
+fn every_scenario_plans_certifies_and_tracks() {
+    let dir = scratch_dir("run-all");
+    let out = dir.join("out");
+    let files = toml_files("scenarios");
+    let mut args = vec!["run".to_string()];
+    args.extend(files.iter().map(|f| path_str(f)));
+    args.extend(["--out".to_string(), path_str(&out)]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let started = std::time::Instant::now();
+    let (code, stdout, stderr) = outcome(&auv(&args));
+    eprintln!(
+        "auv run over {} scenarios took {:.1} s\n{stdout}{stderr}",
+        files.len(),
+        started.elapsed().as_secs_f64()
+    );
+    assert_no_panic(&stdout, &stderr);
+    assert!(code == Some(0) || code == Some(3), "{stderr}");
+    assert_eq!(first_line(&out.join("summary.csv")), RUN_SUMMARY_HEADER);
+    let (_, rows) = read_csv(&out.join("summary.csv"));
+    let (_, certs) = read_csv(&out.join("certificates.csv"));
+    let mut failures: Vec<String> = Vec::new();
+    let mut n_cases = 0;
+    for file in &files {
+        let sc = model::Scenario::from_file(file).expect("shipped scenarios are valid");
+        for obj in &sc.objectives {
+            n_cases += 1;
+            let case = format!("{}/{}", sc.name, obj.name);
+            let want = (sc.name.clone(), obj.name.clone());
+            let plan_rows: Vec<&HashMap<String, String>> =
+                rows.iter().filter(|r| key(r) == want).collect();
+            if plan_rows.len() != 2 {
+                failures.push(format!(
+                    "{case}: {} summary rows, expected 2",
+                    plan_rows.len()
+                ));
+                continue;
+            }
+            let status = &plan_rows[0]["status"];
+            if !is_success(status) {
+                failures.push(format!("{case}: plan did not converge (status {status})"));
+                continue;
+            }
+            match certs.iter().find(|c| key(c) == want) {
+                None => failures.push(format!("{case}: no certificate row")),
+                Some(c) if c["hull_contact"] != "no" => failures.push(format!(
+                    "{case}: the certifier finds hull contact at t = {} s with obstacle {} \
+                     (min clearance {} m)",
+                    c["hull_first_contact_s"],
+                    c["hull_first_contact_obstacle"],
+                    c["hull_min_clearance_m"]
+                )),
+                Some(_) => {}
+            }
+            for r in &plan_rows {
+                let tracker = r["tracker"].as_str();
+                let err = num(r, "terminal_pos_err_m");
+                let collisions = num(r, "collisions");
+                match tracker {
+                    "pd" => {
+                        if collisions > 0.0 {
+                            failures.push(format!("{case}: PD run has {collisions} collisions"));
+                        }
+                        if err > ARRIVAL_TOL_M {
+                            failures.push(format!(
+                                "{case}: PD terminal position error {err:.4} m > {ARRIVAL_TOL_M} m"
+                            ));
+                        }
+                    }
+                    "open-loop" => {
+                        // smooth thrust arrives open loop; min-time (bang-bang) is only reported
+                        if obj.name == "joint" && err > ARRIVAL_TOL_M {
+                            failures.push(format!(
+                                "{case}: open-loop terminal position error {err:.4} m > {ARRIVAL_TOL_M} m"
+                            ));
+                        }
+                    }
+                    other => failures.push(format!("{case}: unknown tracker {other:?}")),
+                }
+            }
+            let case_dir = out.join(&sc.name).join(&obj.name);
+            for f in CASE_FILES {
+                let p = case_dir.join(f);
+                if !p.is_file() || std::fs::metadata(&p).map_or(0, |m| m.len()) == 0 {
+                    failures.push(format!("{case}: {f} missing or empty"));
+                }
+            }
+            if case_dir.join("plan.csv").is_file() {
+                assert_eq!(first_line(&case_dir.join("plan.csv")), TRAJECTORY_HEADER);
+                assert_eq!(first_line(&case_dir.join("track_pd.csv")), TRACK_HEADER);
+            }
+        }
+    }
+    assert_eq!(
+        rows.len(),
+        2 * n_cases,
+        "one row per scenario × objective × tracker"
+    );
+    assert_eq!(certs.len(), n_cases);
+    if failures.is_empty() {
+        assert_eq!(code, Some(0), "every plan converged, so exit 0: {stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(
+        failures.is_empty(),
+        "{} must-hold failures:\n  {}",
+        failures.len(),
+        failures.join("\n  ")
+    );
+}
+
+#[test]
+fn a_paper_formulation_plan_that_cuts_an_obstacle_is_reported() {
+    // 10 nodes in the paper's formulation: the path between the nodes cuts into the
+    // obstacles by decimetres (reference README: 0.7-1.7 m at N = 10)
+    let dir = scratch_dir("run-cut");
+    let file = dir.join("paper_n10.toml");
+    std::fs::write(
+        &file,
+        paper_variant(10, "[planner]\nformulation = \"paper\"")
+            .replace("name = \"paper\"", "name = \"paper-n10\""),
+    )
+    .expect("write scenario");
+    let out = dir.join("out");
+    let (code, stdout, stderr) = outcome(&auv(&[
+        "run",
+        &path_str(&file),
+        "--objective",
+        "min-time",
+        "--out",
+        &path_str(&out),
+    ]));
+    assert_no_panic(&stdout, &stderr);
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    let (_, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(rows.len(), 2);
+    assert!(is_success(&rows[0]["status"]), "{rows:?}");
+    assert_eq!(rows[0]["formulation"], "paper");
+    // the summary: the continuous path comes closer than the nodes do, inside an obstacle
+    let path = num(&rows[0], "min_clearance_path_m");
+    assert!(path < -0.05, "planner's path clearance {path} m");
+    assert!(num(&rows[0], "min_clearance_nodes_m") >= -1e-6);
+    // the certifier: the path itself and the hull
+    let (_, certs) = read_csv(&out.join("certificates.csv"));
+    assert_eq!(certs.len(), 1);
+    let c = &certs[0];
+    assert_eq!(c["path_cuts_obstacle"], "yes", "{c:?}");
+    assert_eq!(c["hull_contact"], "yes", "{c:?}");
+    assert!(!c["hull_first_contact_s"].is_empty());
+    let cert_path = num(c, "path_min_clearance_m");
+    // the certifier and the planner's own scan measure the same path
+    assert!(
+        (cert_path - path).abs() < 0.02,
+        "certifier {cert_path} m, planner {path} m"
+    );
+    assert!(stdout.contains("CONTACT"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn run_refuses_a_non_empty_out_dir_unless_forced() {
+    let dir = scratch_dir("run-exists");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).expect("mkdir");
+    std::fs::write(out.join("keep.txt"), "old").expect("write");
+    let o = path_str(&out);
+    let (code, stdout, stderr) = outcome(&auv(&["run", "scenarios/paper.toml", "--out", &o]));
+    assert_no_panic(&stdout, &stderr);
+    assert_eq!(code, Some(2), "{stdout}{stderr}");
+    assert!(
+        stderr.contains(&o) && stderr.contains("--force"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("keep.txt")).expect("kept"),
+        "old"
+    );
+    // nothing was staged next to it
+    let entries: Vec<_> = std::fs::read_dir(&dir).expect("list").collect();
+    assert_eq!(entries.len(), 1, "{entries:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_run_input_exits_2_before_any_work() {
+    let dir = scratch_dir("run-bad");
+    let o = path_str(&dir.join("out"));
+    let paper = path_str(&repo_path("scenarios/paper.toml"));
+    let missing = path_str(&dir.join("missing.csv"));
+    let cases: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (
+            vec!["scenarios/paper.toml", "--objective", "fastest"],
+            vec!["\"fastest\"", "objective"],
+        ),
+        (
+            vec!["scenarios/paper.toml", "scenarios/paper.toml"],
+            vec!["\"paper\"", "name"],
+        ),
+        (vec!["scenarios/paper.toml", &paper], vec!["\"paper\""]),
+        (
+            vec!["scenarios/paper.toml", "--guess", &missing],
+            vec![&missing, "cannot read"],
+        ),
+        (
+            vec!["scenarios/paper.toml", "scenarios/invalid/radii_zero.toml"],
+            vec!["scenarios/invalid/radii_zero.toml: obstacles[1].radii"],
+        ),
+    ];
+    for (extra, needles) in cases {
+        let mut args = vec!["run", "--out", &o];
+        args.extend(&extra);
+        let (code, stdout, stderr) = outcome(&auv(&args));
+        assert_no_panic(&stdout, &stderr);
+        assert_eq!(code, Some(2), "auv {args:?}: {stdout}{stderr}");
+        for n in needles {
+            assert!(
+                stderr.contains(n),
+                "auv {args:?}: stderr lacks {n:?}:\n{stderr}"
+            );
+        }
+        assert!(!dir.join("out").exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
