@@ -6,6 +6,9 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Smoothing ε of the normalized obstacle constraint [`Ellipse::q`] (dimensionless).
+pub const Q_EPS: f64 = 1e-3;
+
 /// An axis-aligned ellipse: centre (m) and semi-axes a along x, b along y (m).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -90,6 +93,45 @@ impl Ellipse {
     pub fn hess_diag(&self) -> [f64; 2] {
         let (a, b) = (self.radii[0], self.radii[1]);
         [2.0 / (a * a), 2.0 / (b * b)]
+    }
+
+    /// Normalized constraint q(x, y) = √(dx² + dy² + ε²) − √(1 + ε²) with dx = (x − x_c)/a,
+    /// dy = (y − y_c)/b and ε = [`Q_EPS`] (dimensionless). It has the same zero set and sign as
+    /// [`h`](Self::h) (q = 0 exactly on the boundary, q > 0 outside) but a gradient of nearly
+    /// constant size, so its linearization stays informative deep inside the ellipse, where
+    /// ∇h → 0 makes the linearized constraint nearly inconsistent (a start through an
+    /// obstacle).
+    #[inline]
+    pub fn q(&self, x: f64, y: f64) -> f64 {
+        let dx = (x - self.center[0]) / self.radii[0];
+        let dy = (y - self.center[1]) / self.radii[1];
+        (dx * dx + dy * dy + Q_EPS * Q_EPS).sqrt() - (1.0 + Q_EPS * Q_EPS).sqrt()
+    }
+
+    /// Gradient (∂q/∂x, ∂q/∂y) of [`q`](Self::q), 1/m.
+    #[inline]
+    pub fn q_grad(&self, x: f64, y: f64) -> [f64; 2] {
+        let (a, b) = (self.radii[0], self.radii[1]);
+        let dx = (x - self.center[0]) / a;
+        let dy = (y - self.center[1]) / b;
+        let s = (dx * dx + dy * dy + Q_EPS * Q_EPS).sqrt();
+        [dx / (a * s), dy / (b * s)]
+    }
+
+    /// Hessian (∂²q/∂x², ∂²q/∂x∂y, ∂²q/∂y²) of [`q`](Self::q), 1/m²; positive semidefinite.
+    #[inline]
+    pub fn q_hess(&self, x: f64, y: f64) -> [f64; 3] {
+        let (a, b) = (self.radii[0], self.radii[1]);
+        let dx = (x - self.center[0]) / a;
+        let dy = (y - self.center[1]) / b;
+        let s2 = dx * dx + dy * dy + Q_EPS * Q_EPS;
+        let s = s2.sqrt();
+        let s3 = s2 * s;
+        [
+            (1.0 / s - dx * dx / s3) / (a * a),
+            -dx * dy / (s3 * a * b),
+            (1.0 / s - dy * dy / s3) / (b * b),
+        ]
     }
 
     /// Signed Euclidean distance (m) from the point to the ellipse boundary: positive
@@ -226,6 +268,42 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use proptest::prelude::*;
+
+    #[test]
+    fn normalized_constraint_matches_h_sign_and_finite_differences() {
+        let e = Ellipse {
+            center: [12.0, 15.0],
+            radii: [3.0, 1.5],
+        };
+        for &(x, y) in &[
+            (12.0, 15.0),
+            (13.0, 15.2),
+            (15.0, 15.0),
+            (16.5, 17.0),
+            (9.1, 14.0),
+        ] {
+            assert_eq!(e.q(x, y) > 0.0, e.h(x, y) > 0.0, "sign at ({x}, {y})");
+            let g = e.q_grad(x, y);
+            let hh = e.q_hess(x, y);
+            let d = 1e-6;
+            let gx = (e.q(x + d, y) - e.q(x - d, y)) / (2.0 * d);
+            let gy = (e.q(x, y + d) - e.q(x, y - d)) / (2.0 * d);
+            assert_relative_eq!(g[0], gx, epsilon = 1e-6);
+            assert_relative_eq!(g[1], gy, epsilon = 1e-6);
+            let hxx = (e.q_grad(x + d, y)[0] - e.q_grad(x - d, y)[0]) / (2.0 * d);
+            let hxy = (e.q_grad(x, y + d)[0] - e.q_grad(x, y - d)[0]) / (2.0 * d);
+            let hyy = (e.q_grad(x, y + d)[1] - e.q_grad(x, y - d)[1]) / (2.0 * d);
+            assert_relative_eq!(hh[0], hxx, epsilon = 1e-4, max_relative = 1e-5);
+            assert_relative_eq!(hh[1], hxy, epsilon = 1e-4, max_relative = 1e-5);
+            assert_relative_eq!(hh[2], hyy, epsilon = 1e-4, max_relative = 1e-5);
+        }
+        // exactly zero on the boundary
+        let p = e.boundary_point(0.7);
+        assert!(e.q(p[0], p[1]).abs() < 1e-12);
+        // the gradient does not vanish inside (unlike ∇h): at half the semi-axis it is ~1/a
+        let g = e.q_grad(13.5, 15.0);
+        assert!(g[0] > 0.9 / 3.0, "{g:?}");
+    }
 
     fn dense_distance(e: &Ellipse, x: f64, y: f64) -> f64 {
         let n = 200_000;

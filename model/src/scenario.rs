@@ -157,8 +157,15 @@ pub struct PlannerSpec {
     pub formulation: Formulation,
     /// Safe formulation: clearance kept between the hull and every obstacle, m (default 0.05).
     pub margin_m: f64,
-    /// Number of LG segments (multi-interval transcription; default 1 = the paper's form).
+    /// Number of LG segments of the multi-interval transcription; 1 is the paper's single
+    /// global polynomial, 0 (the default) picks the largest divisor K of `nodes` with at
+    /// least 10 LG points per segment (5 × 10 for N = 50), which keeps the QP's KKT matrix
+    /// sparse.
     pub segments: usize,
+    /// LG points of a first, single-segment solve from the initial guess whose solution then
+    /// warm-starts the full problem (a two-level mesh; default 10, 0 = off; ignored when not
+    /// smaller than `nodes` or when the guess is read from a file).
+    pub coarse_nodes: usize,
     /// SQP iteration limit (default 300).
     pub max_iter: usize,
     /// Wall-clock limit of one solve, s (default 60).
@@ -173,12 +180,27 @@ pub struct PlannerSpec {
     pub guess_speed_mps: f64,
 }
 
+impl PlannerSpec {
+    /// The segment count for `nodes` LG points: `segments`, or for 0 the largest divisor K
+    /// of `nodes` with `nodes / K >= 10` (1 when there is none).
+    pub fn segments_for(&self, nodes: usize) -> usize {
+        if self.segments > 0 {
+            return self.segments;
+        }
+        (1..=nodes / 10)
+            .rev()
+            .find(|&k| nodes.is_multiple_of(k))
+            .unwrap_or(1)
+    }
+}
+
 impl Default for PlannerSpec {
     fn default() -> Self {
         Self {
             formulation: Formulation::Safe,
             margin_m: 0.05,
-            segments: 1,
+            segments: 0,
+            coarse_nodes: 10,
             max_iter: 300,
             time_limit_s: 60.0,
             tol: 1e-7,
@@ -591,13 +613,12 @@ impl Scenario {
                 format!("must be >= 0 m, got {}", p.margin_m),
             ));
         }
-        if p.segments == 0 || p.segments > self.nodes / 2 && p.segments > 1 {
+        if p.segments > 1 && (p.segments > self.nodes / 2 || !self.nodes.is_multiple_of(p.segments)) {
             return Err(bad(
                 "planner.segments",
                 format!(
-                    "must be 1, or between 1 and nodes/2 = {}, got {}",
-                    self.nodes / 2,
-                    p.segments
+                    "must be 0 (auto), 1, or a divisor of nodes = {} of at most nodes/2, got {}",
+                    self.nodes, p.segments
                 ),
             ));
         }
@@ -633,6 +654,12 @@ impl Scenario {
             return Err(bad(
                 "planner.drag_eps",
                 format!("must be >= 0, got {}", p.drag_eps),
+            ));
+        }
+        if p.coarse_nodes != 0 && !(3..=400).contains(&p.coarse_nodes) {
+            return Err(bad(
+                "planner.coarse_nodes",
+                format!("must be 0 (off) or in 3..=400, got {}", p.coarse_nodes),
             ));
         }
         finite("planner.guess_speed_mps", &[p.guess_speed_mps])?;
@@ -804,8 +831,13 @@ mod tests {
         let base = Scenario::paper();
         type Edit = fn(&mut Scenario);
         let cases: Vec<(Edit, &str, &str)> = vec![
-            (|s| s.planner.segments = 0, "planner.segments", "must be 1"),
-            (|s| s.planner.segments = 26, "planner.segments", "nodes/2"),
+            (|s| s.planner.segments = 7, "planner.segments", "divisor"),
+            (|s| s.planner.segments = 50, "planner.segments", "nodes/2"),
+            (
+                |s| s.planner.coarse_nodes = 2,
+                "planner.coarse_nodes",
+                "3..=400",
+            ),
             (|s| s.planner.max_iter = 0, "planner.max_iter", ">= 1"),
             (|s| s.planner.tol = 0.0, "planner.tol", "(0, 1)"),
             (|s| s.planner.margin_m = -0.1, "planner.margin_m", ">= 0"),

@@ -1,6 +1,6 @@
 //! Plans the paper scenario's objectives and prints the results.
 //!
-//! `cargo run --release -p planner --example paper -- [objective] [linear|spline|FILE.csv] [paper|safe] [nodes]`
+//! `cargo run --release -p planner --example paper -- [objective] [linear|spline|FILE.csv] [paper|safe] [nodes] [segments]`
 
 use model::{Formulation, Scenario};
 use planner::{GuessChoice, PlanOptions, plan};
@@ -19,6 +19,8 @@ fn main() {
             }
         }),
         nodes: args.get(3).and_then(|s| s.parse().ok()),
+        segments: args.get(4).and_then(|s| s.parse().ok()),
+        coarse_nodes: std::env::var("COARSE").ok().and_then(|s| s.parse().ok()),
         ..Default::default()
     };
     let mut opts = opts;
@@ -30,11 +32,22 @@ fn main() {
         s.hessian_reg = v.parse().unwrap_or(1e-6);
         opts.sqp = Some(s);
     }
+    if let Ok(v) = std::env::var("MAXIT") {
+        let mut s = opts.sqp.clone().unwrap_or_default();
+        s.max_iter = v.parse().unwrap_or(300);
+        if let Ok(f) = std::env::var("FILTER") {
+            s.filter = f == "1";
+        }
+        if let Ok(r) = std::env::var("RHO") {
+            s.al_rho = r.parse().unwrap_or(10.0);
+        }
+        opts.sqp = Some(s);
+    }
     match plan(&sc, &opts) {
         Ok(p) => {
             for h in &p.history {
                 println!(
-                    "{:4} d {:8.1e} f {:12.6e} inf {:9.2e} stat {:9.2e} compl {:9.2e} |d| {:9.2e} a {:7.4} nu {:9.2e} qp {:3} {}{}",
+                    "{:4} d {:8.1e} f {:12.6e} inf {:9.2e} stat {:9.2e} compl {:9.2e} |d| {:9.2e} a {:7.4} nu {:9.2e} qp {:3} {}{}{}",
                     h.iter,
                     h.hessian_reg,
                     h.objective,
@@ -46,7 +59,8 @@ fn main() {
                     h.penalty,
                     h.qp_iterations,
                     if h.elastic { "E" } else { "" },
-                    if h.soc { "S" } else { "" }
+                    if h.soc { "S" } else { "" },
+                    if h.exact_hessian { "X" } else { "" }
                 );
             }
             println!(

@@ -58,8 +58,10 @@ pub struct PlanOptions {
     pub guess: Option<GuessChoice>,
     /// Total number of LG points (default: the scenario's `nodes`).
     pub nodes: Option<usize>,
-    /// Number of segments (default: `planner.segments`).
+    /// Number of segments (default: `planner.segments`, 0 = automatic).
     pub segments: Option<usize>,
+    /// LG points of the coarse warm-start solve (default: `planner.coarse_nodes`; 0 = off).
+    pub coarse_nodes: Option<usize>,
     /// Formulation (default: `planner.formulation`).
     pub formulation: Option<Formulation>,
     /// SQP settings (default: from `[planner]`).
@@ -244,6 +246,52 @@ fn node_values_from_guess(t: &GpmTranscription<AuvDynamics>, g: &Guess) -> NodeV
     }
 }
 
+/// Solves the problem on `nodes` LG points in one segment from `g`; on success returns the
+/// solution sampled as a guess (same label) and the SQP iterations it took.
+fn coarse_guess(
+    sc: &Scenario,
+    w: (f64, f64),
+    obstacles: Vec<Ellipse>,
+    nodes: usize,
+    g: &Guess,
+    settings: &SqpSettings,
+) -> Result<Option<(Guess, usize)>, PlannerError> {
+    let cost_ref = (w.0 * g.tf_s + w.1 * guess_energy(g)).max(1e-3);
+    let tr = GpmTranscription::new(ocp(sc, w, obstacles), 1, nodes, g.tf_s, cost_ref)?;
+    let z0 = tr.pack(&node_values_from_guess(&tr, g))?;
+    let res = sqp::solve(&tr, &z0, settings)?;
+    if !res.status.is_success() {
+        return Ok(None);
+    }
+    let values = tr.unpack(&res.z);
+    let sol = ContinuousSolution::new(tr.basis(), &values);
+    let samples = 20 * nodes;
+    let mut traj = Trajectory::default();
+    let (mut x, mut u) = ([0.0; 6], [0.0; 3]);
+    for k in 0..=samples {
+        let t = values.tf_s * k as f64 / samples as f64;
+        sol.state_at(t, &mut x);
+        sol.control_at(t, &mut u);
+        if k == samples {
+            x.copy_from_slice(&sol.x_final);
+        }
+        traj.t_s.push(t);
+        traj.states.push(x);
+        traj.controls.push(u);
+    }
+    if traj.check().is_err() {
+        return Ok(None);
+    }
+    Ok(Some((
+        Guess {
+            trajectory: traj,
+            tf_s: values.tf_s,
+            label: g.label.clone(),
+        },
+        res.stats.n_iter,
+    )))
+}
+
 fn guess_energy(g: &Guess) -> f64 {
     let tr = &g.trajectory;
     let mut e = 0.0;
@@ -353,7 +401,10 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     let w = (obj.w1, obj.w2);
     let formulation = opts.formulation.unwrap_or(sc.planner.formulation);
     let nodes = opts.nodes.unwrap_or(sc.nodes);
-    let segments = opts.segments.unwrap_or(sc.planner.segments);
+    let segments = match opts.segments.unwrap_or(sc.planner.segments) {
+        0 => sc.planner.segments_for(nodes),
+        k => k,
+    };
     if segments == 0 || !nodes.is_multiple_of(segments) || nodes / segments < 2 {
         return Err(PlannerError::invalid(
             "segments",
@@ -384,13 +435,29 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         GuessChoice::Spline => guess::spline(sc, clearance + 0.5),
         GuessChoice::File(p) => guess::from_csv(p)?,
     };
+    // two-level mesh: a cheap single-segment solve on few LG points moves the guess into the
+    // basin of a good local optimum; its continuous solution is the full problem's guess
+    let coarse = opts.coarse_nodes.unwrap_or(sc.planner.coarse_nodes);
+    let mut coarse_iterations = 0;
+    let g = if coarse >= 3 && coarse < nodes && !matches!(choice, GuessChoice::File(_)) {
+        let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
+        match coarse_guess(sc, w, obstacles, coarse, &g, &settings)? {
+            Some((cg, it)) => {
+                coarse_iterations = it;
+                cg
+            }
+            None => g,
+        }
+    } else {
+        g
+    };
     let tf_ref = g.tf_s;
     let cost_ref = (w.0 * g.tf_s + w.1 * guess_energy(&g)).max(1e-3);
     let mut inflation = vec![clearance; sc.obstacles.len()];
     let mut rounds = Vec::new();
     let mut z_prev: Option<Vec<f64>> = None;
     let mut y_prev: Option<(Vec<f64>, Vec<f64>)> = None;
-    let mut iterations = 0;
+    let mut iterations = coarse_iterations;
     let max_rounds = if formulation == Formulation::Safe {
         5
     } else {

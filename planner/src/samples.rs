@@ -320,6 +320,24 @@ mod tests {
         }
     }
 
+    /// With the exact Hessian (augmented-Lagrangian convexification, no shift needed near
+    /// the solution) the local convergence is quadratic: Rosenbrock converges in a handful of
+    /// iterations and its last stationarity residuals fall faster than linearly.
+    #[test]
+    fn exact_hessian_converges_quadratically() {
+        let p = rosenbrock_constrained();
+        let r = solve(&p, &p.z0, &SqpSettings::default()).unwrap();
+        assert_eq!(r.status, SqpStatus::Converged);
+        assert!(r.stats.n_iter <= 10, "{} iterations", r.stats.n_iter);
+        let h = &r.history;
+        assert!(h[..h.len() - 1].iter().all(|h| h.exact_hessian));
+        let s: Vec<f64> = h.iter().map(|h| h.stationarity).collect();
+        let k = s.len();
+        // e_{k+1} <= C e_k^2 with a moderate C on the last three residuals
+        assert!(s[k - 1] <= 10.0 * s[k - 2] * s[k - 2], "{s:?}");
+        assert!(s[k - 2] <= 10.0 * s[k - 3] * s[k - 3], "{s:?}");
+    }
+
     #[test]
     fn multipliers_of_active_constraints() {
         let p = active_inequalities();

@@ -92,7 +92,11 @@ mod tests {
         let p = ScalarTransfer { a: 2.0 };
         let t = GpmTranscription::new(p.problem(), 1, n, 1.0, 1.0).unwrap();
         let z0 = vec![0.0; t.n()];
-        let r = solve(&t, &z0, &SqpSettings::default()).unwrap();
+        let settings = SqpSettings {
+            tol: 1e-11,
+            ..SqpSettings::default()
+        };
+        let r = solve(&t, &z0, &settings).unwrap();
         assert_eq!(r.status, SqpStatus::Converged);
         let v = t.unpack(&r.z);
         let times = t.node_times(1.0, 0);
@@ -121,11 +125,20 @@ mod tests {
     /// by many orders of magnitude; the table is in docs/NUMERICS.md).
     #[test]
     fn spectral_convergence_on_analytic_problem() {
+        for n in [3, 4, 5, 6, 7, 8, 10, 12, 15] {
+            let (e, j) = errors(n);
+            println!("N = {n:2}  max node error {e:.3e}  cost error {j:.3e}");
+        }
+        let (e3, _) = errors(3);
         let (e5, j5) = errors(5);
-        let (e10, _) = errors(10);
+        let (e7, _) = errors(7);
         let (e15, j15) = errors(15);
         assert!(e15 * 10.0 <= e5, "e5 {e5} e15 {e15}");
-        assert!(e10 < e5 && e15 < e10, "not monotone: {e5} {e10} {e15}");
+        // geometric decrease before the solver tolerance floor is reached
+        assert!(
+            e5 * 10.0 < e3 && e7 * 10.0 < e5,
+            "not spectral: {e3} {e5} {e7}"
+        );
         assert!(j15 < 1e-9 && j15 <= j5, "cost errors {j5} {j15}");
         assert!(e15 < 1e-7, "e15 {e15}");
     }

@@ -10,7 +10,9 @@
 //!   quadrature    E_k − S_k − (α tf/2) Σ_i w_i f(X_i, U_i) = 0               (eq. 13)
 //! with S_0 = X_start, E_{K−1} = X_goal fixed, and E_k = S_{k+1} shared (continuity).
 //!   cost          J = w_time tf + w_energy Σ_k (α tf/2) Σ_i w_i |U_i|²       (eq. 15)
-//!   obstacles     h_m(x_i, y_i) ≥ 0 at every LG point                       (eq. 14)
+//!   obstacles     q_m(x_i, y_i) ≥ 0 at every LG point                       (eq. 14)
+//!                 (q = √(dx² + dy² + ε²) − √(1 + ε²): the same boundary and feasible set as
+//!                 the paper's h = dx² + dy² − 1, see `model::Ellipse::q`)
 //! ```
 //!
 //! With K = 1 this is exactly the paper's transcription. Variables are scaled by their
@@ -600,7 +602,7 @@ impl<D: Dynamics> GpmTranscription<D> {
                 let b = self.node(k, i);
                 let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
                 for (o, e) in self.problem.obstacles.iter().enumerate() {
-                    let g = e.grad(x, y);
+                    let g = e.q_grad(x, y);
                     let row = m_eq + self.row_obs(k, i, o);
                     emit(row, b, -g[0] * self.x_scale[0]);
                     emit(row, b + 1, -g[1] * self.x_scale[1]);
@@ -655,12 +657,15 @@ impl<D: Dynamics> GpmTranscription<D> {
                                 c * hx[p * nx + q] * self.x_scale[p] * self.x_scale[q];
                         }
                     }
-                    // obstacles: y_o · ∇²(−h)
+                    // obstacles: y_o · ∇²(−q)
                     for (o, e) in self.problem.obstacles.iter().enumerate() {
                         let yo = y[m_eq + self.row_obs(k, i, o)];
-                        let hd = e.hess_diag();
-                        blk[0] -= yo * hd[0] * self.x_scale[0] * self.x_scale[0];
-                        blk[nxu + 1] -= yo * hd[1] * self.x_scale[1] * self.x_scale[1];
+                        let hq = e.q_hess(x[0], x[1]);
+                        let (sx, sy) = (self.x_scale[0], self.x_scale[1]);
+                        blk[0] -= yo * hq[0] * sx * sx;
+                        blk[1] -= yo * hq[1] * sx * sy;
+                        blk[nxu] -= yo * hq[1] * sx * sy;
+                        blk[nxu + 1] -= yo * hq[2] * sy * sy;
                     }
                     // energy
                     for cc in 0..nu {
@@ -806,7 +811,7 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
                 let b = self.node(k, i);
                 let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
                 for (o, e) in self.problem.obstacles.iter().enumerate() {
-                    g_ineq[self.row_obs(k, i, o)] = -e.h(x, y);
+                    g_ineq[self.row_obs(k, i, o)] = -e.q(x, y);
                 }
             }
         }

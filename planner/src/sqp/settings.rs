@@ -22,6 +22,9 @@ pub struct SqpSettings {
     /// solver cannot make further progress (default 1e-4 on stationarity and complementarity;
     /// feasibility must still meet `tol_feas`·100).
     pub acceptable_tol: f64,
+    /// Stop with `Acceptable` once the `acceptable_tol` tests have held for this many
+    /// consecutive iterations (default 15, as IPOPT's `acceptable_iter`; 0 disables).
+    pub acceptable_iter: usize,
     /// Initial smallest eigenvalue δ of every convexified Hessian block (default 1e-2).
     pub hessian_reg: f64,
     /// Lower limit of the adaptive δ (default 1e-7).
@@ -32,6 +35,26 @@ pub struct SqpSettings {
     pub hessian_reg_decrease: f64,
     /// Factor (> 1) on δ after a step shorter than ½ (default 10).
     pub hessian_reg_increase: f64,
+    /// Weight ρ of the augmented-Lagrangian term in P = ∇²L + ρ·Σ ∇cᵢ∇cᵢᵀ + δ·I, summed
+    /// over the equality constraints and the active inequalities and bounds (default 10; 0
+    /// switches the exact-Hessian mode off and always uses the block-eigenvalue
+    /// convexification). On the linearized feasible set the ρ term is constant, so with δ = 0
+    /// the QP step is the exact-Hessian Newton step whenever the reduced Hessian is positive
+    /// definite.
+    pub al_rho: f64,
+    /// First nonzero shift δ tried when P is not positive definite (default 1e-4). The shift
+    /// follows the inertia correction of IPOPT (Wächter and Biegler 2006, §3.1): δ = 0 first,
+    /// then max(`shift_min`, δ_last/3) (or `shift_init` when δ_last = 0), multiplied by 8 (100
+    /// when δ_last = 0) until a sparse LDLᵀ shows P positive definite.
+    pub shift_init: f64,
+    /// Smallest nonzero shift (default 1e-20).
+    pub shift_min: f64,
+    /// Largest shift (default 1e10); beyond it the iteration falls back to the
+    /// block-eigenvalue convexification.
+    pub shift_max: f64,
+    /// Accept trial points by the filter of Wächter and Biegler (2006) as well as by the ℓ1
+    /// merit function (default true); false uses the ℓ1 merit alone.
+    pub filter: bool,
     /// Armijo constant of the merit line search (default 1e-4).
     pub armijo: f64,
     /// Largest number of step halvings (default 40).
@@ -59,11 +82,17 @@ impl Default for SqpSettings {
             tol_feas: 1e-8,
             tol_compl: 1e-7,
             acceptable_tol: 1e-4,
+            acceptable_iter: 15,
             hessian_reg: 1e-2,
             hessian_reg_min: 1e-7,
             hessian_reg_max: 1e4,
             hessian_reg_decrease: 0.2,
             hessian_reg_increase: 10.0,
+            al_rho: 10.0,
+            shift_init: 1e-4,
+            shift_min: 1e-20,
+            shift_max: 1e10,
+            filter: true,
             armijo: 1e-4,
             max_backtracks: 40,
             second_order_correction: true,
@@ -99,6 +128,17 @@ impl SqpSettings {
         pos("tol_compl", self.tol_compl)?;
         pos("acceptable_tol", self.acceptable_tol)?;
         pos("hessian_reg", self.hessian_reg)?;
+        if !(self.al_rho.is_finite() && self.al_rho >= 0.0) {
+            return Err((
+                "al_rho",
+                format!("must be finite and >= 0, got {}", self.al_rho),
+            ));
+        }
+        pos("shift_init", self.shift_init)?;
+        pos("shift_min", self.shift_min)?;
+        if !(self.shift_max.is_finite() && self.shift_max >= self.shift_init) {
+            return Err(("shift_max", "must be finite and >= shift_init".into()));
+        }
         pos("hessian_reg_min", self.hessian_reg_min)?;
         if self.hessian_reg_max < self.hessian_reg_min {
             return Err(("hessian_reg_max", "must be >= hessian_reg_min".into()));

@@ -88,6 +88,12 @@ struct Workspace {
     ub_rows: Vec<usize>,
     lb_rows: Vec<usize>,
     a_slots: Vec<usize>,
+    /// augmented-Lagrangian convexification: per constraint row, its Jacobian slots and the
+    /// P slots of every pair (a ≤ b) of its entries, row-major over the upper triangle
+    al_rows: Vec<(Vec<usize>, Vec<usize>)>,
+    /// P slot of every diagonal entry
+    diag_slots: Vec<usize>,
+    pd: crate::qp::PdTest,
     qp: QpSolver,
     elastic: Option<QpSolver>,
     elastic_a_slots: Vec<usize>,
@@ -192,10 +198,18 @@ pub fn solve_warm<P: Nlp + ?Sized>(
 
     let mut nu = settings.penalty_init;
     let mut delta = settings.hessian_reg;
+    let mut shift_last = 0.0_f64;
+    let mut acceptable_count = 0usize;
+    // filter entries (θ, f); θ_max and θ_min as in IPOPT, relative to the initial violation
+    let mut filter: Vec<(f64, f64)> = Vec::new();
+    let theta0 = theta1(&ev.c, &ev.g);
+    let theta_max = 1e4 * theta0.max(1.0);
+    let theta_min = 1e-4 * theta0.max(1.0);
     let mut rho_elastic = 10.0_f64.max(nu);
     let mut history = Vec::new();
     let mut hess_vals = vec![0.0; ws.n_hess];
     let mut p_nz = vec![0.0; ws.p.nnz()];
+    let mut p_base = vec![0.0; ws.p.nnz()];
     let mut a_nz = vec![0.0; ws.qp.a_pattern().nnz()];
     let mut b = vec![0.0; ws.qp.m()];
     let mut status;
@@ -219,10 +233,25 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             elastic: false,
             soc: false,
             hessian_reg: delta,
+            exact_hessian: false,
         };
         if stat <= settings.tol && infeas <= settings.tol_feas && compl <= settings.tol_compl {
             history.push(rec);
             status = SqpStatus::Converged;
+            break;
+        }
+        // IPOPT's acceptable termination: the looser tolerances held for several iterations
+        let acceptable_now = stat <= settings.acceptable_tol
+            && compl <= settings.acceptable_tol
+            && infeas <= 100.0 * settings.tol_feas;
+        acceptable_count = if acceptable_now {
+            acceptable_count + 1
+        } else {
+            0
+        };
+        if settings.acceptable_iter > 0 && acceptable_count >= settings.acceptable_iter {
+            history.push(rec);
+            status = SqpStatus::Acceptable;
             break;
         }
         if iter >= settings.max_iter {
@@ -248,26 +277,101 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             status = SqpStatus::NumericalError;
             break;
         }
-        ws.convexify(&hess_vals, delta, &mut p_nz);
         stats.deriv_time_s += td.elapsed().as_secs_f64();
 
-        // QP
+        // QP: first with the augmented-Lagrangian convexification of the exact Hessian, then,
+        // if that QP fails or its step has non-positive curvature, with the block-eigenvalue one
         let tq = Instant::now();
         ws.fill_a(&ev.jac_nz, &mut a_nz);
         ws.fill_b(&z, &ev.c, &ev.g, &mut b);
         stats.qp_setup_time_s += tq.elapsed().as_secs_f64();
-        let mut sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
-        stats.n_qp += 1;
-        stats.n_qp_iter += u64::from(sol.iterations);
-        stats.qp_setup_time_s += sol.setup_time_s;
-        stats.qp_solve_time_s += sol.solve_time_s;
-        rec.qp_iterations += sol.iterations;
+        let huge = |sol: &crate::qp::QpSolution| {
+            sol.status.is_usable()
+                && sol.z[..m_eq + m_in]
+                    .iter()
+                    .any(|v| v.abs() > settings.elastic_switch_multiplier)
+        };
+        let mut sol_al = None;
+        if settings.al_rho > 0.0 {
+            // inertia correction: smallest shift δ (IPOPT's rule) that makes P positive definite
+            let td = Instant::now();
+            ws.fill_al(
+                &hess_vals,
+                &ev.jac_nz,
+                &ev.g,
+                &y_in,
+                settings.al_rho,
+                (&z, &y_ub, &y_lb),
+                &mut p_base,
+            );
+            let next_shift = |shift: f64, last: f64| {
+                if shift == 0.0 {
+                    if last == 0.0 {
+                        settings.shift_init
+                    } else {
+                        (last / 3.0).max(settings.shift_min)
+                    }
+                } else if last == 0.0 {
+                    100.0 * shift
+                } else {
+                    8.0 * shift
+                }
+            };
+            let mut shift = 0.0;
+            let mut qp_tries = 0;
+            stats.deriv_time_s += td.elapsed().as_secs_f64();
+            while shift <= settings.shift_max {
+                let td = Instant::now();
+                p_nz.copy_from_slice(&p_base);
+                for &s in &ws.diag_slots {
+                    p_nz[s] += shift;
+                }
+                let pd = ws.pd.is_positive_definite(&p_nz);
+                stats.deriv_time_s += td.elapsed().as_secs_f64();
+                if !pd {
+                    shift = next_shift(shift, shift_last);
+                    continue;
+                }
+                // P is positive definite; a QP that still fails numerically (P nearly
+                // singular, e.g. along a singular arc) is retried with a larger shift
+                let sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
+                stats.n_qp += 1;
+                stats.n_qp_iter += u64::from(sol.iterations);
+                stats.qp_setup_time_s += sol.setup_time_s;
+                stats.qp_solve_time_s += sol.solve_time_s;
+                rec.qp_iterations += sol.iterations;
+                qp_tries += 1;
+                if sol.status.is_usable() {
+                    shift_last = shift;
+                    rec.hessian_reg = shift;
+                    sol_al = Some(sol);
+                    break;
+                }
+                if qp_tries >= 3 {
+                    break;
+                }
+                shift = next_shift(shift, shift_last).max(settings.shift_init);
+            }
+        }
+        rec.exact_hessian = sol_al.is_some();
+        let mut sol = match sol_al {
+            Some(sol) => sol,
+            None => {
+                let td = Instant::now();
+                ws.convexify(&hess_vals, delta, &mut p_nz);
+                stats.deriv_time_s += td.elapsed().as_secs_f64();
+                let sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
+                stats.n_qp += 1;
+                stats.n_qp_iter += u64::from(sol.iterations);
+                stats.qp_setup_time_s += sol.setup_time_s;
+                stats.qp_solve_time_s += sol.solve_time_s;
+                rec.qp_iterations += sol.iterations;
+                sol
+            }
+        };
         let th1 = theta1(&ev.c, &ev.g);
         let mut lin_infeas = 0.0; // θ₁ of the linearization at the step
-        let huge_multipliers = sol.status.is_usable()
-            && sol.z[..m_eq + m_in]
-                .iter()
-                .any(|v| v.abs() > settings.elastic_switch_multiplier);
+        let huge_multipliers = huge(&sol);
         if !sol.status.is_usable() || huge_multipliers {
             // elastic mode
             rec.elastic = true;
@@ -314,7 +418,14 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         let yq_lb = &sol.z[nb + ws.ub_rows.len()..nb + ws.ub_rows.len() + ws.lb_rows.len()];
         let ymax = inf_norm(yq_eq).max(inf_norm(yq_in));
         if !rec.elastic {
-            nu = nu.max(1.1 * ymax + 1e-8);
+            // Powell's rule: ν ≥ 1.1‖y‖∞, but it may come down again when the multipliers do,
+            // so a transient large multiplier does not freeze the line search for good
+            let need = 1.1 * ymax + 1e-8;
+            nu = if nu < need {
+                need
+            } else {
+                need.max(0.5 * (nu + need))
+            };
         }
         let dnorm = inf_norm(d);
         rec.step_norm = dnorm;
@@ -329,6 +440,30 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         let mut accepted: Option<Vec<f64>> = None;
         let mut trial = vec![0.0; n];
         let mut used_soc = false;
+        let mut f_type_step = false;
+        // acceptance of a trial point (f_t, θ_t) at step α: the ℓ1 merit's Armijo test, or
+        // (with `filter`) the filter test of Wächter and Biegler (2006, §2.3) with the
+        // switching condition; returns (accepted, f-type step)
+        let fk = ev.f;
+        let accept = |ft: f64, tht: f64, alpha: f64, filter: &[(f64, f64)]| -> (bool, bool) {
+            if !(ft.is_finite() && tht.is_finite()) {
+                return (false, false);
+            }
+            let merit_ok = ft + nu * tht <= phi0 + settings.armijo * alpha * dphi.min(0.0);
+            if !settings.filter {
+                return (merit_ok, false);
+            }
+            if tht > theta_max || filter.iter().any(|&(tj, fj)| tht > tj && ft > fj) {
+                return (merit_ok, false);
+            }
+            let switching = gd < 0.0 && alpha * (-gd).powf(2.3) > th1.powf(1.1);
+            if switching && th1 <= theta_min {
+                let armijo_f = ft <= fk + settings.armijo * alpha * gd;
+                return (armijo_f || merit_ok, armijo_f);
+            }
+            let sufficient = tht <= (1.0 - 1e-5) * th1 || ft <= fk - 1e-5 * th1;
+            (sufficient || merit_ok, false)
+        };
         if dphi >= 0.0 && dnorm <= 1e-12 {
             // no descent and no step: the QP says we are at a KKT point of the linearization
             accepted = Some(z.clone());
@@ -339,28 +474,33 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 }
                 let (ft, th) = ws.merit_parts(nlp, &trial);
                 stats.n_fun_eval += 1;
-                let phit = ft + nu * th;
-                if phit.is_finite() && phit <= phi0 + settings.armijo * alpha * dphi.min(0.0) {
+                let (ok, ftype) = accept(ft, th, alpha, &filter);
+                if ok {
                     accepted = Some(trial.clone());
+                    f_type_step = ftype;
                     break;
                 }
-                if k == 0 && settings.second_order_correction && phit.is_finite() {
+                if k == 0 && settings.second_order_correction && ft.is_finite() && th.is_finite() {
                     // second-order correction: re-solve the QP with the constraint values at z + d
                     if let Some(zs) =
                         ws.soc(nlp, &z, d, &ev, &p_nz, &a_nz, &mut b, &mut stats, &mut rec)
                     {
                         let (fs, ths) = ws.merit_parts(nlp, &zs);
                         stats.n_fun_eval += 1;
-                        let phis = fs + nu * ths;
-                        if phis.is_finite() && phis <= phi0 + settings.armijo * dphi.min(0.0) {
+                        let (ok, ftype) = accept(fs, ths, 1.0, &filter);
+                        if ok {
                             accepted = Some(zs);
                             used_soc = true;
+                            f_type_step = ftype;
                             break;
                         }
                     }
                 }
                 alpha *= 0.5;
             }
+        }
+        if settings.filter && accepted.is_some() && !f_type_step {
+            filter.push(((1.0 - 1e-5) * th1, fk - 1e-5 * th1));
         }
         stats.line_search_time_s += tl.elapsed().as_secs_f64();
         let Some(znew) = accepted else {
@@ -369,9 +509,13 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             break;
         };
         rec.alpha = if used_soc { 1.0 } else { alpha };
-        rec.hessian_reg = delta;
+        if !rec.exact_hessian {
+            rec.hessian_reg = delta;
+        }
         // adaptive proximal regularization: relax after full steps, tighten after short ones
-        if used_soc || alpha >= 1.0 {
+        if rec.exact_hessian {
+            // nothing to adapt: the augmented-Lagrangian QP keeps the exact curvature
+        } else if used_soc || alpha >= 1.0 {
             delta = (delta * settings.hessian_reg_decrease).max(settings.hessian_reg_min);
         } else if alpha < 0.5 {
             delta = (delta * settings.hessian_reg_increase).min(settings.hessian_reg_max);
@@ -541,7 +685,42 @@ impl Workspace {
             }
             p_entries.push((t, t));
         }
+        // augmented-Lagrangian term: every pair of entries of one constraint row, and the diagonal
+        let jac_tmp = CscPattern::new(m, n, &jac_entries);
+        let mut row_entries: Vec<Vec<(usize, usize)>> = vec![Vec::new(); m];
+        for j in 0..n {
+            for q in jac_tmp.colptr[j]..jac_tmp.colptr[j + 1] {
+                row_entries[jac_tmp.rowval[q]].push((j, q));
+            }
+        }
+        let al_start = p_entries.len();
+        if settings.al_rho > 0.0 {
+            for row in &row_entries {
+                for a in 0..row.len() {
+                    for b in a..row.len() {
+                        p_entries.push((row[a].0, row[b].0));
+                    }
+                }
+            }
+        }
+        let diag_start = p_entries.len();
+        p_entries.extend((0..n).map(|i| (i, i)));
         let p = CscPattern::new(n, n, &p_entries);
+        let mut k_al = al_start;
+        let al_rows: Vec<(Vec<usize>, Vec<usize>)> = if settings.al_rho > 0.0 {
+            row_entries
+                .iter()
+                .map(|row| {
+                    let np = row.len() * (row.len() + 1) / 2;
+                    let slots = p.slot[k_al..k_al + np].to_vec();
+                    k_al += np;
+                    (row.iter().map(|&(_, q)| q).collect(), slots)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let diag_slots = p.slot[diag_start..diag_start + n].to_vec();
         let hess_nlp_slots = p.slot[..n_hess].to_vec();
         let mut k_arrow = arrow_start;
         let mut bl = Vec::with_capacity(blocks.len());
@@ -578,6 +757,7 @@ impl Workspace {
         let a = CscPattern::new(mq, n, &a_entries);
         let a_slots = a.slot.clone();
         let qp = QpSolver::new(p.clone(), a, m_eq, settings.qp.clone());
+        let pd = crate::qp::PdTest::new(p.clone());
         Ok(Self {
             n,
             m_eq,
@@ -594,6 +774,9 @@ impl Workspace {
             ub_rows,
             lb_rows,
             a_slots,
+            al_rows,
+            diag_slots,
+            pd,
             qp,
             elastic: None,
             elastic_a_slots: Vec::new(),
@@ -766,6 +949,60 @@ impl Workspace {
         }
     }
 
+    /// P = ∇²L + ρ Σ_{i ∈ E ∪ A} ∇cᵢ∇cᵢᵀ, with A the inequality rows and simple
+    /// bounds that are active (slack ≤ 1e-6 and multiplier > 1e-8; interior-point duals are
+    /// never exactly zero, so a positive multiplier alone does not mark a constraint active). The Jacobian slots index
+    /// `jac_nz` (the CSC values of the constraint Jacobian).
+    #[allow(clippy::too_many_arguments)]
+    fn fill_al(
+        &self,
+        hess_vals: &[f64],
+        jac_nz: &[f64],
+        g: &[f64],
+        y_in: &[f64],
+        rho: f64,
+        bounds: (&[f64], &[f64], &[f64]),
+        p_nz: &mut [f64],
+    ) {
+        let (z, y_ub, y_lb) = bounds;
+        p_nz.iter_mut().for_each(|v| *v = 0.0);
+        for (k, &v) in hess_vals.iter().enumerate() {
+            p_nz[self.hess_nlp_slots[k]] += v;
+        }
+        let mut vals = Vec::new();
+        for (r, (jq, slots)) in self.al_rows.iter().enumerate() {
+            if r >= self.m_eq {
+                let j = r - self.m_eq;
+                if !(g[j] >= -1e-6 && y_in[j] > 1e-8) {
+                    continue;
+                }
+            }
+            vals.clear();
+            vals.extend(jq.iter().map(|&q| jac_nz[q]));
+            let mut k = 0;
+            for a in 0..vals.len() {
+                let va = rho * vals[a];
+                for b in a..vals.len() {
+                    // a diagonal pair appears once in the row's upper triangle
+                    p_nz[slots[k]] += va * vals[b];
+                    k += 1;
+                }
+            }
+        }
+        // active simple bounds: ∇ = ±eᵢ
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-8 * (1.0 + b.abs());
+        for (k, &i) in self.ub_rows.iter().enumerate() {
+            if y_ub[k] > 1e-8 && near(z[i], self.ub[i]) {
+                p_nz[self.diag_slots[i]] += rho;
+            }
+        }
+        for (k, &i) in self.lb_rows.iter().enumerate() {
+            if y_lb[k] > 1e-8 && near(z[i], self.lb[i]) {
+                p_nz[self.diag_slots[i]] += rho;
+            }
+        }
+    }
+
     fn fill_a(&self, jac_nz: &[f64], a_nz: &mut [f64]) {
         // the first n_jac entries of A are the Jacobian entries, in the same order
         a_nz.iter_mut().for_each(|v| *v = 0.0);
@@ -909,8 +1146,15 @@ impl Workspace {
         let Some(eqp) = self.elastic.as_mut() else {
             unreachable!("invariant: elastic QP built above")
         };
+        // the QP is solved in the equivalent, better scaled form
+        //   min (1/ρ)(½dᵀBd + ∇fᵀd) + Σ(p + q + t),
+        // and its multipliers are scaled back by ρ
+        let inv_rho = 1.0 / rho;
         let mut pz = vec![0.0; eqp.p_pattern().nnz()];
-        pz[..p_nz.len()].copy_from_slice(p_nz); // same entry order for the first n columns
+        // same entry order for the first n columns
+        for (dst, &v) in pz.iter_mut().zip(p_nz) {
+            *dst = v * inv_rho;
+        }
         let mut az = vec![0.0; eqp.a_pattern().nnz()];
         let nj = self.jac.nnz();
         for k in 0..nj {
@@ -938,8 +1182,10 @@ impl Workspace {
             az[self.elastic_a_slots[k]] = -1.0;
             k += 1;
         }
-        let mut q = vec![rho; ne];
-        q[..n].copy_from_slice(&ev.grad);
+        let mut q = vec![1.0; ne];
+        for (dst, &g) in q.iter_mut().zip(&ev.grad) {
+            *dst = g * inv_rho;
+        }
         let mut b = vec![0.0; eqp.m()];
         for i in 0..m_eq {
             b[i] = -ev.c[i];
@@ -962,7 +1208,7 @@ impl Workspace {
         let slack: f64 = sol.x[n..].iter().map(|v| v.max(0.0)).sum();
         // keep the multipliers of the original rows in the regular QP's layout
         let mut zz = Vec::with_capacity(m + nub + nlb);
-        zz.extend_from_slice(&sol.z[..m + nub + nlb]);
+        zz.extend(sol.z[..m + nub + nlb].iter().map(|v| v * rho));
         (
             QpSolution {
                 status: sol.status,

@@ -85,6 +85,8 @@ pub struct IterRecord {
     pub soc: bool,
     /// Hessian regularization δ used for this step.
     pub hessian_reg: f64,
+    /// True when the step came from the augmented-Lagrangian (exact-curvature) QP.
+    pub exact_hessian: bool,
 }
 
 /// Counters and timings of a solve.
