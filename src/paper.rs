@@ -175,8 +175,11 @@ fn opt(v: Option<f64>, decimals: usize) -> String {
         .unwrap_or_else(|| "—".into())
 }
 
+/// Four decimals, without a `-0.0000` for a value that rounds to zero.
 fn fmt_m(v: Option<f64>) -> String {
-    v.map(|v| format!("{v:.4}")).unwrap_or_else(|| "—".into())
+    v.map(|v| if v.abs() < 5e-5 { 0.0 } else { v })
+        .map(|v| format!("{v:.4}"))
+        .unwrap_or_else(|| "—".into())
 }
 
 /// The text of `paper.md`: our numbers beside the paper's and IPOPT's, the certifier's
@@ -254,25 +257,41 @@ pub fn markdown(runs: &[PaperRun], figures: &[(String, String)], command: &str) 
     let _ = writeln!(
         w,
         "\nThe paper's formulation is the one the paper and IPOPT solve; the safe one keeps the \
-         hull clear and is expected to be slightly slower (longer tf)."
+         hull clear and so ends at a slightly longer tf. A status other than `converged` or \
+         `acceptable` means the numbers of that row are not an optimum."
     );
     for f in [Formulation::Paper, Formulation::Safe] {
-        let t = |id: &str| {
+        let get = |id: &str| {
             runs.iter()
                 .find(|r| r.formulation == f && r.case.id == id)
-                .map(|r| r.result.plan.solve_time_s)
+                .map(|r| &r.result.plan)
         };
-        if let (Some(s1), Some(s2)) = (t("s1"), t("s2")) {
+        let (Some(p1), Some(p2)) = (get("s1"), get("s2")) else {
+            continue;
+        };
+        let (s1, s2) = (p1.solve_time_s, p2.solve_time_s);
+        if p1.status.is_success() && p2.status.is_success() {
             let _ = writeln!(
                 w,
                 "\nSpline vs linear guess, {} formulation: {s1:.2} s vs {s2:.2} s, the spline guess \
-                 is {} (the paper claims 49.35 % faster: 16.581 s vs 24.763 s).",
+                 is {} (the paper: 16.581 s vs 24.763 s, \"49.35 %\" faster). Mean Tu, scenario 2 \
+                 minus scenario 1: {:+.3} N (the paper: +21.769 N).",
                 f.as_str(),
                 if s1 < s2 {
                     format!("{:.1} % faster", 100.0 * (s2 - s1) / s1)
                 } else {
                     format!("{:.1} % slower", 100.0 * (s1 - s2) / s2)
-                }
+                },
+                p2.mean_tu_n - p1.mean_tu_n
+            );
+        } else {
+            let _ = writeln!(
+                w,
+                "\nSpline vs linear guess, {} formulation: not comparable, scenario 1 ended \
+                 `{}` after {s1:.2} s and scenario 2 `{}` after {s2:.2} s.",
+                f.as_str(),
+                p1.status.as_str(),
+                p2.status.as_str()
             );
         }
     }
@@ -432,5 +451,54 @@ mod tests {
         let speedup = (cs[1].published.solve_time_s - cs[0].published.solve_time_s)
             / cs[0].published.solve_time_s;
         assert!((speedup - 0.4935).abs() < 5e-4, "{speedup}");
+    }
+}
+
+#[cfg(test)]
+mod markdown_tests {
+    use super::*;
+
+    #[test]
+    fn the_report_puts_our_numbers_beside_the_papers_and_flags_contact() {
+        let case = crate::pipeline::tests::small_case();
+        let runs: Vec<PaperRun> = cases()
+            .into_iter()
+            .map(|c| PaperRun {
+                dir: format!("paper/{}", c.dir),
+                case: c,
+                formulation: Formulation::Paper,
+                result: case.clone(),
+            })
+            .collect();
+        let figs = vec![("figures/x.png".to_string(), "a caption".to_string())];
+        let md = markdown(&runs, &figs, "auv paper");
+        let p = &case.plan;
+        for needle in [
+            format!("{:.3}", p.tf_s),
+            format!("{:.2}", p.mean_tu_n),
+            format!("{:.2}", p.solve_time_s),
+            "73.002".into(),
+            "24.763".into(),
+            "14.291".into(),
+            "54.517".into(),
+            "199.83".into(),
+            "![a caption](figures/x.png)".into(),
+            "paper/s2-min-time-linear/".into(),
+            format!("{:.4}", case.tracks[1].metrics.terminal().pos_err_m),
+        ] {
+            assert!(md.contains(&needle), "paper.md lacks {needle:?}:\n{md}");
+        }
+        // every run's contact and cut are flagged: 3 runs × (hull contact, path cut)
+        let cert = md
+            .split("## Certification")
+            .nth(1)
+            .and_then(|s| s.split("## Tracking").next())
+            .expect("certification section");
+        assert_eq!(cert.matches("**yes**").count(), 6, "{cert}");
+        // three identical runs: the speed comparison is 0 % either way
+        assert!(
+            md.contains("0.0 % slower") || md.contains("not comparable"),
+            "{md}"
+        );
     }
 }

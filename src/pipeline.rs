@@ -239,3 +239,84 @@ pub fn tracked_trajectory(run: &TrackResult, max_samples: usize) -> Trajectory {
     }
     tr
 }
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use std::sync::OnceLock;
+
+    use model::Formulation;
+
+    use super::*;
+
+    /// The paper scenario at 10 nodes in the paper's formulation, minimum time: plans in well
+    /// under a second and cuts into an obstacle between its nodes.
+    pub(crate) fn small_case() -> &'static CaseResult {
+        static CASE: OnceLock<CaseResult> = OnceLock::new();
+        CASE.get_or_init(|| {
+            let opts = PlanOptions {
+                objective: Some("min-time".into()),
+                nodes: Some(10),
+                formulation: Some(Formulation::Paper),
+                ..Default::default()
+            };
+            let mut stages = Vec::new();
+            let case = run_case(&Scenario::paper(), &opts, &mut |s| stages.push(s))
+                .expect("the small case runs");
+            assert_eq!(
+                stages,
+                [
+                    Stage::Plan,
+                    Stage::Certify,
+                    Stage::Track(Mode::OpenLoop),
+                    Stage::Track(Mode::Pd)
+                ]
+            );
+            case
+        })
+    }
+
+    #[test]
+    fn a_case_is_planned_certified_and_tracked_on_one_reference() {
+        let case = small_case();
+        assert!(case.converged(), "{:?}", case.plan.status);
+        let r = &case.reference;
+        // spacing and span of the reference
+        assert!(r.len() >= REFERENCE_MIN_SAMPLES);
+        let spacing = r.t_s[1] - r.t_s[0];
+        assert!(spacing <= REFERENCE_SPACING_S + 1e-12, "{spacing}");
+        assert!((r.t_end_s() - case.plan.tf_s).abs() <= 1e-9 * case.plan.tf_s);
+        // the certifier saw the same path as the planner's own scan
+        let cert = &case.certification;
+        assert_eq!(cert.samples, r.len());
+        let point = cert.point_min_clearance_m().expect("obstacles");
+        assert!(
+            (point - case.plan.min_clearance_path_m).abs() < 0.01,
+            "{point}"
+        );
+        assert!(cert.path_cuts_obstacle());
+        assert!(!cert.hull_clear());
+        // the hull reaches further than its centre line: never clearer than the point
+        assert!(cert.hull_min_clearance_m().expect("obstacles") < point);
+        // both modes, each run covering the plan
+        assert_eq!(case.tracks.len(), 2);
+        for (run, mode) in case.tracks.iter().zip(Mode::ALL) {
+            assert_eq!(run.metrics.mode, mode);
+            assert!(case.track(mode).is_some());
+            assert!(run.metrics.t_end_s >= case.plan.tf_s - 1e-9);
+        }
+    }
+
+    #[test]
+    fn tracked_runs_are_thinned_for_figures_keeping_the_ends() {
+        let run = &small_case().tracks[1];
+        let n = run.samples.len();
+        assert!(n > 2000, "{n}");
+        let t = tracked_trajectory(run, 500);
+        assert!(t.len() <= 501 && t.len() >= 250, "{}", t.len());
+        assert!(t.check().is_ok());
+        assert_eq!(t.t_s[0].to_bits(), run.samples[0].t_s.to_bits());
+        assert_eq!(t.t_end_s().to_bits(), run.samples[n - 1].t_s.to_bits());
+        let last = t.states[t.len() - 1].map(f64::to_bits);
+        assert_eq!(last, run.samples[n - 1].state.map(f64::to_bits));
+    }
+}

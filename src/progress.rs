@@ -30,6 +30,8 @@ impl Progress {
             {
                 b.set_style(style.progress_chars("=> "));
             }
+            // a plan takes seconds to minutes: keep the clock moving
+            b.enable_steady_tick(std::time::Duration::from_millis(250));
             b
         });
         Self {

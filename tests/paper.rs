@@ -26,6 +26,20 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
     );
     assert_no_panic(&stdout, &stderr);
     assert!(code == Some(0) || code == Some(3), "{stderr}");
+    let (_, rows) = read_csv(&out.join("summary.csv"));
+    let converged = |formulation: &str, case: &str| {
+        let (objective, guess) = match case {
+            "s1-min-time-spline" => ("min-time", "spline"),
+            "s2-min-time-linear" => ("min-time", "linear"),
+            _ => ("joint", "spline"),
+        };
+        rows.iter().any(|r| {
+            r["formulation"] == formulation
+                && r["objective"] == objective
+                && r["guess"] == guess
+                && is_success(&r["status"])
+        })
+    };
     let mut missing = Vec::new();
     let mut need = |p: &Path| {
         if !non_empty_file(p) {
@@ -43,11 +57,14 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
     for formulation in ["paper", "safe"] {
         for case in cases {
             let d = out.join(formulation).join(case);
+            // a plan that did not converge is not tracked: no track_*.csv
+            if converged(formulation, case) {
+                need(&d.join("track_open-loop.csv"));
+                need(&d.join("track_pd.csv"));
+            }
             for f in [
                 "plan.csv",
                 "plan_dense.csv",
-                "track_open-loop.csv",
-                "track_pd.csv",
                 "trajectory.png",
                 "trajectory.svg",
                 "thrust.png",
@@ -82,7 +99,6 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
     assert_eq!(entries.len(), 1, "{entries:?}");
 
     assert_eq!(first_line(&out.join("summary.csv")), RUN_SUMMARY_HEADER);
-    let (_, rows) = read_csv(&out.join("summary.csv"));
     assert_eq!(rows.len(), 12, "3 cases × 2 formulations × 2 trackers");
     let (_, certs) = read_csv(&out.join("certificates.csv"));
     assert_eq!(certs.len(), 6);
@@ -140,6 +156,19 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
         assert_eq!(c["hull_contact"], "yes", "{c:?}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+    // all six plans converge (issue 3: both minimum-time guesses and joint)
+    let failed: Vec<String> = rows
+        .iter()
+        .filter(|r| r["tracker"] == "pd" && !is_success(&r["status"]))
+        .map(|r| {
+            format!(
+                "{} {} {}: {}",
+                r["formulation"], r["objective"], r["guess"], r["status"]
+            )
+        })
+        .collect();
+    assert!(failed.is_empty(), "plans that did not converge: {failed:?}");
+    assert_eq!(code, Some(0), "{stderr}");
 }
 
 #[test]
