@@ -196,7 +196,9 @@ pub fn markdown(runs: &[PaperRun], figures: &[(String, String)], command: &str) 
          Legendre-Gauss points). Every case is planned twice: in the paper's formulation (point \
          vehicle, obstacle constraints at the nodes only) and in our default safe formulation \
          (hull circumradius + margin kept clear on the whole continuous path). Solve times are \
-         wall-clock times of this run on this machine.\n",
+         wall-clock times of this run on this machine. Means are over the LG points; with more \
+         than one segment these lie more evenly in time than the single-interval points of the \
+         paper and the reference, so a thrust that is largest near the ends has a larger mean.\n",
         env!("CARGO_PKG_VERSION")
     );
     let _ = writeln!(w, "Sources of the comparison numbers:\n");
@@ -223,22 +225,23 @@ pub fn markdown(runs: &[PaperRun], figures: &[(String, String)], command: &str) 
     let _ = writeln!(w, "## Plans\n");
     let _ = writeln!(
         w,
-        "| case | formulation | status | iterations | solve time (s) | tf (s) | J | mean Tu (N) \
-         | paper tf (s) | paper time (s) | paper mean Tu (N) | IPOPT tf (s) | IPOPT iterations \
+        "| case | formulation | segments | status | iterations | solve time (s) | tf (s) | J \
+         | mean Tu (N) | paper tf (s) | paper time (s) | paper mean Tu (N) | IPOPT tf (s) | IPOPT iterations \
          | IPOPT time (s) | IPOPT start |"
     );
     let _ = writeln!(
         w,
-        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     );
     for r in runs {
         let p = &r.result.plan;
         let (c, pb, ip) = (&r.case, &r.case.published, &r.case.ipopt);
         let _ = writeln!(
             w,
-            "| {} | {} | {} | {} | {:.2} | {:.3} | {:.3} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {:.2} | {:.3} | {:.3} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
             c.label,
             r.formulation.as_str(),
+            p.segments,
             p.status.as_str(),
             p.iterations,
             p.solve_time_s,

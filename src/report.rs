@@ -240,12 +240,14 @@ pub fn plan_text(plan: &Plan) -> String {
     ];
     let _ = writeln!(
         s,
-        "{} / {}: guess {}, formulation {}, {} nodes",
+        "{} / {}: guess {}, formulation {}, {} nodes in {} segment{}",
         plan.scenario,
         plan.objective,
         plan.guess,
         plan.formulation.as_str(),
-        plan.nodes
+        plan.nodes,
+        plan.segments,
+        if plan.segments == 1 { "" } else { "s" }
     );
     for (label, value) in rows {
         let _ = writeln!(s, "  {:<18}{value}", format!("{label}:"));
