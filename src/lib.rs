@@ -20,3 +20,6 @@ pub mod pipeline;
 pub mod plots;
 pub mod progress;
 pub mod report;
+#[cfg(feature = "viewer")]
+pub mod viewer;
+pub mod viewer_state;

@@ -9,3 +9,4 @@ pub mod check;
 pub mod paper;
 pub mod plan;
 pub mod run;
+pub mod view;
