@@ -614,7 +614,8 @@ impl Scenario {
                 format!("must be >= 0 m, got {}", p.margin_m),
             ));
         }
-        if p.segments > 1 && (p.segments > self.nodes / 2 || !self.nodes.is_multiple_of(p.segments)) {
+        if p.segments > 1 && (p.segments > self.nodes / 2 || !self.nodes.is_multiple_of(p.segments))
+        {
             return Err(bad(
                 "planner.segments",
                 format!(

@@ -7,7 +7,16 @@ use planner::{GuessChoice, PlanOptions, plan};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let sc = Scenario::paper();
+    let sc = match std::env::var("SCEN") {
+        Ok(path) => match Scenario::from_file(std::path::Path::new(&path)) {
+            Ok(sc) => sc,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return;
+            }
+        },
+        Err(_) => Scenario::paper(),
+    };
     let opts = PlanOptions {
         objective: args.first().cloned(),
         guess: args.get(1).map(|s| GuessChoice::parse(s)),

@@ -443,10 +443,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     // represented on 10 LG points, and the coarse path cuts obstacles by up to 1-2 m between
     // nodes, so the fine solve restarts far from feasible (measured on the paper scenario: the
     // coarse start ends at a worse local optimum, 55.1 s instead of 53.3 s).
-    let g = if coarse >= 3
-        && coarse < nodes
-        && w.1 > 0.0
-        && !matches!(choice, GuessChoice::File(_))
+    let g = if coarse >= 3 && coarse < nodes && w.1 > 0.0 && !matches!(choice, GuessChoice::File(_))
     {
         let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
         match coarse_guess(sc, w, obstacles, coarse, &g, &settings)? {

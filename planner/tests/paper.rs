@@ -41,7 +41,11 @@ fn reference_start_converges_to_the_best_known_optimum() {
     assert!(p.max_violation <= 1e-6, "violation {}", p.max_violation);
     // the paper formulation lets the interpolated path cut the obstacle between nodes
     // (0.06-0.10 m at N = 50 per the reference), and the result says so
-    assert!(p.min_clearance_nodes_m >= -1e-6, "{}", p.min_clearance_nodes_m);
+    assert!(
+        p.min_clearance_nodes_m >= -1e-6,
+        "{}",
+        p.min_clearance_nodes_m
+    );
     assert!(
         p.min_clearance_path_m < -0.05,
         "path clearance {}",
@@ -59,7 +63,12 @@ fn joint_objective_matches_the_reference_within_one_percent() {
         assert!(p.status.is_success(), "{guess:?}: status {}", p.status);
         assert!(p.max_violation <= 1e-6, "{guess:?}: {}", p.max_violation);
         let rel = (p.cost - 337.903).abs() / 337.903;
-        assert!(rel <= 0.01, "{guess:?}: J {} ({:.3} %)", p.cost, 100.0 * rel);
+        assert!(
+            rel <= 0.01,
+            "{guess:?}: J {} ({:.3} %)",
+            p.cost,
+            100.0 * rel
+        );
         assert!((p.tf_s - 199.3).abs() <= 3.0, "{guess:?}: tf {}", p.tf_s);
     }
 }

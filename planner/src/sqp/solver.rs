@@ -199,7 +199,12 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     let mut nu = settings.penalty_init;
     let mut delta = settings.hessian_reg;
     let mut shift_last = 0.0_f64;
+    // lower limit of the shift, raised after failed line searches, relaxed after full steps
+    let mut shift_floor = 0.0_f64;
+    let mut ls_failures = 0usize;
     let mut acceptable_count = 0usize;
+    #[allow(clippy::type_complexity)]
+    let mut best_acceptable: Option<(f64, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     // filter entries (θ, f); θ_max and θ_min as in IPOPT, relative to the initial violation
     let mut filter: Vec<(f64, f64)> = Vec::new();
     let theta0 = theta1(&ev.c, &ev.g);
@@ -249,6 +254,18 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         } else {
             0
         };
+        // remember the acceptable iterate of lowest objective, in case the run ends at a limit
+        // on a worse one (the stationarity of a singular-arc problem fluctuates)
+        if acceptable_now && best_acceptable.as_ref().is_none_or(|b| ev.f < b.0) {
+            best_acceptable = Some((
+                ev.f,
+                z.clone(),
+                y_eq.clone(),
+                y_in.clone(),
+                y_ub.clone(),
+                y_lb.clone(),
+            ));
+        }
         if settings.acceptable_iter > 0 && acceptable_count >= settings.acceptable_iter {
             history.push(rec);
             status = SqpStatus::Acceptable;
@@ -317,7 +334,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     8.0 * shift
                 }
             };
-            let mut shift = 0.0;
+            let mut shift = shift_floor;
             let mut qp_tries = 0;
             stats.deriv_time_s += td.elapsed().as_secs_f64();
             while shift <= settings.shift_max {
@@ -504,10 +521,30 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         }
         stats.line_search_time_s += tl.elapsed().as_secs_f64();
         let Some(znew) = accepted else {
+            // no acceptable point along this step: retry from the same point with a more
+            // strongly regularized Hessian (a shorter, more gradient-like step), a few times
+            ls_failures += 1;
+            if ls_failures > 5 || settings.al_rho <= 0.0 {
+                history.push(rec);
+                status = SqpStatus::LineSearchFailed;
+                break;
+            }
+            shift_floor = (10.0 * shift_floor)
+                .max(10.0 * shift_last)
+                .max(1e-2)
+                .min(settings.shift_max);
             history.push(rec);
-            status = SqpStatus::LineSearchFailed;
-            break;
+            iter += 1;
+            continue;
         };
+        ls_failures = 0;
+        if used_soc || alpha >= 1.0 {
+            shift_floor = if shift_floor > 10.0 * settings.shift_min {
+                shift_floor / 10.0
+            } else {
+                0.0
+            };
+        }
         rec.alpha = if used_soc { 1.0 } else { alpha };
         if !rec.exact_hessian {
             rec.hessian_reg = delta;
@@ -548,9 +585,37 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             break;
         }
         if stalled {
+            // a zero step: the point is a KKT point of the QP; with the multipliers just
+            // taken from it, test for convergence once more before giving up
             kkt = ws.kkt(&z, &ev, &y_eq, &y_in, &y_ub, &y_lb);
-            status = SqpStatus::LineSearchFailed;
+            let (stat, infeas, compl, _) = kkt;
+            status = if stat <= settings.tol
+                && infeas <= settings.tol_feas
+                && compl <= settings.tol_compl
+            {
+                SqpStatus::Converged
+            } else {
+                SqpStatus::LineSearchFailed
+            };
             break;
+        }
+    }
+    // a solve that stopped at a limit returns its best acceptable iterate, if it had one
+    if matches!(
+        status,
+        SqpStatus::MaxIterations | SqpStatus::LineSearchFailed | SqpStatus::MaxTime
+    ) && let Some((_, zb, ye, yi, yu, yl)) = best_acceptable.take()
+    {
+        let eb = ws.eval(nlp, &zb, true);
+        stats.n_fun_eval += 1;
+        if eb.is_finite() {
+            kkt = ws.kkt(&zb, &eb, &ye, &yi, &yu, &yl);
+            z = zb;
+            ev = eb;
+            y_eq = ye;
+            y_in = yi;
+            y_ub = yu;
+            y_lb = yl;
         }
     }
     // a solve that stopped without meeting the tolerances may still be acceptable
