@@ -117,16 +117,16 @@ fn status_bar(ui: &mut egui::Ui, s: &ViewerState) {
         }
     });
     if let Some(err) = s.error() {
-        ui.colored_label(Color32::from_rgb(230, 80, 60), format!("⚠ {err}"));
+        ui.colored_label(Color32::from_rgb(230, 80, 60), format!("error: {err}"));
     }
 }
 
 fn timeline(ui: &mut egui::Ui, s: &mut ViewerState) {
     ui.horizontal(|ui| {
         let label = if s.playback.is_playing() {
-            "⏸ pause"
+            "pause"
         } else {
-            "▶ play"
+            "play"
         };
         if ui
             .add_enabled(s.current().is_some(), egui::Button::new(label))
