@@ -74,3 +74,25 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     let _ = (&a.scenario, &a.results);
     Err(auv::error::invalid_input(NO_VIEWER))
 }
+
+#[cfg(all(test, not(feature = "viewer")))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_the_feature_view_says_how_to_rebuild_and_is_exit_2() {
+        let err = run(&Args {
+            scenario: None,
+            results: None,
+        })
+        .expect_err("no viewer in this build");
+        assert_eq!(crate::exit::status_of(&err), Status::InvalidInput);
+        assert_eq!(Status::InvalidInput.code(), 2);
+        let msg = err.to_string();
+        assert!(msg.contains("built without the `viewer` feature"), "{msg}");
+        assert!(
+            msg.contains("cargo run --release --features viewer -- view"),
+            "{msg}"
+        );
+    }
+}
