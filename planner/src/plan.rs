@@ -264,7 +264,8 @@ fn coarse_guess(
         return Ok(None);
     }
     let values = tr.unpack(&res.z);
-    let sol = ContinuousSolution::new(tr.basis(), &values);
+    let sol = ContinuousSolution::new(tr.basis(), &values)
+        .with_control_bounds(&sc.bounds.thrust_lb, &sc.bounds.thrust_ub);
     let samples = 20 * nodes;
     let mut traj = Trajectory::default();
     let (mut x, mut u) = ([0.0; 6], [0.0; 3]);
@@ -490,7 +491,8 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         let res = sqp::solve_warm(&tr, &z0, y0, &settings)?;
         iterations += res.stats.n_iter;
         let values = tr.unpack(&res.z);
-        let sol = ContinuousSolution::new(tr.basis(), &values);
+        let sol = ContinuousSolution::new(tr.basis(), &values)
+            .with_control_bounds(&sc.bounds.thrust_lb, &sc.bounds.thrust_ub);
         let (node_min, path_min) = path_clearance(&sol, &sc.obstacles, 20);
         let path_clear = path_min
             .iter()

@@ -24,6 +24,10 @@ pub struct ContinuousSolution {
     pub node_u: Vec<Vec<f64>>,
     /// Final state (the goal enforced by the quadrature constraint).
     pub x_final: Vec<f64>,
+    /// Barycentric weights of the N LG points of a segment (control interpolation).
+    lg_bary: Vec<f64>,
+    /// Optional control bounds the interpolant is clamped to.
+    u_bounds: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl ContinuousSolution {
@@ -43,7 +47,24 @@ impl ContinuousSolution {
                 node_u.push(v.seg_controls[s][i].clone());
             }
         }
+        // barycentric weights of the LG points alone: w_j = 1 / Π_{k≠j} (τ_j − τ_k), scaled
+        let lg: Vec<f64> = basis.support[1..].to_vec();
+        let mut lg_bary: Vec<f64> = (0..lg.len())
+            .map(|j| {
+                let p: f64 = (0..lg.len())
+                    .filter(|&k| k != j)
+                    .map(|k| 2.0 * (lg[j] - lg[k]))
+                    .product();
+                1.0 / p
+            })
+            .collect();
+        let wmax = lg_bary.iter().fold(0.0_f64, |a, w| a.max(w.abs()));
+        if wmax > 0.0 && wmax.is_finite() {
+            lg_bary.iter_mut().for_each(|w| *w /= wmax);
+        }
         Self {
+            lg_bary,
+            u_bounds: None,
             basis: basis.clone(),
             tf_s: v.tf_s,
             seg_bounds_s,
@@ -77,21 +98,45 @@ impl ContinuousSolution {
         }
     }
 
-    /// Control at time `t_s`: linear between LG points, constant outside them.
+    /// The same solution with its control interpolant clamped to `[lb, ub]` (the thrust
+    /// bounds: a polynomial through bang-bang values overshoots between the nodes).
+    pub fn with_control_bounds(mut self, lb: &[f64], ub: &[f64]) -> Self {
+        self.u_bounds = Some((lb.to_vec(), ub.to_vec()));
+        self
+    }
+
+    /// Control at time `t_s` (clamped to [0, tf]): in each segment the Lagrange polynomial
+    /// through its N LG-point controls (degree N − 1, barycentric form), the control
+    /// representation that goes with the state polynomial of degree N, clamped to the control
+    /// bounds if they were given.
     pub fn control_at(&self, t_s: f64, out: &mut [f64]) {
-        let n = self.node_t_s.len();
-        if t_s <= self.node_t_s[0] {
-            out.copy_from_slice(&self.node_u[0]);
-            return;
+        let t = t_s.clamp(0.0, self.tf_s);
+        let k = self.seg_states.len();
+        let n = self.basis.n();
+        let s = (((t / self.tf_s) * k as f64).floor() as usize).min(k - 1);
+        let (t0, t1) = (self.seg_bounds_s[s], self.seg_bounds_s[s + 1]);
+        let tau = 2.0 * (t - t0) / (t1 - t0) - 1.0;
+        let lg = &self.basis.support[1..];
+        let nodes = &self.node_u[s * n..(s + 1) * n];
+        #[allow(clippy::float_cmp)] // exact hit of a node: the barycentric formula divides by 0
+        if let Some(j) = lg.iter().position(|&x| x == tau) {
+            out.copy_from_slice(&nodes[j]);
+        } else {
+            out.iter_mut().for_each(|v| *v = 0.0);
+            let mut den = 0.0;
+            for j in 0..n {
+                let c = self.lg_bary[j] / (tau - lg[j]);
+                den += c;
+                for (o, u) in out.iter_mut().zip(&nodes[j]) {
+                    *o += c * u;
+                }
+            }
+            out.iter_mut().for_each(|v| *v /= den);
         }
-        if t_s >= self.node_t_s[n - 1] {
-            out.copy_from_slice(&self.node_u[n - 1]);
-            return;
-        }
-        let k = self.node_t_s.partition_point(|&t| t <= t_s) - 1;
-        let w = (t_s - self.node_t_s[k]) / (self.node_t_s[k + 1] - self.node_t_s[k]);
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = (1.0 - w) * self.node_u[k][i] + w * self.node_u[k + 1][i];
+        if let Some((lb, ub)) = &self.u_bounds {
+            for ((o, l), u) in out.iter_mut().zip(lb).zip(ub) {
+                *o = o.clamp(*l, *u);
+            }
         }
     }
 
@@ -104,5 +149,63 @@ impl ContinuousSolution {
             .zip(&self.x_final)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::gpm::LgBasis;
+
+    /// The control interpolant reproduces a polynomial of degree N − 1 exactly (and the
+    /// node values themselves), per segment; clamping applies the bounds.
+    #[test]
+    fn control_interpolant_is_exact_for_degree_n_minus_1() {
+        let n = 6;
+        let basis = LgBasis::new(n);
+        let k = 2;
+        let tf = 10.0;
+        let poly = |t: f64| 1.0 + 0.3 * t - 0.05 * t.powi(3) + 0.001 * t.powi(5);
+        let mut seg_states = Vec::new();
+        let mut seg_controls = Vec::new();
+        for s in 0..k {
+            let (t0, t1) = (tf * s as f64 / k as f64, tf * (s + 1) as f64 / k as f64);
+            seg_states.push(vec![vec![0.0]; n + 1]);
+            seg_controls.push(
+                basis.support[1..]
+                    .iter()
+                    .map(|&tau| vec![poly(t0 + 0.5 * (tau + 1.0) * (t1 - t0))])
+                    .collect(),
+            );
+        }
+        let v = NodeValues {
+            tf_s: tf,
+            seg_states,
+            seg_controls,
+            x_final: vec![0.0],
+        };
+        let sol = ContinuousSolution::new(&basis, &v);
+        let mut u = [0.0];
+        for i in 0..=100 {
+            let t = tf * i as f64 / 100.0;
+            sol.control_at(t, &mut u);
+            assert!(
+                (u[0] - poly(t)).abs() < 1e-9 * (1.0 + poly(t).abs()),
+                "t {t}: {} vs {}",
+                u[0],
+                poly(t)
+            );
+        }
+        for (t, un) in sol.node_t_s.iter().zip(&sol.node_u) {
+            sol.control_at(*t, &mut u);
+            assert!((u[0] - un[0]).abs() < 1e-12);
+        }
+        let clamped = sol.with_control_bounds(&[0.9], &[1.5]);
+        for i in 0..=100 {
+            let t = tf * i as f64 / 100.0;
+            clamped.control_at(t, &mut u);
+            assert!((0.9..=1.5).contains(&u[0]));
+            assert!((u[0] - poly(t).clamp(0.9, 1.5)).abs() < 1e-9);
+        }
     }
 }

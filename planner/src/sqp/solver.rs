@@ -413,8 +413,18 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             }
             if !sol.status.is_usable() {
                 history.push(rec);
-                status = SqpStatus::QpFailed(sol.status);
-                break;
+                // as after a failed line search: retry with a more regularized Hessian
+                ls_failures += 1;
+                if ls_failures > 5 || settings.al_rho <= 0.0 {
+                    status = SqpStatus::QpFailed(sol.status);
+                    break;
+                }
+                shift_floor = (10.0 * shift_floor)
+                    .max(10.0 * shift_last)
+                    .max(1e-2)
+                    .min(settings.shift_max);
+                iter += 1;
+                continue;
             }
             let reduction = th1 - lin_infeas;
             if rho_elastic >= settings.elastic_penalty_max
@@ -466,7 +476,11 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             if !(ft.is_finite() && tht.is_finite()) {
                 return (false, false);
             }
-            let merit_ok = ft + nu * tht <= phi0 + settings.armijo * alpha * dphi.min(0.0);
+            // round-off relaxation (as IPOPT): near a solution the predicted decrease is below
+            // the precision of the merit value itself
+            let roundoff = 10.0 * f64::EPSILON * phi0.abs().max(1.0);
+            let merit_ok =
+                ft + nu * tht <= phi0 + settings.armijo * alpha * dphi.min(0.0) + roundoff;
             if !settings.filter {
                 return (merit_ok, false);
             }
@@ -559,19 +573,20 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         }
         rec.soc = used_soc;
         history.push(rec);
-        let a = rec.alpha;
+        // multipliers: the QP's, in full, whatever the primal step length (a short primal step
+        // must not freeze them: at a solution the steps are round-off and only the multipliers
+        // still have to converge). The augmented-Lagrangian QP's equality multipliers are
+        // shifted by ρ·J d = −ρ c relative to the exact-Hessian Newton multipliers: undo it.
         for i in 0..m_eq {
-            y_eq[i] += a * (yq_eq[i] - y_eq[i]);
+            y_eq[i] = if rec.exact_hessian {
+                yq_eq[i] - settings.al_rho * ev.c[i]
+            } else {
+                yq_eq[i]
+            };
         }
-        for i in 0..m_in {
-            y_in[i] += a * (yq_in[i] - y_in[i]);
-        }
-        for i in 0..y_ub.len() {
-            y_ub[i] += a * (yq_ub[i] - y_ub[i]);
-        }
-        for i in 0..y_lb.len() {
-            y_lb[i] += a * (yq_lb[i] - y_lb[i]);
-        }
+        y_in.copy_from_slice(yq_in);
+        y_ub.copy_from_slice(yq_ub);
+        y_lb.copy_from_slice(yq_lb);
         let stalled = znew == z;
         z = znew;
         iter += 1;
