@@ -109,6 +109,15 @@ struct Eval {
     jac_nz: Vec<f64>,
 }
 
+/// The lower limit of the Hessian shift after a failed line search or QP: ten times the
+/// previous limit or the last shift, at least 1e-2, at most `shift_max`.
+fn raised_shift_floor(floor: f64, last: f64, settings: &SqpSettings) -> f64 {
+    (10.0 * floor)
+        .max(10.0 * last)
+        .max(1e-2)
+        .min(settings.shift_max)
+}
+
 fn theta1(c: &[f64], g: &[f64]) -> f64 {
     c.iter().map(|v| v.abs()).sum::<f64>() + g.iter().map(|v| v.max(0.0)).sum::<f64>()
 }
@@ -352,10 +361,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 // P is positive definite; a QP that still fails numerically (P nearly
                 // singular, e.g. along a singular arc) is retried with a larger shift
                 let sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
-                stats.n_qp += 1;
-                stats.n_qp_iter += u64::from(sol.iterations);
-                stats.qp_setup_time_s += sol.setup_time_s;
-                stats.qp_solve_time_s += sol.solve_time_s;
+                stats.add_qp(&sol);
                 rec.qp_iterations += sol.iterations;
                 qp_tries += 1;
                 if sol.status.is_usable() {
@@ -378,10 +384,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 ws.convexify(&hess_vals, delta, &mut p_nz);
                 stats.deriv_time_s += td.elapsed().as_secs_f64();
                 let sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
-                stats.n_qp += 1;
-                stats.n_qp_iter += u64::from(sol.iterations);
-                stats.qp_setup_time_s += sol.setup_time_s;
-                stats.qp_solve_time_s += sol.solve_time_s;
+                stats.add_qp(&sol);
                 rec.qp_iterations += sol.iterations;
                 sol
             }
@@ -419,10 +422,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     status = SqpStatus::QpFailed(sol.status);
                     break;
                 }
-                shift_floor = (10.0 * shift_floor)
-                    .max(10.0 * shift_last)
-                    .max(1e-2)
-                    .min(settings.shift_max);
+                shift_floor = raised_shift_floor(shift_floor, shift_last, settings);
                 iter += 1;
                 continue;
             }
@@ -543,10 +543,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 status = SqpStatus::LineSearchFailed;
                 break;
             }
-            shift_floor = (10.0 * shift_floor)
-                .max(10.0 * shift_last)
-                .max(1e-2)
-                .min(settings.shift_max);
+            shift_floor = raised_shift_floor(shift_floor, shift_last, settings);
             history.push(rec);
             iter += 1;
             continue;
@@ -1155,10 +1152,7 @@ impl Workspace {
         }
         self.fill_b(z, &c, &g, b);
         let sol = self.qp.solve(p_nz, &ev.grad, a_nz, b);
-        stats.n_qp += 1;
-        stats.n_qp_iter += u64::from(sol.iterations);
-        stats.qp_setup_time_s += sol.setup_time_s;
-        stats.qp_solve_time_s += sol.solve_time_s;
+        stats.add_qp(&sol);
         rec.qp_iterations += sol.iterations;
         if !sol.status.is_usable() {
             return None;
@@ -1281,10 +1275,7 @@ impl Workspace {
         }
         stats.qp_setup_time_s += tq.elapsed().as_secs_f64();
         let sol = eqp.solve(&pz, &q, &az, &b);
-        stats.n_qp += 1;
-        stats.n_qp_iter += u64::from(sol.iterations);
-        stats.qp_setup_time_s += sol.setup_time_s;
-        stats.qp_solve_time_s += sol.solve_time_s;
+        stats.add_qp(&sol);
         let slack: f64 = sol.x[n..].iter().map(|v| v.max(0.0)).sum();
         // keep the multipliers of the original rows in the regular QP's layout
         let mut zz = Vec::with_capacity(m + nub + nlb);

@@ -113,3 +113,13 @@ pub struct SqpStats {
     /// Total wall time, s.
     pub total_time_s: f64,
 }
+
+impl SqpStats {
+    /// Counts one QP solve: its interior-point iterations and its setup and solve times.
+    pub(crate) fn add_qp(&mut self, sol: &crate::qp::QpSolution) {
+        self.n_qp += 1;
+        self.n_qp_iter += u64::from(sol.iterations);
+        self.qp_setup_time_s += sol.setup_time_s;
+        self.qp_solve_time_s += sol.solve_time_s;
+    }
+}
