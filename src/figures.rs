@@ -98,6 +98,14 @@ pub fn case_figures(
     Ok(written)
 }
 
+/// Labelled trajectories as plot series.
+fn as_series<'a>(plans: &'a [(&'a str, &'a Trajectory)]) -> Vec<Series<'a>> {
+    plans
+        .iter()
+        .map(|&(label, traj)| Series { label, traj })
+        .collect()
+}
+
 /// A trajectory figure of several plans on one plane (no hull outlines).
 ///
 /// # Errors
@@ -108,10 +116,7 @@ pub fn plans_figure(
     sc: &Scenario,
     plans: &[(&str, &Trajectory)],
 ) -> anyhow::Result<Vec<PathBuf>> {
-    let series: Vec<Series<'_>> = plans
-        .iter()
-        .map(|(label, traj)| Series { label, traj })
-        .collect();
+    let series = as_series(plans);
     Ok(plots::trajectory_figure(stem, title, sc, &series, &[], 0.0)
         .with_context(|| format!("drawing {}", stem.display()))?
         .to_vec())
@@ -127,10 +132,7 @@ pub fn thrust_compare(
     sc: &Scenario,
     plans: &[(&str, &Trajectory)],
 ) -> anyhow::Result<Vec<PathBuf>> {
-    let series: Vec<Series<'_>> = plans
-        .iter()
-        .map(|(label, traj)| Series { label, traj })
-        .collect();
+    let series = as_series(plans);
     Ok(plots::thrust_figure(
         stem,
         title,

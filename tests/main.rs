@@ -13,6 +13,21 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// Files every planned case directory of `auv run` / `auv paper` holds, tracked or not.
+pub const PLAN_CASE_FILES: [&str; 8] = [
+    "plan.csv",
+    "plan_dense.csv",
+    "trajectory.png",
+    "trajectory.svg",
+    "thrust.png",
+    "thrust.svg",
+    "velocity.png",
+    "velocity.svg",
+];
+
+/// The tracked time series a converged case directory holds as well.
+pub const TRACK_CASE_FILES: [&str; 2] = ["track_open-loop.csv", "track_pd.csv"];
+
 /// A path relative to the repository root.
 pub fn repo_path(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)

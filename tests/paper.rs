@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use crate::{
-    RUN_SUMMARY_HEADER, assert_no_panic, auv, first_line, is_success, num, outcome, read_csv,
-    scratch_dir,
+    PLAN_CASE_FILES, RUN_SUMMARY_HEADER, TRACK_CASE_FILES, assert_no_panic, auv, first_line,
+    is_success, num, outcome, read_csv, scratch_dir,
 };
 
 fn non_empty_file(p: &Path) -> bool {
@@ -60,19 +60,11 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
             let d = out.join(formulation).join(case);
             // a plan that did not converge is not tracked: no track_*.csv
             if converged(formulation, case) {
-                need(&d.join("track_open-loop.csv"));
-                need(&d.join("track_pd.csv"));
+                for f in TRACK_CASE_FILES {
+                    need(&d.join(f));
+                }
             }
-            for f in [
-                "plan.csv",
-                "plan_dense.csv",
-                "trajectory.png",
-                "trajectory.svg",
-                "thrust.png",
-                "thrust.svg",
-                "velocity.png",
-                "velocity.svg",
-            ] {
+            for f in PLAN_CASE_FILES {
                 need(&d.join(f));
             }
         }

@@ -10,27 +10,14 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use crate::{
-    RUN_SUMMARY_HEADER, TRAJECTORY_HEADER, assert_no_panic, auv, first_line, is_success, num,
-    outcome, paper_variant, read_csv, repo_path, scratch_dir, toml_files,
+    PLAN_CASE_FILES, RUN_SUMMARY_HEADER, TRACK_CASE_FILES, TRAJECTORY_HEADER, assert_no_panic, auv,
+    first_line, is_success, num, outcome, paper_variant, read_csv, repo_path, scratch_dir,
+    toml_files,
 };
 
 fn path_str(p: &Path) -> String {
     p.to_string_lossy().into_owned()
 }
-
-/// Files every tracked case directory holds.
-const CASE_FILES: [&str; 10] = [
-    "plan.csv",
-    "plan_dense.csv",
-    "track_open-loop.csv",
-    "track_pd.csv",
-    "trajectory.png",
-    "trajectory.svg",
-    "thrust.png",
-    "thrust.svg",
-    "velocity.png",
-    "velocity.svg",
-];
 
 /// Header of the tracked time series.
 const TRACK_HEADER: &str = "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,tv_n,tr_nm,\
@@ -148,7 +135,7 @@ fn every_scenario_plans_certifies_and_tracks(objective: &str) {
                 }
             }
             let case_dir = out.join(&sc.name).join(&obj.name);
-            for f in CASE_FILES {
+            for f in TRACK_CASE_FILES.iter().chain(&PLAN_CASE_FILES) {
                 let p = case_dir.join(f);
                 if !p.is_file() || std::fs::metadata(&p).map_or(0, |m| m.len()) == 0 {
                     failures.push(format!("{case}: {f} missing or empty"));

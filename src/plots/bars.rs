@@ -9,7 +9,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::Bar;
 use super::error::PlotError;
 use super::geometry::{min_max, padded};
-use super::output::{DrawError, Figure, OutputPaths};
+use super::output::{DrawError, Figure, OutputPaths, titled_canvas};
 use super::style::*;
 use super::validate::check_finite;
 
@@ -117,12 +117,7 @@ impl Figure for BarFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
-        root.fill(&WHITE)?;
-        let area = if self.title.is_empty() {
-            root.clone()
-        } else {
-            root.titled(self.title, title_font())?
-        };
+        let area = titled_canvas(root, self.title)?;
         let n = self.bars.len() as f64;
         let mut chart = ChartBuilder::on(&area)
             .margin(15)

@@ -34,6 +34,20 @@ pub(crate) trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError>;
 }
 
+/// Fills `root` white and returns the area below the title (all of `root` for an empty
+/// title): the common start of every figure's [`Figure::draw`].
+pub(crate) fn titled_canvas<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, DrawError> {
+    root.fill(&WHITE)?;
+    Ok(if title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(title, super::style::title_font())?
+    })
+}
+
 /// Registers the embedded font with plotters' ab_glyph text renderer, once per process.
 ///
 /// # Errors

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use super::Series;
 use super::error::PlotError;
 use super::geometry::{emptiest_corner, min_max, padded};
-use super::output::{DrawError, Figure, OutputPaths};
+use super::output::{DrawError, Figure, OutputPaths, titled_canvas};
 use super::style::*;
 use super::validate::{check_finite, check_series};
 
@@ -161,12 +161,7 @@ impl Figure for TimeFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
-        root.fill(&WHITE)?;
-        let area = if self.title.is_empty() {
-            root.clone()
-        } else {
-            root.titled(self.title, title_font())?
-        };
+        let area = titled_canvas(root, self.title)?;
         let rows = area.split_evenly((3, 1));
         let bound_style = BOUND.stroke_width(1);
         for (i, (panel, row)) in self.panels.iter().zip(&rows).enumerate() {

@@ -11,7 +11,7 @@ use super::error::PlotError;
 use super::geometry::{
     Corner, capsule_outline, ellipse_outline, emptiest_corner, equal_aspect, min_max, padded,
 };
-use super::output::{DrawError, Figure, OutputPaths};
+use super::output::{DrawError, Figure, OutputPaths, titled_canvas};
 use super::style::*;
 use super::validate::{check_finite, check_range, check_series};
 
@@ -226,12 +226,7 @@ impl Figure for TrajectoryFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
-        root.fill(&WHITE)?;
-        let area = if self.title.is_empty() {
-            root.clone()
-        } else {
-            root.titled(self.title, title_font())?
-        };
+        let area = titled_canvas(root, self.title)?;
         let build = |x: [f64; 2], y: [f64; 2]| {
             ChartBuilder::on(&area)
                 .margin(15)
