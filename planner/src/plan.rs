@@ -158,23 +158,7 @@ impl Plan {
     /// The continuous trajectory sampled at `n ≥ 2` equally spaced times over [0, tf]
     /// (state polynomial, control interpolant). The last sample is the enforced goal state.
     pub fn dense(&self, n: usize) -> Trajectory {
-        let s = &self.solution;
-        let n = n.max(2);
-        let mut tr = Trajectory::default();
-        let mut x = [0.0; 6];
-        let mut u = [0.0; 3];
-        for k in 0..n {
-            let t = s.tf_s * k as f64 / (n - 1) as f64;
-            s.state_at(t, &mut x);
-            s.control_at(t, &mut u);
-            if k == n - 1 {
-                x.copy_from_slice(&s.x_final);
-            }
-            tr.t_s.push(t);
-            tr.states.push(x);
-            tr.controls.push(u);
-        }
-        tr
+        self.solution.sample(n)
     }
 }
 
@@ -266,20 +250,7 @@ fn coarse_guess(
     let values = tr.unpack(&res.z);
     let sol = ContinuousSolution::new(tr.basis(), &values)
         .with_control_bounds(&sc.bounds.thrust_lb, &sc.bounds.thrust_ub);
-    let samples = 20 * nodes;
-    let mut traj = Trajectory::default();
-    let (mut x, mut u) = ([0.0; 6], [0.0; 3]);
-    for k in 0..=samples {
-        let t = values.tf_s * k as f64 / samples as f64;
-        sol.state_at(t, &mut x);
-        sol.control_at(t, &mut u);
-        if k == samples {
-            x.copy_from_slice(&sol.x_final);
-        }
-        traj.t_s.push(t);
-        traj.states.push(x);
-        traj.controls.push(u);
-    }
+    let traj = sol.sample(20 * nodes + 1);
     if traj.check().is_err() {
         return Ok(None);
     }

@@ -1,7 +1,9 @@
 //! The continuous solution of a transcription: the state polynomial of each segment
 //! (barycentric Lagrange interpolation through the segment's start state and its LG states)
-//! and the control interpolant (piecewise linear through the LG controls, held constant
-//! before the first and after the last LG point).
+//! and the control interpolant (per segment the Lagrange polynomial through its LG controls,
+//! optionally clamped to the control bounds).
+
+use model::Trajectory;
 
 use super::diff_matrix::LgBasis;
 use super::transcription::NodeValues;
@@ -138,6 +140,28 @@ impl ContinuousSolution {
                 *o = o.clamp(*l, *u);
             }
         }
+    }
+
+    /// The solution sampled at `n ≥ 2` equally spaced times over [0, tf] as a 6-state,
+    /// 3-control trajectory (state polynomial, control interpolant); the last sample is the
+    /// enforced final state.
+    pub fn sample(&self, n: usize) -> Trajectory {
+        let n = n.max(2);
+        let mut tr = Trajectory::default();
+        let mut x = [0.0; 6];
+        let mut u = [0.0; 3];
+        for k in 0..n {
+            let t = self.tf_s * k as f64 / (n - 1) as f64;
+            self.state_at(t, &mut x);
+            self.control_at(t, &mut u);
+            if k == n - 1 {
+                x.copy_from_slice(&self.x_final);
+            }
+            tr.t_s.push(t);
+            tr.states.push(x);
+            tr.controls.push(u);
+        }
+        tr
     }
 
     /// Difference between the last segment's polynomial at tf and the enforced final
