@@ -47,6 +47,28 @@ fn main() {
         if let Ok(f) = std::env::var("FILTER") {
             s.filter = f == "1";
         }
+        if let Ok(m) = std::env::var("RHOMAX") {
+            s.al_rho_max = m.parse().unwrap_or(1000.0);
+        }
+        if let Ok(m) = std::env::var("QPTOL") {
+            s.qp.tol_gap = m.parse().unwrap_or(1e-9);
+            s.qp.tol_feas = m.parse().unwrap_or(1e-9);
+        }
+        if let Ok(m) = std::env::var("EQUIL") {
+            s.qp.equilibrate = m == "1";
+        }
+        if let Ok(m) = std::env::var("REFN") {
+            s.qp.refine_max_iter = m.parse().unwrap_or(10);
+        }
+        if let Ok(m) = std::env::var("REFTOL") {
+            s.qp.refine_reltol = m.parse().unwrap_or(1e-13);
+        }
+        if let Ok(m) = std::env::var("LDL") {
+            s.qp.direct_solve_method = m;
+        }
+        if let Ok(r) = std::env::var("ERAD") {
+            s.elastic_radius_init = r.parse().unwrap_or(0.1);
+        }
         if let Ok(r) = std::env::var("RHO") {
             s.al_rho = r.parse().unwrap_or(10.0);
         }

@@ -127,9 +127,13 @@ impl QpStatus {
 pub struct QpSettings {
     /// Interior-point iteration limit (default 100).
     pub max_iter: u32,
-    /// Feasibility tolerance (default 1e-9).
+    /// Feasibility tolerance (default 1e-8).
     pub tol_feas: f64,
-    /// Absolute and relative duality-gap tolerance (default 1e-9).
+    /// Absolute and relative duality-gap tolerance (default 1e-8). At 1e-9 Clarabel ends
+    /// about every second SQP subproblem of the paper's min-time problem with a numerical
+    /// error (an ill-conditioned KKT system near the singular arc), which forced a Hessian shift
+    /// and slowed the SQP to 300 iterations; at 1e-8 those errors are rare (measured: 228 of
+    /// 525 QPs vs 8 of 226).
     pub tol_gap: f64,
     /// Reuse one solver across solves through `update_*` (default true). With false a new
     /// solver (new symbolic factorization) is built for every solve.
@@ -139,17 +143,25 @@ pub struct QpSettings {
     pub direct_solve_method: String,
     /// Let Clarabel equilibrate (rescale) the data (default true).
     pub equilibrate: bool,
+    /// Most iterative-refinement steps per KKT solve (Clarabel's
+    /// `iterative_refinement_max_iter`; default 10, Clarabel's own).
+    pub refine_max_iter: u32,
+    /// Relative tolerance of the iterative refinement (Clarabel's
+    /// `iterative_refinement_reltol`; default 1e-13, Clarabel's own).
+    pub refine_reltol: f64,
 }
 
 impl Default for QpSettings {
     fn default() -> Self {
         Self {
             max_iter: 100,
-            tol_feas: 1e-9,
-            tol_gap: 1e-9,
+            tol_feas: 1e-8,
+            tol_gap: 1e-8,
             reuse_solver: true,
             direct_solve_method: "qdldl".into(),
             equilibrate: true,
+            refine_max_iter: 10,
+            refine_reltol: 1e-13,
         }
     }
 }
@@ -246,6 +258,8 @@ impl QpSolver {
             equilibrate_enable: self.settings.equilibrate,
             direct_solve_method: self.settings.direct_solve_method.clone(),
             max_threads: 1,
+            iterative_refinement_max_iter: self.settings.refine_max_iter,
+            iterative_refinement_reltol: self.settings.refine_reltol,
             ..DefaultSettings::default()
         }
     }

@@ -98,7 +98,6 @@ fn min_time_from_the_spline_guess() {
 
 /// Minimum time from the linear guess: tf ≤ 56 s (IPOPT: 54.28 s).
 #[test]
-#[ignore = "not yet: from the linear guess the SQP ends without a plan (qp_failed after about 100 iterations)"]
 fn min_time_from_the_linear_guess() {
     min_time_from(GuessChoice::Linear);
 }

@@ -25,6 +25,15 @@ pub struct SqpSettings {
     /// Stop with `Acceptable` once the `acceptable_tol` tests have held for this many
     /// consecutive iterations (default 15, as IPOPT's `acceptable_iter`; 0 disables).
     pub acceptable_iter: usize,
+    /// Stall test: when stationarity and complementarity have met `acceptable_tol` and the
+    /// violation `acceptable_feas_tol` for `acceptable_iter` consecutive iterations, and the
+    /// objective changed by at most this fraction (of max(1, |f|)) over them, the point is
+    /// polished to feasibility and returned as `Acceptable` (default 1e-5; IPOPT's
+    /// `acceptable_obj_change_tol`, there off by default; 0 disables).
+    pub acceptable_obj_change_tol: f64,
+    /// Largest scaled violation for the stall test (default 1e-4); the returned point must
+    /// still meet 100·`tol_feas` after the polish.
+    pub acceptable_feas_tol: f64,
     /// Initial smallest eigenvalue δ of every convexified Hessian block (default 1e-2).
     pub hessian_reg: f64,
     /// Lower limit of the adaptive δ (default 1e-7).
@@ -42,6 +51,15 @@ pub struct SqpSettings {
     /// the QP step is the exact-Hessian Newton step whenever the reduced Hessian is positive
     /// definite.
     pub al_rho: f64,
+    /// Largest augmented-Lagrangian weight (default 1000): ρ is multiplied by 10 after ten
+    /// consecutive iterations whose shift exceeded `al_rho_raise_shift`, up to this value.
+    pub al_rho_max: f64,
+    /// Shift above which an iteration counts towards raising ρ (default 1e-2).
+    pub al_rho_raise_shift: f64,
+    /// Only iterations with at most this scaled violation count towards raising ρ (default
+    /// 1e-3): far from feasible a large ρ makes the QP ill-conditioned (measured: the
+    /// cluttered scenario's joint plan then stalls infeasible).
+    pub al_rho_raise_feas: f64,
     /// First nonzero shift δ tried when P is not positive definite (default 1e-4). The shift
     /// follows the inertia correction of IPOPT (Wächter and Biegler 2006, §3.1): δ = 0 first,
     /// then max(`shift_min`, δ_last/3) (or `shift_init` when δ_last = 0), multiplied by 8 (100
@@ -69,6 +87,18 @@ pub struct SqpSettings {
     /// QP multipliers above this magnitude mark a nearly inconsistent linearization, and the
     /// elastic QP is solved instead (default 1e6).
     pub elastic_switch_multiplier: f64,
+    /// First trust-region radius (∞-norm of the step in scaled variables) of the elastic QP
+    /// (default 10, i.e. no limit at first). The elastic mode runs when the linearization is
+    /// inconsistent, i.e. far from feasible, where a long linearized step can be worthless:
+    /// the radius shrinks to the step length taken after a step shorter than the full one,
+    /// to a quarter after a failed line search, and doubles after a full step. It bounds the
+    /// variables that have finite bounds (all of them in the GPM transcription). A small first
+    /// radius (0.1) was measured to stall the narrow scenario's joint plan.
+    pub elastic_radius_init: f64,
+    /// Smallest trust-region radius of the elastic QP (default 1e-4).
+    pub elastic_radius_min: f64,
+    /// Largest trust-region radius of the elastic QP (default 10).
+    pub elastic_radius_max: f64,
     /// QP subproblem settings.
     pub qp: QpSettings,
 }
@@ -83,12 +113,17 @@ impl Default for SqpSettings {
             tol_compl: 1e-7,
             acceptable_tol: 1e-4,
             acceptable_iter: 15,
+            acceptable_obj_change_tol: 1e-5,
+            acceptable_feas_tol: 1e-4,
             hessian_reg: 1e-2,
             hessian_reg_min: 1e-7,
             hessian_reg_max: 1e4,
             hessian_reg_decrease: 0.2,
             hessian_reg_increase: 10.0,
             al_rho: 10.0,
+            al_rho_max: 1000.0,
+            al_rho_raise_shift: 1e-2,
+            al_rho_raise_feas: 1e-3,
             shift_init: 1e-4,
             shift_min: 1e-20,
             shift_max: 1e10,
@@ -99,6 +134,9 @@ impl Default for SqpSettings {
             penalty_init: 1.0,
             elastic_penalty_max: 1e8,
             elastic_switch_multiplier: 1e6,
+            elastic_radius_init: 10.0,
+            elastic_radius_min: 1e-4,
+            elastic_radius_max: 10.0,
             qp: QpSettings::default(),
         }
     }
@@ -127,6 +165,16 @@ impl SqpSettings {
         pos("tol_feas", self.tol_feas)?;
         pos("tol_compl", self.tol_compl)?;
         pos("acceptable_tol", self.acceptable_tol)?;
+        pos("acceptable_feas_tol", self.acceptable_feas_tol)?;
+        if !(self.acceptable_obj_change_tol.is_finite() && self.acceptable_obj_change_tol >= 0.0) {
+            return Err((
+                "acceptable_obj_change_tol",
+                format!(
+                    "must be finite and >= 0, got {}",
+                    self.acceptable_obj_change_tol
+                ),
+            ));
+        }
         pos("hessian_reg", self.hessian_reg)?;
         if !(self.al_rho.is_finite() && self.al_rho >= 0.0) {
             return Err((
@@ -134,6 +182,11 @@ impl SqpSettings {
                 format!("must be finite and >= 0, got {}", self.al_rho),
             ));
         }
+        if !(self.al_rho_max.is_finite() && self.al_rho_max >= self.al_rho) {
+            return Err(("al_rho_max", "must be finite and >= al_rho".into()));
+        }
+        pos("al_rho_raise_shift", self.al_rho_raise_shift)?;
+        pos("al_rho_raise_feas", self.al_rho_raise_feas)?;
         pos("shift_init", self.shift_init)?;
         pos("shift_min", self.shift_min)?;
         if !(self.shift_max.is_finite() && self.shift_max >= self.shift_init) {
@@ -158,6 +211,15 @@ impl SqpSettings {
         pos("penalty_init", self.penalty_init)?;
         pos("elastic_penalty_max", self.elastic_penalty_max)?;
         pos("elastic_switch_multiplier", self.elastic_switch_multiplier)?;
+        pos("elastic_radius_init", self.elastic_radius_init)?;
+        pos("elastic_radius_min", self.elastic_radius_min)?;
+        pos("elastic_radius_max", self.elastic_radius_max)?;
+        if self.elastic_radius_min > self.elastic_radius_max {
+            return Err((
+                "elastic_radius_min",
+                "must not exceed elastic_radius_max".into(),
+            ));
+        }
         if !(self.armijo > 0.0 && self.armijo < 0.5) {
             return Err((
                 "armijo",

@@ -3,21 +3,25 @@
 //! Each iteration at the point z with multiplier estimates y:
 //!
 //! ```text
-//! 1. KKT test: ‖∇f + Jᵀy + y_b‖∞ / s_d ≤ tol,  max violation ≤ tol_feas,  max |y_i g_i| ≤ tol_compl
-//! 2. B = convexified ∇²L(z, y): each diagonal block's eigenvalues mapped to max(|λ|, δ)
-//!    (δ adaptive: multiplied by `hessian_reg_decrease` after a full (or corrected) step, multiplied by
-//!    `hessian_reg_increase` after a step shorter than ½, a proximal trust mechanism),
-//!    where each block is extended by the arrow variable (tf) with its share of the tf–tf
-//!    entry, so B is a sum of positive definite pieces with the exact sparsity of ∇²L.
-//! 3. QP  min ½dᵀBd + ∇fᵀd  s.t.  c + J_eq d = 0,  g + J_in d ≤ 0,  lb ≤ z + d ≤ ub
+//! 1. KKT test: ‖∇f + Jᵀy + y_b‖∞ / s_d ≤ tol,  max violation ≤ tol_feas,  max |y_i g_i| ≤ tol_compl;
+//!    IPOPT's acceptable test (looser tolerances for `acceptable_iter` iterations), and a stall
+//!    test (acceptable and the objective no longer moving: a feasibility polish, then stop).
+//! 2. P = ∇²L(z, y) + ρ Σ ∇cᵢ∇cᵢᵀ (equalities, active inequalities and bounds) + δ I, with the
+//!    smallest shift δ (IPOPT's inertia-correction rule, tested by a sparse LDLᵀ) that makes P
+//!    positive definite; ρ is raised ×10 (to `al_rho_max`) when near-feasible iterations keep
+//!    needing a large δ. If no δ works: the block-eigenvalue convexification of ∇²L.
+//! 3. QP  min ½dᵀPd + ∇fᵀd  s.t.  c + J_eq d = 0,  g + J_in d ≤ 0,  lb ≤ z + d ≤ ub
 //!    (Clarabel). If it is infeasible, fails, or needs multipliers above
-//!    `elastic_switch_multiplier` (a nearly inconsistent linearization): the elastic QP, which adds ℓ1 slacks to the
-//!    linearized constraints with penalty ρ (raised ×10 while it does not reduce the
-//!    predicted infeasibility; at ρ_max with no predicted reduction the NLP is declared
-//!    locally infeasible).
-//! 4. Line search on the ℓ1 merit φ = f + ν (Σ|c| + Σ max(g, 0)), ν ≥ 1.1 ‖y_QP‖∞, Armijo
-//!    backtracking, with a second-order correction when the full step is rejected.
-//! 5. z ← z + α d,  y ← y + α (y_QP − y).
+//!    `elastic_switch_multiplier` (a nearly inconsistent linearization): the elastic QP, with
+//!    ℓ1 slacks on the linearized constraints at penalty ρ_e (raised ×10 while it does not
+//!    reduce the predicted infeasibility; at ρ_e,max with no predicted reduction the NLP is
+//!    declared locally infeasible) and a trust region on the step that follows the line
+//!    searches. After an elastic step the multiplier estimates restart from zero.
+//! 4. Line search: the filter of Wächter and Biegler (2006) or the ℓ1 merit
+//!    φ = f + ν (Σ|c| + Σ max(g, 0)), ν ≥ 1.1 ‖y_QP‖∞, with backtracking and a second-order
+//!    correction when the full step is rejected; a failed line search or QP is retried with a
+//!    raised shift floor.
+//! 5. z ← z + α d,  y ← y_QP (the augmented-Lagrangian shift −ρc undone for the equalities).
 //! ```
 //!
 //! The iterates always satisfy the variable bounds (they are QP constraints and the box is
@@ -212,6 +216,12 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     let mut shift_floor = 0.0_f64;
     let mut ls_failures = 0usize;
     let mut acceptable_count = 0usize;
+    let mut stall_count = 0usize;
+    // augmented-Lagrangian weight, raised when the inertia correction keeps needing a large
+    // shift (the ρ term has not made the Hessian positive definite on the linearized
+    // constraints' complement)
+    let mut al_rho = settings.al_rho;
+    let mut big_shift_count = 0usize;
     #[allow(clippy::type_complexity)]
     let mut best_acceptable: Option<(f64, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     // filter entries (θ, f); θ_max and θ_min as in IPOPT, relative to the initial violation
@@ -220,6 +230,9 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     let theta_max = 1e4 * theta0.max(1.0);
     let theta_min = 1e-4 * theta0.max(1.0);
     let mut rho_elastic = 10.0_f64.max(nu);
+    // trust region (∞-norm, scaled units) of the elastic steps, adapted by their line searches
+    let mut elastic_radius = settings.elastic_radius_init;
+    let mut prev_elastic = false;
     let mut history = Vec::new();
     let mut hess_vals = vec![0.0; ws.n_hess];
     let mut p_nz = vec![0.0; ws.p.nnz()];
@@ -280,6 +293,38 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             status = SqpStatus::Acceptable;
             break;
         }
+        // stall: along a singular arc (min-time thrust) the iterates can creep through a nearly
+        // flat valley for hundreds of iterations with the objective changing in the sixth digit
+        // and the violation fluctuating at the size of the squared step. Once the loose tests
+        // held for `acceptable_iter` iterations and the objective has stopped moving, the
+        // point is made feasible by a few minimum-norm steps and returned as acceptable.
+        let stall_now = stat <= settings.acceptable_tol
+            && compl <= settings.acceptable_tol
+            && infeas <= settings.acceptable_feas_tol;
+        stall_count = if stall_now { stall_count + 1 } else { 0 };
+        if settings.acceptable_iter > 0
+            && stall_count >= settings.acceptable_iter
+            && history.len() >= settings.acceptable_iter
+        {
+            let f_then: f64 = history[history.len() - settings.acceptable_iter].objective;
+            if (f_then - ev.f).abs() <= settings.acceptable_obj_change_tol * ev.f.abs().max(1.0) {
+                if let Some((zp, ep)) = ws.polish(nlp, &z, &ev, settings.tol_feas, &mut stats) {
+                    let kp = ws.kkt(&zp, &ep, &y_eq, &y_in, &y_ub, &y_lb);
+                    if kp.1 <= 100.0 * settings.tol_feas
+                        && kp.0 <= settings.acceptable_tol
+                        && kp.2 <= settings.acceptable_tol
+                    {
+                        history.push(rec);
+                        z = zp;
+                        ev = ep;
+                        kkt = kp;
+                        status = SqpStatus::Acceptable;
+                        break;
+                    }
+                }
+                stall_count = 0;
+            }
+        }
         if iter >= settings.max_iter {
             history.push(rec);
             status = SqpStatus::MaxIterations;
@@ -326,7 +371,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 &ev.jac_nz,
                 &ev.g,
                 &y_in,
-                settings.al_rho,
+                al_rho,
                 (&z, &y_ub, &y_lb),
                 &mut p_base,
             );
@@ -367,6 +412,17 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 if sol.status.is_usable() {
                     shift_last = shift;
                     rec.hessian_reg = shift;
+                    big_shift_count = if shift > settings.al_rho_raise_shift
+                        && infeas <= settings.al_rho_raise_feas
+                    {
+                        big_shift_count + 1
+                    } else {
+                        0
+                    };
+                    if big_shift_count >= 10 && al_rho < settings.al_rho_max {
+                        al_rho = (10.0 * al_rho).min(settings.al_rho_max);
+                        big_shift_count = 0;
+                    }
                     sol_al = Some(sol);
                     break;
                 }
@@ -395,10 +451,17 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         if !sol.status.is_usable() || huge_multipliers {
             // elastic mode
             rec.elastic = true;
-            rho_elastic = rho_elastic.max(nu).max(10.0 * inf_norm(&yy));
+            // the penalty must exceed the multipliers of the regular problem; after an elastic
+            // iteration the multipliers are the elastic QP's, bounded by the penalty itself,
+            // and feeding them back would only inflate it
+            if !prev_elastic {
+                rho_elastic = rho_elastic.max(nu).max(10.0 * inf_norm(&yy));
+            }
+            rho_elastic = rho_elastic.min(settings.elastic_penalty_max);
             let mut tries = 0;
             loop {
-                let (es, slack) = ws.solve_elastic(&p_nz, &ev, &z, rho_elastic, &mut stats);
+                let (es, slack) =
+                    ws.solve_elastic(&p_nz, &ev, &z, rho_elastic, elastic_radius, &mut stats);
                 rec.qp_iterations += es.iterations;
                 if !es.status.is_usable() {
                     sol = es;
@@ -417,6 +480,8 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             if !sol.status.is_usable() {
                 history.push(rec);
                 // as after a failed line search: retry with a more regularized Hessian
+                elastic_radius = (0.25 * elastic_radius).max(settings.elastic_radius_min);
+                prev_elastic = true;
                 ls_failures += 1;
                 if ls_failures > 5 || settings.al_rho <= 0.0 {
                     status = SqpStatus::QpFailed(sol.status);
@@ -427,8 +492,10 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 continue;
             }
             let reduction = th1 - lin_infeas;
+            // "no predicted reduction" up to the accuracy of the QP solve itself
+            let noise = 1e-10_f64.max(10.0 * settings.qp.tol_gap.max(settings.qp.tol_feas));
             if rho_elastic >= settings.elastic_penalty_max
-                && reduction <= 1e-10 * (1.0 + th1)
+                && reduction <= noise * (1.0 + th1)
                 && infeas > settings.tol_feas
             {
                 history.push(rec);
@@ -544,11 +611,25 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 break;
             }
             shift_floor = raised_shift_floor(shift_floor, shift_last, settings);
+            if rec.elastic {
+                elastic_radius = (0.25 * elastic_radius).max(settings.elastic_radius_min);
+            }
+            prev_elastic = rec.elastic;
             history.push(rec);
             iter += 1;
             continue;
         };
         ls_failures = 0;
+        if rec.elastic {
+            // the trust region follows the elastic steps' success: doubled after a full step,
+            // else cut to the length of the step taken
+            elastic_radius = if used_soc || alpha >= 1.0 {
+                (2.0 * elastic_radius).min(settings.elastic_radius_max)
+            } else {
+                (alpha * dnorm).clamp(settings.elastic_radius_min, settings.elastic_radius_max)
+            };
+        }
+        prev_elastic = rec.elastic;
         if used_soc || alpha >= 1.0 {
             shift_floor = if shift_floor > 10.0 * settings.shift_min {
                 shift_floor / 10.0
@@ -569,6 +650,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             delta = (delta * settings.hessian_reg_increase).min(settings.hessian_reg_max);
         }
         rec.soc = used_soc;
+        let was_elastic = rec.elastic;
         history.push(rec);
         // multipliers: the QP's, in full, whatever the primal step length (a short primal step
         // must not freeze them: at a solution the steps are round-off and only the multipliers
@@ -576,12 +658,20 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         // shifted by ρ·J d = −ρ c relative to the exact-Hessian Newton multipliers: undo it.
         for i in 0..m_eq {
             y_eq[i] = if rec.exact_hessian {
-                yq_eq[i] - settings.al_rho * ev.c[i]
+                yq_eq[i] - al_rho * ev.c[i]
             } else {
                 yq_eq[i]
             };
         }
         y_in.copy_from_slice(yq_in);
+        if was_elastic {
+            // the elastic QP's multipliers are prices of violation of the size of its
+            // penalty, not estimates of the NLP's: a Hessian built with them would need an
+            // enormous shift (and so give tiny steps) for many iterations. Start afresh.
+            y_eq.iter_mut().for_each(|y| *y = 0.0);
+            y_in.iter_mut().for_each(|y| *y = 0.0);
+            shift_last = 0.0;
+        }
         y_ub.copy_from_slice(yq_ub);
         y_lb.copy_from_slice(yq_lb);
         let stalled = znew == z;
@@ -883,6 +973,62 @@ impl Workspace {
         }
     }
 
+    /// Feasibility polish: up to five minimum-norm steps `min ½‖d‖² s.t. the linearized
+    /// constraints and bounds`, until the largest violation is at most `tol_feas`. Returns the
+    /// polished point and its evaluation, or `None` if a QP fails or the violation stays above
+    /// 100·`tol_feas`.
+    fn polish<P: Nlp + ?Sized>(
+        &mut self,
+        nlp: &P,
+        z: &[f64],
+        ev: &Eval,
+        tol_feas: f64,
+        stats: &mut SqpStats,
+    ) -> Option<(Vec<f64>, Eval)> {
+        let n = self.n;
+        let mut p_nz = vec![0.0; self.p.nnz()];
+        for &s in &self.diag_slots {
+            p_nz[s] = 1.0;
+        }
+        let q = vec![0.0; n];
+        let mut a_nz = vec![0.0; self.qp.a_pattern().nnz()];
+        let mut b = vec![0.0; self.qp.m()];
+        let mut zc = z.to_vec();
+        let mut e: Option<Eval> = None;
+        for _ in 0..5 {
+            let cur = e.as_ref().unwrap_or(ev);
+            if theta_inf(&cur.c, &cur.g) <= tol_feas {
+                break;
+            }
+            let tq = Instant::now();
+            self.fill_a(&cur.jac_nz, &mut a_nz);
+            self.fill_b(&zc, &cur.c, &cur.g, &mut b);
+            stats.qp_setup_time_s += tq.elapsed().as_secs_f64();
+            let sol = self.qp.solve(&p_nz, &q, &a_nz, &b);
+            stats.add_qp(&sol);
+            if !sol.status.is_usable() {
+                return None;
+            }
+            for i in 0..n {
+                zc[i] = (zc[i] + sol.x[i]).clamp(self.lb[i], self.ub[i]);
+            }
+            let td = Instant::now();
+            let next = self.eval(nlp, &zc, true);
+            stats.n_fun_eval += 1;
+            stats.n_deriv_eval += 1;
+            stats.deriv_time_s += td.elapsed().as_secs_f64();
+            if !next.is_finite() {
+                return None;
+            }
+            e = Some(next);
+        }
+        let e = match e {
+            Some(e) => e,
+            None => self.eval(nlp, &zc, true),
+        };
+        (e.is_finite() && theta_inf(&e.c, &e.g) <= 100.0 * tol_feas).then_some((zc, e))
+    }
+
     fn merit_parts<P: Nlp + ?Sized>(&self, nlp: &P, z: &[f64]) -> (f64, f64) {
         let mut c = vec![0.0; self.m_eq];
         let mut g = vec![0.0; self.m_in];
@@ -1173,6 +1319,7 @@ impl Workspace {
         ev: &Eval,
         z: &[f64],
         rho: f64,
+        radius: f64,
         stats: &mut SqpStats,
     ) -> (QpSolution, f64) {
         let (n, m_eq, m_in) = (self.n, self.m_eq, self.m_in);
@@ -1203,13 +1350,14 @@ impl Workspace {
             for j in 0..m_in {
                 ae.push((m_eq + j, n + 2 * m_eq + j));
             }
-            for (k, &i) in self.ub_rows.iter().enumerate() {
-                ae.push((m + k, i));
+            // every variable gets an upper and a lower row: its bound and the trust region
+            for i in 0..n {
+                ae.push((m + i, i));
             }
-            for (k, &i) in self.lb_rows.iter().enumerate() {
-                ae.push((m + nub + k, i));
+            for i in 0..n {
+                ae.push((m + n + i, i));
             }
-            let r0 = m + nub + nlb;
+            let r0 = m + 2 * n;
             for s in 0..(2 * m_eq + m_in) {
                 ae.push((r0 + s, n + s));
             }
@@ -1244,11 +1392,11 @@ impl Workspace {
             az[self.elastic_a_slots[k]] = -1.0;
             k += 1;
         }
-        for _ in 0..nub {
+        for _ in 0..n {
             az[self.elastic_a_slots[k]] = 1.0;
             k += 1;
         }
-        for _ in 0..nlb {
+        for _ in 0..n {
             az[self.elastic_a_slots[k]] = -1.0;
             k += 1;
         }
@@ -1267,11 +1415,10 @@ impl Workspace {
         for j in 0..m_in {
             b[m_eq + j] = -ev.g[j];
         }
-        for (k, &i) in self.ub_rows.iter().enumerate() {
-            b[m + k] = self.ub[i] - z[i];
-        }
-        for (k, &i) in self.lb_rows.iter().enumerate() {
-            b[m + nub + k] = z[i] - self.lb[i];
+        // the bound rows double as the trust region |d_i| ≤ radius
+        for i in 0..n {
+            b[m + i] = (self.ub[i] - z[i]).min(radius);
+            b[m + n + i] = (z[i] - self.lb[i]).min(radius);
         }
         stats.qp_setup_time_s += tq.elapsed().as_secs_f64();
         let sol = eqp.solve(&pz, &q, &az, &b);
@@ -1279,7 +1426,22 @@ impl Workspace {
         let slack: f64 = sol.x[n..].iter().map(|v| v.max(0.0)).sum();
         // keep the multipliers of the original rows in the regular QP's layout
         let mut zz = Vec::with_capacity(m + nub + nlb);
-        zz.extend(sol.z[..m + nub + nlb].iter().map(|v| v * rho));
+        zz.extend(sol.z[..m].iter().map(|v| v * rho));
+        // a row held by the trust region, not by its bound, has no bound multiplier
+        zz.extend(self.ub_rows.iter().map(|&i| {
+            if radius < self.ub[i] - z[i] {
+                0.0
+            } else {
+                sol.z[m + i] * rho
+            }
+        }));
+        zz.extend(self.lb_rows.iter().map(|&i| {
+            if radius < z[i] - self.lb[i] {
+                0.0
+            } else {
+                sol.z[m + n + i] * rho
+            }
+        }));
         (
             QpSolution {
                 status: sol.status,
