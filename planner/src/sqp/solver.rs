@@ -1153,6 +1153,7 @@ impl Workspace {
         self.fill_b(z, &c, &g, b);
         let sol = self.qp.solve(p_nz, &ev.grad, a_nz, b);
         stats.add_qp(&sol);
+        stats.line_search_qp_time_s += sol.setup_time_s + sol.solve_time_s;
         rec.qp_iterations += sol.iterations;
         if !sol.status.is_usable() {
             return None;

@@ -108,8 +108,12 @@ pub struct SqpStats {
     pub qp_setup_time_s: f64,
     /// Time in Clarabel solves, s.
     pub qp_solve_time_s: f64,
-    /// Time in the line search (function evaluations), s.
+    /// Time in the line search (function evaluations and second-order-correction QPs), s.
     pub line_search_time_s: f64,
+    /// The part of `line_search_time_s` spent setting up and solving second-order-correction
+    /// QPs, s; it is also counted in `qp_setup_time_s` and `qp_solve_time_s`, so
+    /// `line_search_time_s - line_search_qp_time_s` is the line search's own time.
+    pub line_search_qp_time_s: f64,
     /// Total wall time, s.
     pub total_time_s: f64,
 }
