@@ -240,8 +240,7 @@ fn coarse_guess(
     g: &Guess,
     settings: &SqpSettings,
 ) -> Result<Option<(Guess, usize)>, PlannerError> {
-    let cost_ref = (w.0 * g.tf_s + w.1 * guess_energy(g)).max(1e-3);
-    let tr = GpmTranscription::new(ocp(sc, w, obstacles), 1, nodes, g.tf_s, cost_ref)?;
+    let tr = GpmTranscription::new(ocp(sc, w, obstacles), 1, nodes, g.tf_s, cost_ref(w, g))?;
     let z0 = tr.pack(&node_values_from_guess(&tr, g))?;
     let res = sqp::solve(&tr, &z0, settings)?;
     if !res.status.is_success() {
@@ -346,13 +345,24 @@ pub fn path_clearance(
     (node_min, path_min)
 }
 
-/// Plans one objective of a scenario.
-///
-/// # Errors
-/// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
-/// settings. A solve that does not converge is **not** an error: check `status`.
-pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
-    let t_start = Instant::now();
+/// A plan's options resolved against its scenario, with the initial guess built.
+struct Resolved<'a> {
+    obj: &'a model::Objective,
+    w: (f64, f64),
+    formulation: Formulation,
+    nodes: usize,
+    segments: usize,
+    settings: SqpSettings,
+    vehicle_radius: f64,
+    margin: f64,
+    clearance: f64,
+    choice: GuessChoice,
+    g: Guess,
+}
+
+/// Resolves `opts` against `sc` (objective, formulation, mesh, settings) and builds the
+/// initial guess.
+fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, PlannerError> {
     let obj = match &opts.objective {
         Some(name) => sc.objective(name).ok_or_else(|| {
             PlannerError::invalid(
@@ -407,6 +417,87 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         GuessChoice::Spline => guess::spline(sc, clearance + 0.5),
         GuessChoice::File(p) => guess::from_csv(p)?,
     };
+    Ok(Resolved {
+        obj,
+        w,
+        formulation,
+        nodes,
+        segments,
+        settings,
+        vehicle_radius,
+        margin,
+        clearance,
+        choice,
+        g,
+    })
+}
+
+/// The cost scale of the transcription: J of the guess, at least 1e-3.
+fn cost_ref(w: (f64, f64), g: &Guess) -> f64 {
+    (w.0 * g.tf_s + w.1 * guess_energy(g)).max(1e-3)
+}
+
+/// What [`plan`] hands the SQP solver for its first full solve, for benchmarks and tests
+/// that time the parts of a plan (`planner/benches/parts.rs`): the transcription with the
+/// obstacles inflated by the formulation's clearance, the initial point packed from the
+/// initial guess, and the SQP settings. The coarse warm start (objectives with w2 > 0) is
+/// not run: `z0` comes from the guess itself.
+#[derive(Debug, Clone)]
+pub struct PlanSetup {
+    /// The NLP.
+    pub transcription: GpmTranscription<AuvDynamics>,
+    /// The initial point (scaled decision vector).
+    pub z0: Vec<f64>,
+    /// The SQP settings of the plan.
+    pub settings: SqpSettings,
+}
+
+/// The [`PlanSetup`] of a plan with these options.
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_setup(sc: &Scenario, opts: &PlanOptions) -> Result<PlanSetup, PlannerError> {
+    let r = resolve(sc, opts)?;
+    let obstacles: Vec<Ellipse> = sc
+        .obstacles
+        .iter()
+        .map(|e| e.inflated(r.clearance))
+        .collect();
+    let tr = GpmTranscription::new(
+        ocp(sc, r.w, obstacles),
+        r.segments,
+        r.nodes / r.segments,
+        r.g.tf_s,
+        cost_ref(r.w, &r.g),
+    )?;
+    let z0 = tr.pack(&node_values_from_guess(&tr, &r.g))?;
+    Ok(PlanSetup {
+        transcription: tr,
+        z0,
+        settings: r.settings,
+    })
+}
+
+/// Plans one objective of a scenario.
+///
+/// # Errors
+/// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
+/// settings. A solve that does not converge is **not** an error: check `status`.
+pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+    let t_start = Instant::now();
+    let Resolved {
+        obj,
+        w,
+        formulation,
+        nodes,
+        segments,
+        settings,
+        vehicle_radius,
+        margin,
+        clearance,
+        choice,
+        g,
+    } = resolve(sc, opts)?;
     // two-level mesh: a cheap single-segment solve on few LG points moves the guess into the
     // basin of a good local optimum; its continuous solution is the full problem's guess
     let coarse = opts.coarse_nodes.unwrap_or(sc.planner.coarse_nodes);
@@ -429,7 +520,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         g
     };
     let tf_ref = g.tf_s;
-    let cost_ref = (w.0 * g.tf_s + w.1 * guess_energy(&g)).max(1e-3);
+    let cost_scale = cost_ref(w, &g);
     let mut inflation = vec![clearance; sc.obstacles.len()];
     let mut rounds = Vec::new();
     let mut z_prev: Option<Vec<f64>> = None;
@@ -452,7 +543,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
             segments,
             nodes / segments,
             tf_ref,
-            cost_ref,
+            cost_scale,
         )?;
         let z0 = match &z_prev {
             Some(z) => z.clone(),
@@ -547,5 +638,64 @@ fn check_finite(p: &Plan) -> Result<(), PlannerError> {
             what: "plan result",
             iter: p.iterations,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Min-time (no coarse warm start) in the paper formulation at 10 LG points.
+    fn min_time_10() -> (Scenario, PlanOptions) {
+        let opts = PlanOptions {
+            objective: Some("min-time".into()),
+            guess: Some(GuessChoice::Spline),
+            nodes: Some(10),
+            formulation: Some(Formulation::Paper),
+            ..Default::default()
+        };
+        (Scenario::paper(), opts)
+    }
+
+    #[test]
+    fn plan_setup_is_what_plan_solves() {
+        let (sc, opts) = min_time_10();
+        let s = plan_setup(&sc, &opts).expect("setup");
+        let res = sqp::solve(&s.transcription, &s.z0, &s.settings).expect("solve");
+        let p = plan(&sc, &opts).expect("plan");
+        assert_eq!(res.status, p.status);
+        assert_eq!(res.stats.n_iter, p.stats.n_iter);
+        assert_eq!(res.stats.n_qp, p.stats.n_qp);
+        let tf = s.transcription.unpack(&res.z).tf_s;
+        assert!((tf - p.tf_s).abs() <= 1e-12 * p.tf_s, "{tf} vs {}", p.tf_s);
+    }
+
+    #[test]
+    fn first_qp_solves_like_the_first_iteration() {
+        let (sc, opts) = min_time_10();
+        let s = plan_setup(&sc, &opts).expect("setup");
+        let mut qp = sqp::first_qp(&s.transcription, &s.z0, &s.settings).expect("first QP");
+        assert_eq!(qp.n(), s.transcription.n());
+        let a = qp.solve();
+        assert!(a.status.is_usable(), "{:?}", a.status);
+        // solving again (an update of the same solver, not a fresh setup) gives the same
+        // step to the QP's accuracy
+        let b = qp.solve();
+        assert!(b.status.is_usable(), "{:?}", b.status);
+        let dx =
+            a.x.iter()
+                .zip(&b.x)
+                .map(|(u, v)| (u - v).abs())
+                .fold(0.0, f64::max);
+        let xmax = a.x.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        assert!(dx <= 1e-5 * (1.0 + xmax), "{dx} (|x| up to {xmax})");
+        // the solver's first iteration solved this QP (perhaps among others)
+        let one = SqpSettings {
+            max_iter: 1,
+            ..s.settings.clone()
+        };
+        let res = sqp::solve(&s.transcription, &s.z0, &one).expect("solve");
+        assert!(res.history[0].qp_iterations >= a.iterations);
+        assert_eq!(res.history[0].exact_hessian, qp.exact_hessian);
     }
 }

@@ -6,5 +6,5 @@ mod solver;
 mod stats;
 
 pub use settings::SqpSettings;
-pub use solver::{SqpResult, solve, solve_warm};
+pub use solver::{FirstQp, SqpResult, first_qp, solve, solve_warm};
 pub use stats::{IterRecord, SqpStats, SqpStatus};

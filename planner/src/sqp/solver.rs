@@ -118,6 +118,23 @@ fn raised_shift_floor(floor: f64, last: f64, settings: &SqpSettings) -> f64 {
         .min(settings.shift_max)
 }
 
+/// The next Hessian shift after `shift` failed the positive-definiteness test, given the
+/// shift `last` of the previous iteration (IPOPT's inertia-correction rule, see
+/// [`SqpSettings::shift_init`]).
+fn next_shift(shift: f64, last: f64, settings: &SqpSettings) -> f64 {
+    if shift == 0.0 {
+        if last == 0.0 {
+            settings.shift_init
+        } else {
+            (last / 3.0).max(settings.shift_min)
+        }
+    } else if last == 0.0 {
+        100.0 * shift
+    } else {
+        8.0 * shift
+    }
+}
+
 fn theta1(c: &[f64], g: &[f64]) -> f64 {
     c.iter().map(|v| v.abs()).sum::<f64>() + g.iter().map(|v| v.max(0.0)).sum::<f64>()
 }
@@ -330,19 +347,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 (&z, &y_ub, &y_lb),
                 &mut p_base,
             );
-            let next_shift = |shift: f64, last: f64| {
-                if shift == 0.0 {
-                    if last == 0.0 {
-                        settings.shift_init
-                    } else {
-                        (last / 3.0).max(settings.shift_min)
-                    }
-                } else if last == 0.0 {
-                    100.0 * shift
-                } else {
-                    8.0 * shift
-                }
-            };
+            let next_shift = |shift: f64, last: f64| next_shift(shift, last, settings);
             let mut shift = shift_floor;
             let mut qp_tries = 0;
             stats.deriv_time_s += td.elapsed().as_secs_f64();
@@ -664,6 +669,128 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         complementarity: compl,
         history,
         stats,
+    })
+}
+
+/// The QP subproblem of the first SQP iteration, assembled once and solvable repeatedly: for
+/// timing the QP solve alone (`planner/benches/parts.rs`). See [`first_qp`].
+#[derive(Debug)]
+pub struct FirstQp {
+    qp: QpSolver,
+    p_nz: Vec<f64>,
+    q: Vec<f64>,
+    a_nz: Vec<f64>,
+    b: Vec<f64>,
+    /// The shift δ added to P's diagonal (augmented-Lagrangian mode), or the block
+    /// eigenvalue floor (block-eigenvalue convexification).
+    pub hessian_reg: f64,
+    /// True when P is the augmented-Lagrangian matrix (`al_rho > 0` and a positive definite
+    /// shift was found), false for the block-eigenvalue convexification.
+    pub exact_hessian: bool,
+}
+
+impl FirstQp {
+    /// Number of QP variables.
+    pub fn n(&self) -> usize {
+        self.qp.n()
+    }
+
+    /// Number of QP constraint rows (linearized equalities, inequalities, finite bounds).
+    pub fn m(&self) -> usize {
+        self.qp.m()
+    }
+
+    /// Solves the QP (the first call builds the Clarabel solver, later calls update it in
+    /// place, as the SQP iterations do).
+    pub fn solve(&mut self) -> QpSolution {
+        self.qp.solve(&self.p_nz, &self.q, &self.a_nz, &self.b)
+    }
+}
+
+/// Assembles the QP that [`solve`] solves first from `z0` (projected into the bounds, zero
+/// multipliers): P is the augmented-Lagrangian matrix with the smallest positive definite
+/// shift of the inertia-correction rule, or, when `settings.al_rho` is 0 or no shift up to
+/// `shift_max` works, the block-eigenvalue convexification with δ = `hessian_reg`. The
+/// solver's retry of a QP that fails numerically is not reproduced.
+///
+/// # Errors
+/// As [`solve`].
+pub fn first_qp<P: Nlp + ?Sized>(
+    nlp: &P,
+    z0: &[f64],
+    settings: &SqpSettings,
+) -> Result<FirstQp, PlannerError> {
+    settings
+        .validate()
+        .map_err(|(f, r)| PlannerError::invalid(format!("SqpSettings.{f}"), r))?;
+    let n = nlp.n();
+    if z0.len() != n {
+        return Err(PlannerError::Dimension {
+            what: "initial point",
+            expected: n,
+            got: z0.len(),
+        });
+    }
+    let mut ws = Workspace::new(nlp, settings)?;
+    let z: Vec<f64> = (0..n).map(|i| z0[i].clamp(ws.lb[i], ws.ub[i])).collect();
+    let ev = ws.eval(nlp, &z, true);
+    let mut hess_vals = vec![0.0; ws.n_hess];
+    nlp.hessian_values(&z, 1.0, &vec![0.0; ws.m_eq + ws.m_in], &mut hess_vals);
+    if !ev.is_finite() || hess_vals.iter().any(|v| !v.is_finite()) {
+        return Err(PlannerError::NonFinite {
+            what: "problem functions at the initial point",
+            iter: 0,
+        });
+    }
+    let mut a_nz = vec![0.0; ws.qp.a_pattern().nnz()];
+    let mut b = vec![0.0; ws.qp.m()];
+    ws.fill_a(&ev.jac_nz, &mut a_nz);
+    ws.fill_b(&z, &ev.c, &ev.g, &mut b);
+    let mut p_nz = vec![0.0; ws.p.nnz()];
+    let mut found = None;
+    if settings.al_rho > 0.0 {
+        let mut p_base = vec![0.0; ws.p.nnz()];
+        let y_in = vec![0.0; ws.m_in];
+        let y_ub = vec![0.0; ws.ub_rows.len()];
+        let y_lb = vec![0.0; ws.lb_rows.len()];
+        ws.fill_al(
+            &hess_vals,
+            &ev.jac_nz,
+            &ev.g,
+            &y_in,
+            settings.al_rho,
+            (&z, &y_ub, &y_lb),
+            &mut p_base,
+        );
+        let mut shift = 0.0;
+        while shift <= settings.shift_max {
+            p_nz.copy_from_slice(&p_base);
+            for &s in &ws.diag_slots {
+                p_nz[s] += shift;
+            }
+            if ws.pd.is_positive_definite(&p_nz) {
+                found = Some(shift);
+                break;
+            }
+            shift = next_shift(shift, 0.0, settings);
+        }
+    }
+    let exact_hessian = found.is_some();
+    let hessian_reg = match found {
+        Some(shift) => shift,
+        None => {
+            ws.convexify(&hess_vals, settings.hessian_reg, &mut p_nz);
+            settings.hessian_reg
+        }
+    };
+    Ok(FirstQp {
+        qp: ws.qp,
+        p_nz,
+        q: ev.grad,
+        a_nz,
+        b,
+        hessian_reg,
+        exact_hessian,
     })
 }
 
