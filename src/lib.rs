@@ -6,12 +6,14 @@
 //! - [`output`]: writing outputs whole or not at all (temporary names, then rename).
 //! - [`progress`]: a progress bar on a terminal, plain lines otherwise.
 //! - [`paper`]: the paper's three scenarios, its published numbers and the IPOPT reference.
+//! - [`bench`]: the benchmark sweeps of `auv bench` and their tables.
 //! - [`error`]: which errors are the user's fault (exit code 2).
 //! - [`plots`]: figures (PNG and SVG) of plans and tracked runs.
 
 #![deny(clippy::float_cmp)]
 
 pub mod artifacts;
+pub mod bench;
 pub mod error;
 pub mod figures;
 pub mod output;

@@ -44,6 +44,7 @@ enum Command {
     Plan(commands::plan::Args),
     Run(commands::run::Args),
     Paper(commands::paper::Args),
+    Bench(commands::bench::Args),
     View(commands::view::Args),
 }
 
@@ -65,6 +66,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => commands::plan::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Paper(args) => commands::paper::run(args),
+        Command::Bench(args) => commands::bench::run(args),
         Command::View(args) => commands::view::run(args),
     };
     exit::finish(result)

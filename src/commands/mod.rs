@@ -5,6 +5,7 @@
 //! here, one variant in `Command` and one match arm in `main.rs`.
 
 pub mod args;
+pub mod bench;
 pub mod check;
 pub mod paper;
 pub mod plan;
