@@ -3,6 +3,7 @@
 
 #![deny(clippy::float_cmp)]
 
+mod bench;
 mod cli;
 mod paper;
 mod plan;
