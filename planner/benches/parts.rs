@@ -1,0 +1,138 @@
+//! Benchmarks of the planner's parts (`cargo bench -p planner --bench parts`):
+//!
+//! - `basis/lg_points/N`, `basis/lg_basis/N`: the N Legendre-Gauss points and weights, and
+//!   the whole basis (points, barycentric weights, differentiation matrix), N = 50, 200.
+//! - `transcription/{constraints,jacobian,hessian}/KxN`: one evaluation of the constraint
+//!   values, the Jacobian values and the Lagrangian Hessian values of the paper scenario's
+//!   min-time transcription at 50 LG points (5 segments × 10, the default mesh, and the
+//!   paper's 1 × 50), at the spline guess, paper formulation; the Hessian with every
+//!   multiplier 1 so each term is evaluated.
+//! - `qp/first_sqp_qp/5x10`: one Clarabel solve of the first SQP QP of that problem
+//!   (5 × 10) at the spline guess ([`planner::sqp::first_qp`]), the solver updated in place
+//!   as in the SQP iterations.
+//! - `sqp/joint_spline/N20`: one whole SQP solve of the paper's joint objective at 20 LG
+//!   points (2 × 10) from the spline guess ([`planner::plan_setup`]: no coarse warm start).
+//!
+//! Sample sizes are small (10) so the whole run takes a few minutes.
+
+#![allow(missing_docs, clippy::unwrap_used, clippy::expect_used)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use model::{Formulation, Scenario};
+use planner::gpm::{LgBasis, lg_points};
+use planner::nlp::Nlp;
+use planner::{GuessChoice, PlanOptions, PlanSetup, plan_setup, sqp};
+
+/// The paper scenario's setup for `objective` at `nodes` LG points in `segments` segments,
+/// spline guess, paper formulation.
+fn paper_setup(objective: &str, nodes: usize, segments: usize) -> PlanSetup {
+    let opts = PlanOptions {
+        objective: Some(objective.into()),
+        guess: Some(GuessChoice::Spline),
+        nodes: Some(nodes),
+        segments: Some(segments),
+        formulation: Some(Formulation::Paper),
+        ..Default::default()
+    };
+    plan_setup(&Scenario::paper(), &opts).expect("the paper scenario sets up")
+}
+
+fn basis(c: &mut Criterion) {
+    let mut g = c.benchmark_group("basis");
+    for n in [50, 200] {
+        g.bench_function(format!("lg_points/{n}"), |b| {
+            b.iter(|| lg_points(black_box(n)));
+        });
+        g.bench_function(format!("lg_basis/{n}"), |b| {
+            b.iter(|| LgBasis::new(black_box(n)));
+        });
+    }
+    g.finish();
+}
+
+fn transcription(c: &mut Criterion) {
+    let mut g = c.benchmark_group("transcription");
+    for (segments, per) in [(5, 10), (1, 50)] {
+        let s = paper_setup("min-time", segments * per, segments);
+        let tr = &s.transcription;
+        let z = &s.z0;
+        let (m_eq, m_in) = (tr.m_eq(), tr.m_ineq());
+        let mut c_eq = vec![0.0; m_eq];
+        let mut g_in = vec![0.0; m_in];
+        let mut jac = vec![0.0; tr.jacobian_pattern().len()];
+        let mut hess = vec![0.0; tr.hessian_pattern().len()];
+        let y = vec![1.0; m_eq + m_in];
+        eprintln!(
+            "transcription {segments}x{per}: {} variables, {m_eq} equalities, {m_in} \
+             inequalities, {} Jacobian and {} Hessian entries",
+            tr.n(),
+            jac.len(),
+            hess.len()
+        );
+        let mesh = format!("{segments}x{per}");
+        g.bench_function(format!("constraints/{mesh}"), |b| {
+            b.iter(|| tr.constraints(black_box(z), &mut c_eq, &mut g_in));
+        });
+        g.bench_function(format!("jacobian/{mesh}"), |b| {
+            b.iter(|| tr.jacobian_values(black_box(z), &mut jac));
+        });
+        g.bench_function(format!("hessian/{mesh}"), |b| {
+            b.iter(|| tr.hessian_values(black_box(z), 1.0, &y, &mut hess));
+        });
+    }
+    g.finish();
+}
+
+fn qp(c: &mut Criterion) {
+    let s = paper_setup("min-time", 50, 5);
+    let mut qp = sqp::first_qp(&s.transcription, &s.z0, &s.settings).expect("first QP");
+    let first = qp.solve();
+    assert!(first.status.is_usable(), "first QP: {:?}", first.status);
+    eprintln!(
+        "first SQP QP (min-time, 5x10, spline): {} variables, {} rows, {:?} in {} \
+         interior-point iterations, P {} (shift {:e})",
+        qp.n(),
+        qp.m(),
+        first.status,
+        first.iterations,
+        if qp.exact_hessian {
+            "augmented Lagrangian"
+        } else {
+            "block-eigenvalue convexified"
+        },
+        qp.hessian_reg
+    );
+    let mut g = c.benchmark_group("qp");
+    g.measurement_time(Duration::from_secs(5));
+    g.bench_function("first_sqp_qp/5x10", |b| b.iter(|| black_box(qp.solve())));
+    g.finish();
+}
+
+fn sqp_solve(c: &mut Criterion) {
+    let s = paper_setup("joint", 20, 2);
+    let res = sqp::solve(&s.transcription, &s.z0, &s.settings).expect("solve");
+    assert!(res.status.is_success(), "joint N = 20: {}", res.status);
+    eprintln!(
+        "SQP joint N = 20 (2x10, spline): {} in {} iterations, {} QPs, {:.3} s",
+        res.status, res.stats.n_iter, res.stats.n_qp, res.stats.total_time_s
+    );
+    let mut g = c.benchmark_group("sqp");
+    g.measurement_time(Duration::from_secs(10));
+    g.bench_function("joint_spline/N20", |b| {
+        b.iter(|| sqp::solve(&s.transcription, black_box(&s.z0), &s.settings).expect("solve"));
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = parts;
+    config = Criterion::default()
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3));
+    targets = basis, transcription, qp, sqp_solve
+}
+criterion_main!(parts);
