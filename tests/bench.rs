@@ -201,3 +201,18 @@ fn bench_help_lists_the_sweep_options() {
         assert!(out.contains(option), "bench --help lacks {option}:\n{out}");
     }
 }
+
+#[test]
+fn bench_runs_only_the_sweeps_asked_for() {
+    let dir = scratch_dir("bench-sweeps");
+    for (sweep, scenario) in [("nodes", "paper"), ("obstacles", "random4-seed1")] {
+        let out = dir.join(sweep);
+        let (code, stdout, stderr) = tiny_bench(&out, &["--sweeps", sweep]);
+        assert_eq!(code, Some(0), "{stdout}{stderr}");
+        let (_, rows) = read_csv(&out.join("bench.csv"));
+        assert_eq!(rows.len(), 1, "{rows:?}");
+        assert_eq!(rows[0]["sweep"], sweep);
+        assert_eq!(rows[0]["scenario"], scenario);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -32,6 +32,15 @@ impl From<GuessArg> for GuessKind {
     }
 }
 
+/// `--sweeps` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SweepArg {
+    /// The base scenario at every --nodes count.
+    Nodes,
+    /// Generated scenarios with every --obstacles count.
+    Obstacles,
+}
+
 /// Arguments of `auv bench`.
 #[derive(Debug, clap::Args)]
 #[command(
@@ -42,7 +51,7 @@ impl From<GuessArg> for GuessKind {
         start (3, 3) m and goal (57, 57) m, and --obstacles random non-overlapping circles \
         and axis-aligned ellipses generated from --seed (the same seed always gives the same \
         obstacles; the field of n obstacles is the first n of a larger one), at \
-        --obstacle-nodes LG points. Each point of a sweep is planned for every objective \
+        --obstacle-nodes LG points. --sweeps picks one or both. Each point of a sweep is planned for every objective \
         and guess, --repeats times, as `auv plan` would plan it.\n\n\
         For every configuration: the median, min and max wall time of the plans; from the \
         run of median time the SQP iterations, QP solves, Clarabel interior-point \
@@ -63,6 +72,7 @@ impl From<GuessArg> for GuessKind {
         error in some run (also written) or an internal failure; 2 invalid arguments.\n\n\
         Examples:\n    cargo run --release -- bench --quick\n    \
         auv bench --nodes 10,20,50 --obstacles 8,16 --objectives joint --repeats 3\n    \
+        auv bench --sweeps nodes --nodes 50 --objectives min-time --guesses spline\n    \
         auv bench scenarios/cluttered.toml --formulation safe --out /tmp/bench"
 )]
 pub struct Args {
@@ -70,6 +80,16 @@ pub struct Args {
     /// scenarios/paper.toml].
     #[arg(value_name = "SCENARIO.toml")]
     pub scenario: Option<PathBuf>,
+
+    /// Sweeps to run, comma-separated.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "SWEEP,...",
+        value_delimiter = ',',
+        default_value = "nodes,obstacles"
+    )]
+    pub sweeps: Vec<SweepArg>,
 
     /// Node counts N of the node sweep, comma-separated, each 2..=400
     /// [default: 10,20,30,50,80,120,200; with --quick 10,20].
@@ -165,13 +185,22 @@ impl Args {
             None if self.quick => quick.to_vec(),
             None => default,
         };
+        let sweep = |s: SweepArg| self.sweeps.contains(&s);
         BenchSettings {
-            nodes: list(&self.nodes, &BenchSettings::QUICK_NODES, d.nodes),
-            obstacle_counts: list(
-                &self.obstacles,
-                &BenchSettings::QUICK_OBSTACLES,
-                d.obstacle_counts,
-            ),
+            nodes: if sweep(SweepArg::Nodes) {
+                list(&self.nodes, &BenchSettings::QUICK_NODES, d.nodes)
+            } else {
+                Vec::new()
+            },
+            obstacle_counts: if sweep(SweepArg::Obstacles) {
+                list(
+                    &self.obstacles,
+                    &BenchSettings::QUICK_OBSTACLES,
+                    d.obstacle_counts,
+                )
+            } else {
+                Vec::new()
+            },
             obstacle_nodes: usize::from(self.obstacle_nodes),
             seed: self.seed,
             guesses: self.guesses.iter().map(|&g| g.into()).collect(),
