@@ -6,7 +6,7 @@
 //!   circles and ellipses, at one node count.
 //!
 //! Each sweep point is planned for every objective and initial guess of the run, `repeats`
-//! times, with [`planner::plan`] as `auv plan` would (so the time includes the guess, the
+//! times, with [`planner::plan()`] as `auv plan` would (so the time includes the guess, the
 //! coarse warm start and the clearance check). A configuration's row gives the median,
 //! minimum and maximum wall time over its runs and, from its *representative run* (the run
 //! of median time; for an even count the faster of the two middle ones), the iteration

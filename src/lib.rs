@@ -6,7 +6,7 @@
 //! - [`output`]: writing outputs whole or not at all (temporary names, then rename).
 //! - [`progress`]: a progress bar on a terminal, plain lines otherwise.
 //! - [`paper`]: the paper's three scenarios, its published numbers and the IPOPT reference.
-//! - [`bench`]: the benchmark sweeps of `auv bench` and their tables.
+//! - [`bench`](mod@bench): the benchmark sweeps of `auv bench` and their tables.
 //! - [`error`]: which errors are the user's fault (exit code 2).
 //! - [`plots`]: figures (PNG and SVG) of plans and tracked runs.
 
