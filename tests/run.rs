@@ -38,10 +38,9 @@ fn every_scenario_plans_certifies_and_tracks_joint() {
     every_scenario_plans_certifies_and_tracks("joint");
 }
 
-/// The same for the minimum-time objective.
+/// The same for the minimum-time objective (bang-bang thrust: the safe formulation's
+/// `planner.thrust_reserve` leaves the PD tracker the authority to arrive).
 #[test]
-#[ignore = "not yet: min-time SQP solves do not all converge (crossing ends at max_iterations) \
-            and PD tracking of saturated bang-bang plans ends 0.1-0.2 m off"]
 fn every_scenario_plans_certifies_and_tracks_min_time() {
     every_scenario_plans_certifies_and_tracks("min-time");
 }

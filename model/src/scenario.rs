@@ -157,6 +157,11 @@ pub struct PlannerSpec {
     pub formulation: Formulation,
     /// Safe formulation: clearance kept between the hull and every obstacle, m (default 0.05).
     pub margin_m: f64,
+    /// Safe formulation: fraction of each thrust bound the plan leaves unused, so that a
+    /// feedback tracker keeps authority where the plan saturates (minimum-time plans are
+    /// bang-bang); in [0, 0.5), default 0.1. The paper formulation always plans with the full
+    /// bounds.
+    pub thrust_reserve: f64,
     /// Number of LG segments of the multi-interval transcription; 1 is the paper's single
     /// global polynomial, 0 (the default) picks the largest divisor K of `nodes` with at
     /// least 10 LG points per segment (5 × 10 for N = 50), which keeps the QP's KKT matrix
@@ -200,6 +205,7 @@ impl Default for PlannerSpec {
         Self {
             formulation: Formulation::Safe,
             margin_m: 0.05,
+            thrust_reserve: 0.1,
             segments: 0,
             coarse_nodes: 10,
             max_iter: 300,
@@ -614,6 +620,13 @@ impl Scenario {
                 format!("must be >= 0 m, got {}", p.margin_m),
             ));
         }
+        finite("planner.thrust_reserve", &[p.thrust_reserve])?;
+        if !(0.0..0.5).contains(&p.thrust_reserve) {
+            return Err(bad(
+                "planner.thrust_reserve",
+                format!("must be a fraction in [0, 0.5), got {}", p.thrust_reserve),
+            ));
+        }
         if p.segments > 1 && (p.segments > self.nodes / 2 || !self.nodes.is_multiple_of(p.segments))
         {
             return Err(bad(
@@ -843,6 +856,11 @@ mod tests {
             (|s| s.planner.max_iter = 0, "planner.max_iter", ">= 1"),
             (|s| s.planner.tol = 0.0, "planner.tol", "(0, 1)"),
             (|s| s.planner.margin_m = -0.1, "planner.margin_m", ">= 0"),
+            (
+                |s| s.planner.thrust_reserve = 0.5,
+                "planner.thrust_reserve",
+                "[0, 0.5)",
+            ),
             (
                 |s| s.planner.time_limit_s = f64::NAN,
                 "planner.time_limit_s",

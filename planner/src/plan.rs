@@ -173,7 +173,27 @@ fn sqp_settings_from(sc: &Scenario) -> SqpSettings {
 }
 
 /// Builds the OCP of a scenario for given obstacle inflations.
-fn ocp(sc: &Scenario, w: (f64, f64), obstacles: Vec<Ellipse>) -> OcpProblem<AuvDynamics> {
+/// The thrust bounds the planner plans with, (lower, upper), N and N·m: the vehicle's in the
+/// paper formulation; in the safe formulation each shrunk by `planner.thrust_reserve` (a
+/// fraction), so a feedback tracker keeps authority where the plan saturates.
+pub fn planning_thrust_bounds(sc: &Scenario, formulation: Formulation) -> ([f64; 3], [f64; 3]) {
+    let keep = match formulation {
+        Formulation::Safe => 1.0 - sc.planner.thrust_reserve,
+        Formulation::Paper => 1.0,
+    };
+    (
+        sc.bounds.thrust_lb.map(|b| keep * b),
+        sc.bounds.thrust_ub.map(|b| keep * b),
+    )
+}
+
+fn ocp(
+    sc: &Scenario,
+    w: (f64, f64),
+    obstacles: Vec<Ellipse>,
+    formulation: Formulation,
+) -> OcpProblem<AuvDynamics> {
+    let (u_lb, u_ub) = planning_thrust_bounds(sc, formulation);
     let drag = if sc.planner.drag_eps > 0.0 {
         DragForm::Smooth {
             eps: sc.planner.drag_eps,
@@ -191,8 +211,8 @@ fn ocp(sc: &Scenario, w: (f64, f64), obstacles: Vec<Ellipse>) -> OcpProblem<AuvD
         xf: sc.goal.to_vec(),
         x_lb: x_lb.to_vec(),
         x_ub: x_ub.to_vec(),
-        u_lb: sc.bounds.thrust_lb.to_vec(),
-        u_ub: sc.bounds.thrust_ub.to_vec(),
+        u_lb: u_lb.to_vec(),
+        u_ub: u_ub.to_vec(),
         final_time: FinalTime::Free {
             lb_s: sc.planner.tf_bounds_s[0],
             ub_s: sc.planner.tf_bounds_s[1],
@@ -236,19 +256,26 @@ fn coarse_guess(
     sc: &Scenario,
     w: (f64, f64),
     obstacles: Vec<Ellipse>,
+    formulation: Formulation,
     nodes: usize,
     g: &Guess,
     settings: &SqpSettings,
 ) -> Result<Option<(Guess, usize)>, PlannerError> {
-    let tr = GpmTranscription::new(ocp(sc, w, obstacles), 1, nodes, g.tf_s, cost_ref(w, g))?;
+    let tr = GpmTranscription::new(
+        ocp(sc, w, obstacles, formulation),
+        1,
+        nodes,
+        g.tf_s,
+        cost_ref(w, g),
+    )?;
+    let (u_lb, u_ub) = planning_thrust_bounds(sc, formulation);
     let z0 = tr.pack(&node_values_from_guess(&tr, g))?;
     let res = sqp::solve(&tr, &z0, settings)?;
     if !res.status.is_success() {
         return Ok(None);
     }
     let values = tr.unpack(&res.z);
-    let sol = ContinuousSolution::new(tr.basis(), &values)
-        .with_control_bounds(&sc.bounds.thrust_lb, &sc.bounds.thrust_ub);
+    let sol = ContinuousSolution::new(tr.basis(), &values).with_control_bounds(&u_lb, &u_ub);
     let traj = sol.sample(20 * nodes + 1);
     if traj.check().is_err() {
         return Ok(None);
@@ -464,7 +491,7 @@ pub fn plan_setup(sc: &Scenario, opts: &PlanOptions) -> Result<PlanSetup, Planne
         .map(|e| e.inflated(r.clearance))
         .collect();
     let tr = GpmTranscription::new(
-        ocp(sc, r.w, obstacles),
+        ocp(sc, r.w, obstacles, r.formulation),
         r.segments,
         r.nodes / r.segments,
         r.g.tf_s,
@@ -509,7 +536,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     let g = if coarse >= 3 && coarse < nodes && w.1 > 0.0 && !matches!(choice, GuessChoice::File(_))
     {
         let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
-        match coarse_guess(sc, w, obstacles, coarse, &g, &settings)? {
+        match coarse_guess(sc, w, obstacles, formulation, coarse, &g, &settings)? {
             Some((cg, it)) => {
                 coarse_iterations = it;
                 cg
@@ -539,7 +566,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
             .map(|(e, &c)| e.inflated(c))
             .collect();
         let tr = GpmTranscription::new(
-            ocp(sc, w, obstacles),
+            ocp(sc, w, obstacles, formulation),
             segments,
             nodes / segments,
             tf_ref,
@@ -553,8 +580,8 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         let res = sqp::solve_warm(&tr, &z0, y0, &settings)?;
         iterations += res.stats.n_iter;
         let values = tr.unpack(&res.z);
-        let sol = ContinuousSolution::new(tr.basis(), &values)
-            .with_control_bounds(&sc.bounds.thrust_lb, &sc.bounds.thrust_ub);
+        let (u_lb, u_ub) = planning_thrust_bounds(sc, formulation);
+        let sol = ContinuousSolution::new(tr.basis(), &values).with_control_bounds(&u_lb, &u_ub);
         let (node_min, path_min) = path_clearance(&sol, &sc.obstacles, 20);
         let path_clear = path_min
             .iter()
