@@ -27,4 +27,4 @@ pub mod sparse;
 pub mod sqp;
 
 pub use error::PlannerError;
-pub use plan::{GuessChoice, Plan, PlanOptions, SafeRound, plan};
+pub use plan::{GuessChoice, Plan, PlanOptions, SafeRound, initial_node_values, plan};

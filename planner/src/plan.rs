@@ -17,7 +17,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use model::{DragForm, Ellipse, Formulation, Scenario, Trajectory};
+use model::{DragForm, Ellipse, Formulation, Objective, Scenario, Trajectory};
 
 use crate::error::PlannerError;
 use crate::gpm::{
@@ -137,22 +137,7 @@ impl Plan {
     /// The node values as a trajectory: t = 0 (start), every LG point, t = tf (goal). At the
     /// two ends the thrust of the nearest LG point is given.
     pub fn node_trajectory(&self) -> Trajectory {
-        let s = &self.solution;
-        let mut tr = Trajectory::default();
-        let to6 = |v: &[f64]| [v[0], v[1], v[2], v[3], v[4], v[5]];
-        let to3 = |v: &[f64]| [v[0], v[1], v[2]];
-        tr.t_s.push(0.0);
-        tr.states.push(to6(&s.seg_states[0][0]));
-        tr.controls.push(to3(&s.node_u[0]));
-        for k in 0..s.node_t_s.len() {
-            tr.t_s.push(s.node_t_s[k]);
-            tr.states.push(to6(&s.node_x[k]));
-            tr.controls.push(to3(&s.node_u[k]));
-        }
-        tr.t_s.push(s.tf_s);
-        tr.states.push(to6(&s.x_final));
-        tr.controls.push(to3(&s.node_u[s.node_u.len() - 1]));
-        tr
+        node_rows(&self.solution)
     }
 
     /// The continuous trajectory sampled at `n ≥ 2` equally spaced times over [0, tf]
@@ -160,6 +145,26 @@ impl Plan {
     pub fn dense(&self, n: usize) -> Trajectory {
         self.solution.sample(n)
     }
+}
+
+/// Node rows of a solution: t = 0 (start), every LG point, t = tf (goal); the thrust of the
+/// nearest LG point at the two ends.
+fn node_rows(s: &ContinuousSolution) -> Trajectory {
+    let mut tr = Trajectory::default();
+    let to6 = |v: &[f64]| [v[0], v[1], v[2], v[3], v[4], v[5]];
+    let to3 = |v: &[f64]| [v[0], v[1], v[2]];
+    tr.t_s.push(0.0);
+    tr.states.push(to6(&s.seg_states[0][0]));
+    tr.controls.push(to3(&s.node_u[0]));
+    for k in 0..s.node_t_s.len() {
+        tr.t_s.push(s.node_t_s[k]);
+        tr.states.push(to6(&s.node_x[k]));
+        tr.controls.push(to3(&s.node_u[k]));
+    }
+    tr.t_s.push(s.tf_s);
+    tr.states.push(to6(&s.x_final));
+    tr.controls.push(to3(&s.node_u[s.node_u.len() - 1]));
+    tr
 }
 
 fn sqp_settings_from(sc: &Scenario) -> SqpSettings {
@@ -346,13 +351,19 @@ pub fn path_clearance(
     (node_min, path_min)
 }
 
-/// Plans one objective of a scenario.
-///
-/// # Errors
-/// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
-/// settings. A solve that does not converge is **not** an error: check `status`.
-pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
-    let t_start = Instant::now();
+/// What a plan resolves from its options and the scenario before any solve.
+struct Setup<'a> {
+    obj: &'a Objective,
+    formulation: Formulation,
+    nodes: usize,
+    segments: usize,
+    vehicle_radius: f64,
+    margin: f64,
+    choice: GuessChoice,
+    guess: Guess,
+}
+
+fn setup<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Setup<'a>, PlannerError> {
     let obj = match &opts.objective {
         Some(name) => sc.objective(name).ok_or_else(|| {
             PlannerError::invalid(
@@ -370,7 +381,6 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         })?,
         None => &sc.objectives[0],
     };
-    let w = (obj.w1, obj.w2);
     let formulation = opts.formulation.unwrap_or(sc.planner.formulation);
     let nodes = opts.nodes.unwrap_or(sc.nodes);
     let segments = match opts.segments.unwrap_or(sc.planner.segments) {
@@ -391,22 +401,86 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
             format!("must be in 2..=400, got {nodes}"),
         ));
     }
-    let settings = opts.sqp.clone().unwrap_or_else(|| sqp_settings_from(sc));
     let (vehicle_radius, margin) = match formulation {
         Formulation::Safe => (sc.hull.circumradius_m(), sc.planner.margin_m),
         Formulation::Paper => (0.0, 0.0),
     };
-    let clearance = vehicle_radius + margin;
     let choice = opts.guess.clone().unwrap_or(match sc.initial_guess {
         model::GuessKind::Linear => GuessChoice::Linear,
         model::GuessKind::Spline => GuessChoice::Spline,
     });
-    let g = match &choice {
+    let guess = match &choice {
         GuessChoice::Linear => guess::linear(sc),
         // the spline's waypoints keep the safe clearance plus 0.5 m
-        GuessChoice::Spline => guess::spline(sc, clearance + 0.5),
+        GuessChoice::Spline => guess::spline(sc, vehicle_radius + margin + 0.5),
         GuessChoice::File(p) => guess::from_csv(p)?,
     };
+    Ok(Setup {
+        obj,
+        formulation,
+        nodes,
+        segments,
+        vehicle_radius,
+        margin,
+        choice,
+        guess,
+    })
+}
+
+/// The initial guess of a plan at the nodes of its transcription: the guess `opts` choose
+/// (linear, spline or a CSV file, over the scenario's defaults) sampled at the N LG points
+/// of the `opts`/scenario mesh (nodes, segments), with t = 0 the scenario's start and
+/// t = tf the goal, in the row layout of [`Plan::node_trajectory`] (the thrust of the
+/// nearest LG point at the two ends).
+///
+/// This is the point the fine solve of [`plan()`] starts from when the coarse warm-start
+/// stage is off (`coarse_nodes` 0, a min-time objective, or a guess file); with the coarse
+/// stage on, the fine solve starts from the coarse solution instead, which this function
+/// does not compute. Read back as a guess file (same mesh), it reproduces the same LG-point
+/// values; for K > 1 segments the inner segment start states, which the rows do not hold,
+/// are then interpolated linearly between the neighbouring rows.
+///
+/// # Errors
+/// As [`plan()`] for invalid options or an unreadable guess file.
+pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajectory, PlannerError> {
+    let s = setup(sc, opts)?;
+    let obstacles = sc
+        .obstacles
+        .iter()
+        .map(|e| e.inflated(s.vehicle_radius + s.margin))
+        .collect();
+    let tr = GpmTranscription::new(
+        ocp(sc, (s.obj.w1, s.obj.w2), obstacles),
+        s.segments,
+        s.nodes / s.segments,
+        s.guess.tf_s,
+        1.0,
+    )?;
+    // pack/unpack: the values exactly as the solver sees them (start and goal fixed)
+    let values = tr.unpack(&tr.pack(&node_values_from_guess(&tr, &s.guess))?);
+    Ok(node_rows(&ContinuousSolution::new(tr.basis(), &values)))
+}
+
+/// Plans one objective of a scenario.
+///
+/// # Errors
+/// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
+/// settings. A solve that does not converge is **not** an error: check `status`.
+pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+    let t_start = Instant::now();
+    let Setup {
+        obj,
+        formulation,
+        nodes,
+        segments,
+        vehicle_radius,
+        margin,
+        choice,
+        guess: g,
+    } = setup(sc, opts)?;
+    let w = (obj.w1, obj.w2);
+    let clearance = vehicle_radius + margin;
+    let settings = opts.sqp.clone().unwrap_or_else(|| sqp_settings_from(sc));
     // two-level mesh: a cheap single-segment solve on few LG points moves the guess into the
     // basin of a good local optimum; its continuous solution is the full problem's guess
     let coarse = opts.coarse_nodes.unwrap_or(sc.planner.coarse_nodes);
