@@ -6,6 +6,7 @@
 mod cli;
 mod paper;
 mod plan;
+mod plan_mesh;
 mod run;
 mod scenarios;
 

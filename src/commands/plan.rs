@@ -28,13 +28,18 @@ use crate::exit::{self, Status};
         tv_n,tr_nm. A plan that did not converge is still written, with its status \
         (max_iterations, max_time, infeasible, qp_failed, numerical_error) in summary.csv, \
         and the command exits with 3. Clearances are distances to the obstacles minus the \
-        hull circumradius (formulation safe) or of the point vehicle (formulation paper).",
+        hull circumradius (formulation safe) or of the point vehicle (formulation paper).\n\n\
+        --guess-out FILE.csv also writes the initial guess at the nodes (same columns and \
+        rows as plan.csv), the point the solve starts from when the coarse warm-start stage \
+        is off (--coarse-nodes 0, or a min-time objective).",
     after_help = "Exit status: 0 the plan converged (status converged or acceptable), 3 it did \
         not (files written anyway), 2 invalid input (scenario file, option, guess file), \
         1 internal failure.\n\n\
         Examples:\n    auv plan scenarios/paper.toml\n    \
         auv plan scenarios/paper.toml --objective joint --guess linear --out /tmp/joint\n    \
-        auv plan scenarios/paper.toml --guess reports/plan/paper/min-time/plan.csv"
+        auv plan scenarios/paper.toml --guess reports/plan/paper/min-time/plan.csv\n    \
+        auv plan scenarios/paper.toml --formulation paper --segments 1 --coarse-nodes 0 \
+        --guess-out /tmp/guess.csv"
 )]
 pub struct Args {
     /// Scenario file (TOML; see README.md for the format).
@@ -54,9 +59,27 @@ pub struct Args {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(2..=400))]
     pub nodes: Option<u16>,
 
+    /// Number of LG segments of the multi-interval transcription; must divide N into
+    /// segments of >= 2 points; 0 = the scenario's `planner.segments` (whose 0 is automatic:
+    /// the most segments of >= 10 points) [default: 0].
+    #[arg(long, value_name = "K")]
+    pub segments: Option<usize>,
+
+    /// LG points of the coarse single-segment warm-start solve (used only for objectives
+    /// with an energy term and a linear or spline guess): 0 = off, else 3..=400
+    /// [default: the scenario's `planner.coarse_nodes`].
+    #[arg(long, value_name = "N")]
+    pub coarse_nodes: Option<usize>,
+
     /// Obstacle formulation (default: the scenario's `planner.formulation`).
     #[arg(long, value_enum)]
     pub formulation: Option<FormulationArg>,
+
+    /// Also write the initial guess at the transcription's nodes to this CSV (columns and
+    /// rows as plan.csv: start, every LG point, goal), before planning: the point the solve
+    /// starts from when the coarse stage is off. Readable back with --guess.
+    #[arg(long, value_name = "FILE.csv")]
+    pub guess_out: Option<PathBuf>,
 
     /// Output directory, created if needed; the three files in it are replaced
     /// [default: reports/plan/<scenario>/<objective>].
@@ -83,13 +106,33 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             out.display()
         )));
     }
+    if let Some(c) = a.coarse_nodes
+        && c != 0
+        && !(3..=400).contains(&c)
+    {
+        return Err(auv::error::invalid_input(format!(
+            "--coarse-nodes {c}: must be 0 (off) or in 3..=400"
+        )));
+    }
     let opts = PlanOptions {
         objective: Some(objective),
         guess,
         nodes: a.nodes.map(usize::from),
+        segments: a.segments.filter(|&k| k > 0),
+        coarse_nodes: a.coarse_nodes,
         formulation: a.formulation.map(Into::into),
         ..Default::default()
     };
+    if let Some(file) = &a.guess_out {
+        let rows = planner::initial_node_values(&sc, &opts)
+            .with_context(|| format!("--guess-out: the initial guess of scenario {:?}", sc.name))?;
+        let name = file.file_name().filter(|_| !file.is_dir()).ok_or_else(|| {
+            auv::error::invalid_input(format!("--guess-out {}: not a file name", file.display()))
+        })?;
+        let dir = file.parent().unwrap_or(std::path::Path::new(""));
+        let name = name.to_string_lossy();
+        output::write_files(dir, &[(&name, report::trajectory_csv(&rows).as_bytes())])?;
+    }
     let plan = pipeline::plan(&sc, &opts)?;
     let nodes = report::trajectory_csv(&plan.node_trajectory());
     let dense = report::trajectory_csv(&plan.dense(pipeline::DENSE_CSV_SAMPLES));
