@@ -29,9 +29,10 @@ use crate::exit::{self, Status};
         (max_iterations, max_time, infeasible, qp_failed, numerical_error) in summary.csv, \
         and the command exits with 3. Clearances are distances to the obstacles minus the \
         hull circumradius (formulation safe) or of the point vehicle (formulation paper).\n\n\
-        --guess-out FILE.csv also writes the initial guess at the nodes (same columns and \
-        rows as plan.csv), the point the solve starts from when the coarse warm-start stage \
-        is off (--coarse-nodes 0, or a min-time objective).",
+        With --guess-out FILE.csv nothing is solved: the command writes the initial guess at \
+        the transcription's nodes (same columns and rows as plan.csv), the point the solve \
+        starts from when the coarse warm-start stage is off (--coarse-nodes 0, a min-time \
+        objective, or a guess file), and exits with 0.",
     after_help = "Exit status: 0 the plan converged (status converged or acceptable), 3 it did \
         not (files written anyway), 2 invalid input (scenario file, option, guess file), \
         1 internal failure.\n\n\
@@ -75,8 +76,8 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub formulation: Option<FormulationArg>,
 
-    /// Also write the initial guess at the transcription's nodes to this CSV (columns and
-    /// rows as plan.csv: start, every LG point, goal), before planning: the point the solve
+    /// Write the initial guess at the transcription's nodes to this CSV (columns and rows
+    /// as plan.csv: start, every LG point, goal) instead of planning: the point the solve
     /// starts from when the coarse stage is off. Readable back with --guess.
     #[arg(long, value_name = "FILE.csv")]
     pub guess_out: Option<PathBuf>,
@@ -132,6 +133,16 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         let dir = file.parent().unwrap_or(std::path::Path::new(""));
         let name = name.to_string_lossy();
         output::write_files(dir, &[(&name, report::trajectory_csv(&rows).as_bytes())])?;
+        let mut stdout = std::io::stdout().lock();
+        writeln!(
+            stdout,
+            "wrote the initial guess (start, {} LG points, goal; tf {} s) to {}; nothing solved",
+            rows.len() - 2,
+            rows.t_end_s(),
+            file.display()
+        )
+        .context("writing to stdout")?;
+        return Ok(Status::Success);
     }
     let plan = pipeline::plan(&sc, &opts)?;
     let nodes = report::trajectory_csv(&plan.node_trajectory());
