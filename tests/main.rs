@@ -7,6 +7,7 @@ mod bench;
 mod cli;
 mod paper;
 mod plan;
+mod plan_mesh;
 mod run;
 mod scenarios;
 

@@ -27,4 +27,6 @@ pub mod sparse;
 pub mod sqp;
 
 pub use error::PlannerError;
-pub use plan::{GuessChoice, Plan, PlanOptions, PlanSetup, SafeRound, plan, plan_setup};
+pub use plan::{
+    GuessChoice, Plan, PlanOptions, PlanSetup, SafeRound, initial_node_values, plan, plan_setup,
+};

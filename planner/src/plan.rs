@@ -137,22 +137,7 @@ impl Plan {
     /// The node values as a trajectory: t = 0 (start), every LG point, t = tf (goal). At the
     /// two ends the thrust of the nearest LG point is given.
     pub fn node_trajectory(&self) -> Trajectory {
-        let s = &self.solution;
-        let mut tr = Trajectory::default();
-        let to6 = |v: &[f64]| [v[0], v[1], v[2], v[3], v[4], v[5]];
-        let to3 = |v: &[f64]| [v[0], v[1], v[2]];
-        tr.t_s.push(0.0);
-        tr.states.push(to6(&s.seg_states[0][0]));
-        tr.controls.push(to3(&s.node_u[0]));
-        for k in 0..s.node_t_s.len() {
-            tr.t_s.push(s.node_t_s[k]);
-            tr.states.push(to6(&s.node_x[k]));
-            tr.controls.push(to3(&s.node_u[k]));
-        }
-        tr.t_s.push(s.tf_s);
-        tr.states.push(to6(&s.x_final));
-        tr.controls.push(to3(&s.node_u[s.node_u.len() - 1]));
-        tr
+        node_rows(&self.solution)
     }
 
     /// The continuous trajectory sampled at `n ≥ 2` equally spaced times over [0, tf]
@@ -160,6 +145,26 @@ impl Plan {
     pub fn dense(&self, n: usize) -> Trajectory {
         self.solution.sample(n)
     }
+}
+
+/// Node rows of a solution: t = 0 (start), every LG point, t = tf (goal); the thrust of the
+/// nearest LG point at the two ends.
+fn node_rows(s: &ContinuousSolution) -> Trajectory {
+    let mut tr = Trajectory::default();
+    let to6 = |v: &[f64]| [v[0], v[1], v[2], v[3], v[4], v[5]];
+    let to3 = |v: &[f64]| [v[0], v[1], v[2]];
+    tr.t_s.push(0.0);
+    tr.states.push(to6(&s.seg_states[0][0]));
+    tr.controls.push(to3(&s.node_u[0]));
+    for k in 0..s.node_t_s.len() {
+        tr.t_s.push(s.node_t_s[k]);
+        tr.states.push(to6(&s.node_x[k]));
+        tr.controls.push(to3(&s.node_u[k]));
+    }
+    tr.t_s.push(s.tf_s);
+    tr.states.push(to6(&s.x_final));
+    tr.controls.push(to3(&s.node_u[s.node_u.len() - 1]));
+    tr
 }
 
 fn sqp_settings_from(sc: &Scenario) -> SqpSettings {
@@ -503,6 +508,40 @@ pub fn plan_setup(sc: &Scenario, opts: &PlanOptions) -> Result<PlanSetup, Planne
         z0,
         settings: r.settings,
     })
+}
+
+/// The initial guess of a plan at the nodes of its transcription: the guess `opts` choose
+/// (linear, spline or a CSV file, over the scenario's defaults) sampled at the N LG points
+/// of the `opts`/scenario mesh (nodes, segments), with t = 0 the scenario's start and
+/// t = tf the goal, in the row layout of [`Plan::node_trajectory`] (the thrust of the
+/// nearest LG point at the two ends).
+///
+/// This is the point the fine solve of [`plan()`] starts from when the coarse warm-start
+/// stage is off (`coarse_nodes` 0, a min-time objective, or a guess file); with the coarse
+/// stage on, the fine solve starts from the coarse solution instead, which this function
+/// does not compute. Read back as a guess file (same mesh), it reproduces the same LG-point
+/// values; for K > 1 segments the inner segment start states, which the rows do not hold,
+/// are then interpolated linearly between the neighbouring rows.
+///
+/// # Errors
+/// As [`plan()`] for invalid options or an unreadable guess file.
+pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajectory, PlannerError> {
+    let r = resolve(sc, opts)?;
+    let obstacles = sc
+        .obstacles
+        .iter()
+        .map(|e| e.inflated(r.clearance))
+        .collect();
+    let tr = GpmTranscription::new(
+        ocp(sc, r.w, obstacles, r.formulation),
+        r.segments,
+        r.nodes / r.segments,
+        r.g.tf_s,
+        1.0,
+    )?;
+    // pack/unpack: the values exactly as the solver sees them (start and goal fixed)
+    let values = tr.unpack(&tr.pack(&node_values_from_guess(&tr, &r.g))?);
+    Ok(node_rows(&ContinuousSolution::new(tr.basis(), &values)))
 }
 
 /// Plans one objective of a scenario.

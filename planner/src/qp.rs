@@ -127,13 +127,13 @@ impl QpStatus {
 pub struct QpSettings {
     /// Interior-point iteration limit (default 100).
     pub max_iter: u32,
-    /// Feasibility tolerance (default 1e-8).
+    /// Feasibility tolerance (default 1e-9).
     pub tol_feas: f64,
-    /// Absolute and relative duality-gap tolerance (default 1e-8). At 1e-9 Clarabel ends
-    /// about every second SQP subproblem of the paper's min-time problem with a numerical
-    /// error (an ill-conditioned KKT system near the singular arc), which forced a Hessian shift
-    /// and slowed the SQP to 300 iterations; at 1e-8 those errors are rare (measured: 228 of
-    /// 525 QPs vs 8 of 226).
+    /// Absolute and relative duality-gap tolerance (default 1e-9). Measured on the paper
+    /// scenario: at 1e-8 the duals are too inexact once the augmented-Lagrangian weight has been
+    /// raised (the safe joint plan then stalls at a scaled stationarity of 5e-3); at 1e-9
+    /// Clarabel ends many min-time subproblems near the singular arc with a numerical error
+    /// (then retried with a shift), which the SQP's stall test absorbs.
     pub tol_gap: f64,
     /// Reuse one solver across solves through `update_*` (default true). With false a new
     /// solver (new symbolic factorization) is built for every solve.
@@ -155,8 +155,8 @@ impl Default for QpSettings {
     fn default() -> Self {
         Self {
             max_iter: 100,
-            tol_feas: 1e-8,
-            tol_gap: 1e-8,
+            tol_feas: 1e-9,
+            tol_gap: 1e-9,
             reuse_solver: true,
             direct_solve_method: "qdldl".into(),
             equilibrate: true,
