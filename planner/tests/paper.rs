@@ -134,3 +134,42 @@ fn unknown_objective_and_bad_nodes_are_errors() {
     .expect_err("missing guess file");
     assert!(e.to_string().contains("does-not-exist.csv"), "{e}");
 }
+
+/// Issue 6: the multi-interval transcription (the default 5 segments of 10 LG points) finds
+/// an optimum within 0.5 % of the single-interval one (one segment of 50 LG points, the
+/// paper's form) on the paper scenario, for both objectives. The single-interval optima are
+/// computed here, from IPOPT's solutions as starting points; the multi-interval plans start
+/// from the spline guess, as a user's would.
+#[test]
+fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() {
+    let sc = Scenario::paper();
+    for (objective, reference) in [
+        ("joint", "paper-s3-joint-N50.csv"),
+        ("min-time", "paper-s1-min-time-best-N50.csv"),
+    ] {
+        let single = plan(
+            &sc,
+            &PlanOptions {
+                segments: Some(1),
+                coarse_nodes: Some(0),
+                ..paper_opts(objective, GuessChoice::File(data(reference)))
+            },
+        )
+        .expect("single-interval plan");
+        let multi = plan(&sc, &paper_opts(objective, GuessChoice::Spline)).expect("plan");
+        assert_eq!(single.segments, 1);
+        assert_eq!(multi.segments, 5, "the default mesh for 50 nodes");
+        for p in [&single, &multi] {
+            assert!(p.status.is_success(), "{objective}: status {}", p.status);
+            assert!(p.max_violation <= 1e-6, "{objective}: {}", p.max_violation);
+        }
+        let rel = (multi.cost - single.cost).abs() / single.cost;
+        assert!(
+            rel <= 0.005,
+            "{objective}: J {} (5 x 10) vs {} (1 x 50): {:.3} %",
+            multi.cost,
+            single.cost,
+            100.0 * rel
+        );
+    }
+}
