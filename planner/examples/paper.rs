@@ -1,79 +1,104 @@
 //! Plans the paper scenario's objectives and prints the results.
 //!
 //! `cargo run --release -p planner --example paper -- [objective] [linear|spline|FILE.csv] [paper|safe] [nodes] [segments]`
+//!
+//! A development tool: prints the SQP history. The scenario's `[planner]` settings apply,
+//! with overrides from the environment (see [`options`]); a value that does not parse is an
+//! error (exit 2).
 
 use model::{Formulation, Scenario};
 use planner::{GuessChoice, PlanOptions, plan};
 
-fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+/// A parsed argument or environment variable, or an error naming it.
+fn parse<T: std::str::FromStr>(name: &str, v: &str) -> Result<T, String> {
+    v.trim()
+        .parse()
+        .map_err(|_| format!("{name}: cannot parse {v:?}"))
+}
+
+/// The environment variable `name`, parsed, if set.
+fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
+    match std::env::var(name) {
+        Ok(v) => parse(name, &v).map(Some),
+        Err(_) => Ok(None),
+    }
+}
+
+/// Options from the arguments and the SQP overrides from the environment: SCEN (scenario
+/// file), COARSE, MAXIT, RHO, RHOMAX, ERAD, QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1),
+/// FILTER (0|1).
+fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     let sc = match std::env::var("SCEN") {
-        Ok(path) => match Scenario::from_file(std::path::Path::new(&path)) {
-            Ok(sc) => sc,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return;
-            }
-        },
+        Ok(path) => Scenario::from_file(std::path::Path::new(&path)).map_err(|e| e.to_string())?,
         Err(_) => Scenario::paper(),
     };
+    let formulation = match args.get(2).map(String::as_str) {
+        None => None,
+        Some("paper") => Some(Formulation::Paper),
+        Some("safe") => Some(Formulation::Safe),
+        Some(other) => return Err(format!("formulation: expected paper|safe, got {other:?}")),
+    };
+    let mut s = planner::sqp::SqpSettings {
+        max_iter: sc.planner.max_iter,
+        time_limit: std::time::Duration::from_secs_f64(sc.planner.time_limit_s),
+        tol: sc.planner.tol,
+        tol_compl: sc.planner.tol,
+        ..Default::default()
+    };
+    if let Some(v) = env("MAXIT")? {
+        s.max_iter = v;
+    }
+    if let Some(v) = env("RHO")? {
+        s.al_rho = v;
+    }
+    if let Some(v) = env("RHOMAX")? {
+        s.al_rho_max = v;
+    }
+    if let Some(v) = env("ERAD")? {
+        s.elastic_radius_init = v;
+    }
+    if let Some(v) = env::<f64>("QPTOL")? {
+        s.qp.tol_gap = v;
+        s.qp.tol_feas = v;
+    }
+    if let Some(v) = env("REFN")? {
+        s.qp.refine_max_iter = v;
+    }
+    if let Some(v) = env("REFTOL")? {
+        s.qp.refine_reltol = v;
+    }
+    if let Some(v) = env::<String>("LDL")? {
+        s.qp.direct_solve_method = v;
+    }
+    if let Some(v) = env::<u8>("EQUIL")? {
+        s.qp.equilibrate = v == 1;
+    }
+    if let Some(v) = env::<u8>("FILTER")? {
+        s.filter = v == 1;
+    }
+    s.validate()
+        .map_err(|(field, why)| format!("{field}: {why}"))?;
     let opts = PlanOptions {
         objective: args.first().cloned(),
         guess: args.get(1).map(|s| GuessChoice::parse(s)),
-        formulation: args.get(2).map(|s| {
-            if s == "paper" {
-                Formulation::Paper
-            } else {
-                Formulation::Safe
-            }
-        }),
-        nodes: args.get(3).and_then(|s| s.parse().ok()),
-        segments: args.get(4).and_then(|s| s.parse().ok()),
-        coarse_nodes: std::env::var("COARSE").ok().and_then(|s| s.parse().ok()),
-        ..Default::default()
+        formulation,
+        nodes: args.get(3).map(|v| parse("nodes", v)).transpose()?,
+        segments: args.get(4).map(|v| parse("segments", v)).transpose()?,
+        coarse_nodes: env("COARSE")?,
+        sqp: Some(s),
     };
-    let mut opts = opts;
-    if let Ok(v) = std::env::var("HREG") {
-        let mut s = planner::sqp::SqpSettings {
-            max_iter: 300,
-            ..Default::default()
-        };
-        s.hessian_reg = v.parse().unwrap_or(1e-6);
-        opts.sqp = Some(s);
-    }
-    if let Ok(v) = std::env::var("MAXIT") {
-        let mut s = opts.sqp.clone().unwrap_or_default();
-        s.max_iter = v.parse().unwrap_or(300);
-        if let Ok(f) = std::env::var("FILTER") {
-            s.filter = f == "1";
+    Ok((sc, opts))
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (sc, opts) = match options(&args) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(2);
         }
-        if let Ok(m) = std::env::var("RHOMAX") {
-            s.al_rho_max = m.parse().unwrap_or(1000.0);
-        }
-        if let Ok(m) = std::env::var("QPTOL") {
-            s.qp.tol_gap = m.parse().unwrap_or(1e-9);
-            s.qp.tol_feas = m.parse().unwrap_or(1e-9);
-        }
-        if let Ok(m) = std::env::var("EQUIL") {
-            s.qp.equilibrate = m == "1";
-        }
-        if let Ok(m) = std::env::var("REFN") {
-            s.qp.refine_max_iter = m.parse().unwrap_or(10);
-        }
-        if let Ok(m) = std::env::var("REFTOL") {
-            s.qp.refine_reltol = m.parse().unwrap_or(1e-13);
-        }
-        if let Ok(m) = std::env::var("LDL") {
-            s.qp.direct_solve_method = m;
-        }
-        if let Ok(r) = std::env::var("ERAD") {
-            s.elastic_radius_init = r.parse().unwrap_or(0.1);
-        }
-        if let Ok(r) = std::env::var("RHO") {
-            s.al_rho = r.parse().unwrap_or(10.0);
-        }
-        opts.sqp = Some(s);
-    }
+    };
     match plan(&sc, &opts) {
         Ok(p) => {
             for h in &p.history {
@@ -112,6 +137,9 @@ fn main() {
                 println!("round {:?}", r);
             }
         }
-        Err(e) => eprintln!("error: {e}"),
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(2);
+        }
     }
 }
