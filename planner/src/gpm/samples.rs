@@ -142,4 +142,62 @@ mod tests {
         assert!(j15 < 1e-9 && j15 <= j5, "cost errors {j5} {j15}");
         assert!(e15 < 1e-7, "e15 {e15}");
     }
+
+    /// Multi-interval exactness (issue 6), the counterpart of the single-interval D and
+    /// quadrature tests: for ẋ = u on [0, 1] with x(t) = 1 − t^d and u = ẋ, the collocation and
+    /// quadrature rows of the K-segment transcription vanish and the quadrature cost is exact
+    /// whenever the polynomial degree d does not exceed the LG points per segment; one degree
+    /// more and the collocation residual is clearly nonzero.
+    #[test]
+    fn multi_interval_transcription_is_exact_for_polynomials_of_the_segment_degree() {
+        use crate::gpm::GpmTranscription;
+        use crate::nlp::Nlp;
+        let p = ScalarTransfer { a: 0.0 }.problem();
+        for (k_seg, n_seg) in [(1usize, 10usize), (2, 5), (5, 2), (4, 6)] {
+            let residual = |d: usize| {
+                let tr = GpmTranscription::new(p.clone(), k_seg, n_seg, 1.0, 1.0).expect("tr");
+                let x = |t: f64| 1.0 - t.powi(d as i32);
+                let u = |t: f64| -(d as f64) * t.powi(d as i32 - 1);
+                let alpha = 1.0 / k_seg as f64;
+                let seg_states = (0..k_seg)
+                    .map(|k| {
+                        let mut v = vec![vec![x(k as f64 * alpha)]];
+                        v.extend(tr.node_times(1.0, k).iter().map(|&t| vec![x(t)]));
+                        v
+                    })
+                    .collect();
+                let seg_controls = (0..k_seg)
+                    .map(|k| tr.node_times(1.0, k).iter().map(|&t| vec![u(t)]).collect())
+                    .collect();
+                let values = super::super::transcription::NodeValues {
+                    tf_s: 1.0,
+                    seg_states,
+                    seg_controls,
+                    x_final: vec![0.0],
+                };
+                let z = tr.pack(&values).expect("pack");
+                let mut c = vec![0.0; tr.m_eq()];
+                let mut g = vec![0.0; tr.m_ineq()];
+                tr.constraints(&z, &mut c, &mut g);
+                let (_, energy) = tr.physical_cost(&z);
+                // ∫₀¹ d² t^(2d−2) dt
+                let exact = (d * d) as f64 / (2 * d - 1) as f64;
+                (
+                    c.iter().fold(0.0_f64, |m, v| m.max(v.abs())),
+                    (energy - exact).abs() / exact,
+                )
+            };
+            for d in 1..=n_seg {
+                let (r, e) = residual(d);
+                assert!(r <= 1e-10, "K={k_seg} n={n_seg} d={d}: residual {r:e}");
+                // the quadrature is exact to degree 2n − 1 ≥ 2d − 2
+                assert!(e <= 1e-10, "K={k_seg} n={n_seg} d={d}: energy error {e:e}");
+            }
+            let (r, _) = residual(n_seg + 1);
+            assert!(
+                r > 1e-8,
+                "K={k_seg} n={n_seg}: degree n+1 should not be exact ({r:e})"
+            );
+        }
+    }
 }
