@@ -154,6 +154,25 @@ fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |a, x| a.max(x.abs()))
 }
 
+/// Valid settings and an initial point of the NLP's dimension.
+fn check_inputs<P: Nlp + ?Sized>(
+    nlp: &P,
+    z0: &[f64],
+    settings: &SqpSettings,
+) -> Result<(), PlannerError> {
+    settings
+        .validate()
+        .map_err(|(f, r)| PlannerError::invalid(format!("SqpSettings.{f}"), r))?;
+    if z0.len() != nlp.n() {
+        return Err(PlannerError::Dimension {
+            what: "initial point",
+            expected: nlp.n(),
+            got: z0.len(),
+        });
+    }
+    Ok(())
+}
+
 /// Solves the NLP from `z0` with zero initial multipliers.
 ///
 /// # Errors
@@ -179,17 +198,8 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     settings: &SqpSettings,
 ) -> Result<SqpResult, PlannerError> {
     let t_start = Instant::now();
-    settings
-        .validate()
-        .map_err(|(f, r)| PlannerError::invalid(format!("SqpSettings.{f}"), r))?;
+    check_inputs(nlp, z0, settings)?;
     let n = nlp.n();
-    if z0.len() != n {
-        return Err(PlannerError::Dimension {
-            what: "initial point",
-            expected: n,
-            got: z0.len(),
-        });
-    }
     if z0.iter().any(|v| !v.is_finite()) {
         return Err(PlannerError::NonFinite {
             what: "initial point",
@@ -810,17 +820,8 @@ pub fn first_qp<P: Nlp + ?Sized>(
     z0: &[f64],
     settings: &SqpSettings,
 ) -> Result<FirstQp, PlannerError> {
-    settings
-        .validate()
-        .map_err(|(f, r)| PlannerError::invalid(format!("SqpSettings.{f}"), r))?;
+    check_inputs(nlp, z0, settings)?;
     let n = nlp.n();
-    if z0.len() != n {
-        return Err(PlannerError::Dimension {
-            what: "initial point",
-            expected: n,
-            got: z0.len(),
-        });
-    }
     let mut ws = Workspace::new(nlp, settings)?;
     let z: Vec<f64> = (0..n).map(|i| z0[i].clamp(ws.lb[i], ws.ub[i])).collect();
     let ev = ws.eval(nlp, &z, true);
