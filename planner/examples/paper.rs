@@ -38,13 +38,7 @@ fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
         Some("safe") => Some(Formulation::Safe),
         Some(other) => return Err(format!("formulation: expected paper|safe, got {other:?}")),
     };
-    let mut s = planner::sqp::SqpSettings {
-        max_iter: sc.planner.max_iter,
-        time_limit: std::time::Duration::from_secs_f64(sc.planner.time_limit_s),
-        tol: sc.planner.tol,
-        tol_compl: sc.planner.tol,
-        ..Default::default()
-    };
+    let mut s = planner::plan::sqp_settings_from(&sc);
     if let Some(v) = env("MAXIT")? {
         s.max_iter = v;
     }

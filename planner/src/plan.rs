@@ -167,7 +167,9 @@ fn node_rows(s: &ContinuousSolution) -> Trajectory {
     tr
 }
 
-fn sqp_settings_from(sc: &Scenario) -> SqpSettings {
+/// The SQP settings of a scenario: its `[planner]` limits and tolerance over the solver's
+/// defaults (what [`plan`] uses when [`PlanOptions::sqp`] is `None`).
+pub fn sqp_settings_from(sc: &Scenario) -> SqpSettings {
     SqpSettings {
         max_iter: sc.planner.max_iter,
         time_limit: Duration::from_secs_f64(sc.planner.time_limit_s),
@@ -273,14 +275,14 @@ fn coarse_guess(
         g.tf_s,
         cost_ref(w, g),
     )?;
-    let (u_lb, u_ub) = planning_thrust_bounds(sc, formulation);
     let z0 = tr.pack(&node_values_from_guess(&tr, g))?;
     let res = sqp::solve(&tr, &z0, settings)?;
     if !res.status.is_success() {
         return Ok(None);
     }
     let values = tr.unpack(&res.z);
-    let sol = ContinuousSolution::new(tr.basis(), &values).with_control_bounds(&u_lb, &u_ub);
+    let sol = ContinuousSolution::new(tr.basis(), &values)
+        .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
     let traj = sol.sample(20 * nodes + 1);
     if traj.check().is_err() {
         return Ok(None);
@@ -619,8 +621,8 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         let res = sqp::solve_warm(&tr, &z0, y0, &settings)?;
         iterations += res.stats.n_iter;
         let values = tr.unpack(&res.z);
-        let (u_lb, u_ub) = planning_thrust_bounds(sc, formulation);
-        let sol = ContinuousSolution::new(tr.basis(), &values).with_control_bounds(&u_lb, &u_ub);
+        let sol = ContinuousSolution::new(tr.basis(), &values)
+            .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
         let (node_min, path_min) = path_clearance(&sol, &sc.obstacles, 20);
         let path_clear = path_min
             .iter()

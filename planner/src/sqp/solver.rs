@@ -105,6 +105,7 @@ struct Workspace {
 }
 
 /// Evaluation of the NLP at a point.
+#[derive(Clone)]
 struct Eval {
     f: f64,
     grad: Vec<f64>,
@@ -259,7 +260,6 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     let mut rho_elastic = 10.0_f64.max(nu);
     // trust region (∞-norm, scaled units) of the elastic steps, adapted by their line searches
     let mut elastic_radius = settings.elastic_radius_init;
-    let mut prev_elastic = false;
     let mut history = Vec::new();
     let mut hess_vals = vec![0.0; ws.n_hess];
     let mut p_nz = vec![0.0; ws.p.nnz()];
@@ -469,6 +469,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             // the penalty must exceed the multipliers of the regular problem; after an elastic
             // iteration the multipliers are the elastic QP's, bounded by the penalty itself,
             // and feeding them back would only inflate it
+            let prev_elastic = history.last().is_some_and(|h: &IterRecord| h.elastic);
             if !prev_elastic {
                 rho_elastic = rho_elastic.max(nu).max(10.0 * inf_norm(&yy));
             }
@@ -496,7 +497,6 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 history.push(rec);
                 // as after a failed line search: retry with a more regularized Hessian
                 elastic_radius = (0.25 * elastic_radius).max(settings.elastic_radius_min);
-                prev_elastic = true;
                 ls_failures += 1;
                 if ls_failures > 5 || settings.al_rho <= 0.0 {
                     status = SqpStatus::QpFailed(sol.status);
@@ -629,7 +629,6 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             if rec.elastic {
                 elastic_radius = (0.25 * elastic_radius).max(settings.elastic_radius_min);
             }
-            prev_elastic = rec.elastic;
             history.push(rec);
             iter += 1;
             continue;
@@ -644,7 +643,6 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 (alpha * dnorm).clamp(settings.elastic_radius_min, settings.elastic_radius_max)
             };
         }
-        prev_elastic = rec.elastic;
         if used_soc || alpha >= 1.0 {
             shift_floor = if shift_floor > 10.0 * settings.shift_min {
                 shift_floor / 10.0
@@ -1150,10 +1148,8 @@ impl Workspace {
             }
             e = Some(next);
         }
-        let e = match e {
-            Some(e) => e,
-            None => self.eval(nlp, &zc, true),
-        };
+        // no step taken: the point was feasible enough already
+        let e = e.unwrap_or_else(|| ev.clone());
         (e.is_finite() && theta_inf(&e.c, &e.g) <= 100.0 * tol_feas).then_some((zc, e))
     }
 
