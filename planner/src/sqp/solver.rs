@@ -1573,6 +1573,8 @@ impl Workspace {
                 x: sol.x[..n].to_vec(),
                 z: zz,
                 iterations: sol.iterations,
+                kkt_factorizations: sol.kkt_factorizations,
+                by_active_set: sol.by_active_set,
                 setup_time_s: sol.setup_time_s,
                 solve_time_s: sol.solve_time_s,
             },

@@ -98,6 +98,10 @@ pub struct SqpStats {
     pub n_qp: usize,
     /// Total interior-point iterations over all QPs.
     pub n_qp_iter: u64,
+    /// QPs solved by the active-set shortcut (a verified KKT point; the rest by Clarabel).
+    pub n_qp_active_set: usize,
+    /// KKT factorizations of the active-set shortcut, successful or not.
+    pub n_kkt_factorizations: u64,
     /// Function evaluations (objective + constraints).
     pub n_fun_eval: usize,
     /// Derivative evaluations (gradient + Jacobian + Hessian).
@@ -123,6 +127,8 @@ impl SqpStats {
     pub(crate) fn add_qp(&mut self, sol: &crate::qp::QpSolution) {
         self.n_qp += 1;
         self.n_qp_iter += u64::from(sol.iterations);
+        self.n_qp_active_set += usize::from(sol.by_active_set);
+        self.n_kkt_factorizations += u64::from(sol.kkt_factorizations);
         self.qp_setup_time_s += sol.setup_time_s;
         self.qp_solve_time_s += sol.solve_time_s;
     }

@@ -8,10 +8,16 @@
 //!
 //! P (upper triangle) and A have fixed sparsity patterns given once; each solve passes new
 //! values. One Clarabel solver is built on the first solve and then updated in place with
-//! `update_P/q/A/b` (presolve and zero dropping are off (chordal decomposition needs the `sdp` feature, not enabled) so updates
-//! are always allowed). Clarabel's dual vector `z` satisfies `P d + q + Aᵀ z = 0`, so
-//! `z[..n_eq]` are the multipliers of the equalities and `z[n_eq..] ≥ 0` those of the
-//! inequalities.
+//! `update_P/q/A/b` (presolve and zero dropping are off, so updates are always allowed).
+//! Clarabel's dual vector `z` satisfies `P d + q + Aᵀ z = 0`, so `z[..n_eq]` are the
+//! multipliers of the equalities and `z[n_eq..] ≥ 0` those of the inequalities.
+//!
+//! From the second solve on, the QP is first tried as one equality-constrained KKT system for
+//! the active set of the previous solution (module `active_set`); that result is returned only
+//! when it passes the QP's KKT test at Clarabel's tolerances (`by_active_set` in the
+//! solution), otherwise Clarabel solves the QP. Within an SQP solve consecutive QPs often
+//! share their active set, and one sparse factorization then replaces an interior-point solve
+//! of 10-20. `QpSettings::active_set_max_factorizations = 0` switches this off.
 
 use std::time::Instant;
 
@@ -22,6 +28,9 @@ use clarabel::solver::{
 };
 
 use crate::sparse::CscPattern;
+
+mod active_set;
+use active_set::{ActiveSetKkt, Tolerances};
 
 /// Positive-definiteness test of a symmetric matrix with a fixed pattern (upper triangle), by
 /// an unregularized sparse LDLᵀ factorization (Clarabel's QDLDL with AMD ordering): the matrix
@@ -149,6 +158,14 @@ pub struct QpSettings {
     /// Relative tolerance of the iterative refinement (Clarabel's
     /// `iterative_refinement_reltol`; default 1e-13, Clarabel's own).
     pub refine_reltol: f64,
+    /// Most KKT factorizations of the active-set shortcut per QP (default 4; 0 switches the
+    /// shortcut off, so that Clarabel solves every QP). From the second solve on, the QP is
+    /// first solved as one equality-constrained KKT system for the active set of the
+    /// previous solution, and the result is accepted only when it satisfies the QP's KKT
+    /// conditions to `tol_feas` and `tol_gap` (then it is the QP's minimizer, unique when P is
+    /// positive definite); a failed check updates the guess (primal-dual active-set rule) up
+    /// to this many factorizations in all, then Clarabel solves the QP.
+    pub active_set_max_factorizations: u32,
 }
 
 impl Default for QpSettings {
@@ -162,6 +179,7 @@ impl Default for QpSettings {
             equilibrate: true,
             refine_max_iter: 10,
             refine_reltol: 1e-13,
+            active_set_max_factorizations: 4,
         }
     }
 }
@@ -175,8 +193,12 @@ pub struct QpSolution {
     pub x: Vec<f64>,
     /// Dual solution (equalities first, then inequalities ≥ 0).
     pub z: Vec<f64>,
-    /// Interior-point iterations.
+    /// Clarabel's interior-point iterations (0 when the active-set shortcut solved the QP).
     pub iterations: u32,
+    /// KKT factorizations of the active-set shortcut, successful or not.
+    pub kkt_factorizations: u32,
+    /// True when the active-set shortcut solved the QP (a verified KKT point).
+    pub by_active_set: bool,
     /// Setup (first build or update) time, s.
     pub setup_time_s: f64,
     /// Solve time, s.
@@ -191,6 +213,9 @@ pub struct QpSolver {
     a: CscPattern,
     settings: QpSettings,
     solver: Option<DefaultSolver<f64>>,
+    kkt: Option<ActiveSetKkt>,
+    /// Active inequality rows of the last solution (the shortcut's guess).
+    active: Option<Vec<bool>>,
 }
 
 impl std::fmt::Debug for QpSolver {
@@ -223,6 +248,8 @@ impl QpSolver {
             a,
             settings,
             solver: None,
+            kkt: None,
+            active: None,
         }
     }
 
@@ -272,6 +299,8 @@ impl QpSolver {
             x: vec![0.0; self.n],
             z: vec![0.0; self.a.m],
             iterations: 0,
+            kkt_factorizations: 0,
+            by_active_set: false,
             setup_time_s: t0.elapsed().as_secs_f64(),
             solve_time_s: 0.0,
         };
@@ -281,6 +310,43 @@ impl QpSolver {
             || b.len() != self.a.m
         {
             return fail(QpStatus::SetupFailed);
+        }
+        let mut kkt_factorizations = 0;
+        if self.settings.active_set_max_factorizations > 0
+            && let Some(active) = self.active.as_mut()
+        {
+            let kkt = self
+                .kkt
+                .get_or_insert_with(|| ActiveSetKkt::new(&self.p, &self.a, self.n_eq));
+            let tol = Tolerances {
+                feas: self.settings.tol_feas,
+                gap: self.settings.tol_gap,
+            };
+            match kkt.solve(
+                &self.p,
+                p_nz,
+                q,
+                &self.a,
+                a_nz,
+                b,
+                active,
+                self.settings.active_set_max_factorizations - 1,
+                tol,
+            ) {
+                Ok(v) => {
+                    return QpSolution {
+                        status: QpStatus::Solved,
+                        x: v.x,
+                        z: v.z,
+                        iterations: 0,
+                        kkt_factorizations: v.factorizations,
+                        by_active_set: true,
+                        setup_time_s: 0.0,
+                        solve_time_s: t0.elapsed().as_secs_f64(),
+                    };
+                }
+                Err(k) => kkt_factorizations = k,
+            }
         }
         let mut updated = false;
         if self.settings.reuse_solver
@@ -339,15 +405,29 @@ impl QpSolver {
             _ => QpStatus::NumericalError,
         };
         let finite = sol.x.iter().chain(sol.z.iter()).all(|v| v.is_finite());
+        let status = if finite || !status.is_usable() {
+            status
+        } else {
+            QpStatus::NumericalError
+        };
+        if status.is_usable() {
+            // the active rows of the solution: the multiplier exceeds the slack (at an
+            // interior-point solution one of the two is at the tolerance, the other is not)
+            let mut ax = vec![0.0; self.a.m];
+            self.a.mul_add(a_nz, &sol.x, &mut ax);
+            self.active = Some(
+                (self.n_eq..self.a.m)
+                    .map(|i| sol.z[i] > b[i] - ax[i])
+                    .collect(),
+            );
+        }
         QpSolution {
-            status: if finite || !status.is_usable() {
-                status
-            } else {
-                QpStatus::NumericalError
-            },
+            status,
             x: sol.x.clone(),
             z: sol.z.clone(),
             iterations: sol.iterations,
+            kkt_factorizations,
+            by_active_set: false,
             setup_time_s,
             solve_time_s: t1.elapsed().as_secs_f64(),
         }
@@ -444,6 +524,200 @@ mod tests {
         #[test]
         fn random_convex_qps_satisfy_kkt(n in 1usize..8, seed in proptest::collection::vec(-2.0f64..2.0, 5..20)) {
             kkt_check(n, &seed)?;
+        }
+    }
+
+    /// ½ dᵀP d + qᵀd for P stored as its upper triangle.
+    fn objective(p: &CscPattern, p_nz: &[f64], q: &[f64], d: &[f64]) -> f64 {
+        let mut f = 0.0;
+        for j in 0..p.n {
+            for k in p.colptr[j]..p.colptr[j + 1] {
+                let i = p.rowval[k];
+                let w = if i == j { 0.5 } else { 1.0 };
+                f += w * p_nz[k] * d[i] * d[j];
+            }
+        }
+        f + q.iter().zip(d).map(|(a, b)| a * b).sum::<f64>()
+    }
+
+    /// Largest violation of the KKT conditions (stationarity, feasibility, dual sign,
+    /// complementarity) of a QP solution.
+    #[allow(clippy::too_many_arguments)]
+    fn kkt_residual(
+        p: &CscPattern,
+        p_nz: &[f64],
+        q: &[f64],
+        a: &CscPattern,
+        a_nz: &[f64],
+        b: &[f64],
+        n_eq: usize,
+        sol: &QpSolution,
+    ) -> f64 {
+        let mut r = q.to_vec();
+        for j in 0..p.n {
+            for k in p.colptr[j]..p.colptr[j + 1] {
+                let i = p.rowval[k];
+                r[i] += p_nz[k] * sol.x[j];
+                if i != j {
+                    r[j] += p_nz[k] * sol.x[i];
+                }
+            }
+        }
+        a.mul_t_add(a_nz, &sol.z, &mut r);
+        let mut worst = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let mut ax = vec![0.0; a.m];
+        a.mul_add(a_nz, &sol.x, &mut ax);
+        for i in 0..a.m {
+            let slack = b[i] - ax[i];
+            if i < n_eq {
+                worst = worst.max(slack.abs());
+            } else {
+                worst = worst
+                    .max(-slack)
+                    .max(-sol.z[i])
+                    .max((sol.z[i] * slack).abs());
+            }
+        }
+        worst
+    }
+
+    /// A box- and equality-constrained QP in n variables whose linear term moves with `t`:
+    /// (P upper-triangle entries and values, q, A entries and values, b, n_eq).
+    #[allow(clippy::type_complexity)]
+    fn moving_qp(
+        n: usize,
+        t: f64,
+    ) -> (
+        Vec<(usize, usize)>,
+        Vec<f64>,
+        Vec<f64>,
+        Vec<(usize, usize)>,
+        Vec<f64>,
+        Vec<f64>,
+    ) {
+        // P tridiagonal (2 on the diagonal, −0.5 off it): positive definite
+        let mut pe = vec![];
+        let mut pv = vec![];
+        for j in 0..n {
+            if j > 0 {
+                pe.push((j - 1, j));
+                pv.push(-0.5);
+            }
+            pe.push((j, j));
+            pv.push(2.0);
+        }
+        let q: Vec<f64> = (0..n).map(|i| 3.0 * (0.7 * i as f64 + t).sin()).collect();
+        // Σ d = 0.5, then d ≤ 1 and −d ≤ 1 (|d_i| ≤ 1), then d_0 + d_1 ≤ 0.8
+        let mut ae = vec![];
+        let mut av = vec![];
+        for j in 0..n {
+            ae.push((0, j));
+            av.push(1.0);
+            ae.push((1 + j, j));
+            av.push(1.0);
+            ae.push((1 + n + j, j));
+            av.push(-1.0);
+        }
+        ae.push((1 + 2 * n, 0));
+        av.push(1.0);
+        ae.push((1 + 2 * n, 1));
+        av.push(1.0);
+        let mut b = vec![0.5];
+        b.extend(std::iter::repeat_n(1.0, 2 * n));
+        b.push(0.8);
+        (pe, pv, q, ae, av, b)
+    }
+
+    /// Solves the moving QP with the shortcut on and with it off (Clarabel alone): the same
+    /// minimizer; the shortcut must solve some of them (the active set is often unchanged
+    /// between neighbouring t) and Clarabel the rest.
+    #[test]
+    fn active_set_shortcut_returns_the_interior_point_minimizer() {
+        let n = 12;
+        let (pe, pv, _, ae, av, _) = moving_qp(n, 0.0);
+        let pp = CscPattern::new(n, n, &pe);
+        let ap = CscPattern::new(2 + 2 * n, n, &ae);
+        let mut pnz = vec![0.0; pp.nnz()];
+        pp.scatter(&pv, &mut pnz);
+        let mut anz = vec![0.0; ap.nnz()];
+        ap.scatter(&av, &mut anz);
+        let mut with = QpSolver::new(pp.clone(), ap.clone(), 1, QpSettings::default());
+        let off = QpSettings {
+            active_set_max_factorizations: 0,
+            ..QpSettings::default()
+        };
+        let mut without = QpSolver::new(pp.clone(), ap.clone(), 1, off);
+        let (mut by_shortcut, mut by_clarabel) = (0, 0);
+        for step in 0..60 {
+            let (_, _, q, _, _, b) = moving_qp(n, 0.05 * f64::from(step));
+            let s = with.solve(&pnz, &q, &anz, &b);
+            let c = without.solve(&pnz, &q, &anz, &b);
+            assert!(s.status.is_usable() && c.status.is_usable());
+            assert!(!c.by_active_set && c.kkt_factorizations == 0);
+            if s.by_active_set {
+                by_shortcut += 1;
+                assert_eq!(s.iterations, 0);
+            } else {
+                by_clarabel += 1;
+            }
+            // the shortcut's point is a KKT point to a tighter tolerance than Clarabel's, so
+            // at least as good; near a change of the active set Clarabel's own point is only
+            // accurate to about 1e-6
+            if s.by_active_set {
+                let res = kkt_residual(&pp, &pnz, &q, &ap, &anz, &b, 1, &s);
+                assert!(res < 1e-8, "step {step}: KKT residual {res:e}");
+            }
+            let (fs, fc) = (
+                objective(&pp, &pnz, &q, &s.x),
+                objective(&pp, &pnz, &q, &c.x),
+            );
+            assert!(
+                fs <= fc + 1e-9,
+                "step {step}: objective {fs} vs Clarabel's {fc}"
+            );
+            // P's smallest eigenvalue is at least 1 (Gershgorin), so a feasible point at
+            // distance ‖dx‖ from the minimizer is worse by at least ½‖dx‖²: Clarabel's
+            // distance from the shortcut's point must be explained by its suboptimality
+            let dx2: f64 = s.x.iter().zip(&c.x).map(|(a, b)| (a - b) * (a - b)).sum();
+            assert!(
+                0.5 * dx2 <= (fc - fs) + 1e-12,
+                "step {step}: |dx|² {dx2:e}, objective gap {:e}",
+                fc - fs
+            );
+            // the shortcut's multipliers are exact zeros off its active set and never negative
+            assert!(s.z[1..].iter().all(|&v| v >= 0.0));
+        }
+        assert!(by_shortcut >= 30, "shortcut solved {by_shortcut} of 60");
+        assert!(by_clarabel >= 1, "the first solve is always Clarabel's");
+    }
+
+    /// A wrong guess (the previous solution's active set, after the QP moved far) is either
+    /// repaired by the active-set updates or handed to Clarabel; the result satisfies the KKT
+    /// conditions either way.
+    #[test]
+    fn wrong_active_set_guess_still_gives_a_kkt_point() {
+        let n = 8;
+        let (pe, pv, _, ae, av, _) = moving_qp(n, 0.0);
+        let pp = CscPattern::new(n, n, &pe);
+        let ap = CscPattern::new(2 + 2 * n, n, &ae);
+        let mut pnz = vec![0.0; pp.nnz()];
+        pp.scatter(&pv, &mut pnz);
+        let mut anz = vec![0.0; ap.nnz()];
+        ap.scatter(&av, &mut anz);
+        for max_f in [1, 2, 4] {
+            let settings = QpSettings {
+                active_set_max_factorizations: max_f,
+                ..QpSettings::default()
+            };
+            let mut s = QpSolver::new(pp.clone(), ap.clone(), 1, settings);
+            for t in [0.0, 2.0, 4.5, 1.0] {
+                let (_, _, q, _, _, b) = moving_qp(n, t);
+                let sol = s.solve(&pnz, &q, &anz, &b);
+                assert!(sol.status.is_usable());
+                assert!(sol.kkt_factorizations <= max_f);
+                let res = kkt_residual(&pp, &pnz, &q, &ap, &anz, &b, 1, &sol);
+                assert!(res < 1e-7, "t {t}: KKT residual {res:e}");
+            }
         }
     }
 
