@@ -276,7 +276,7 @@ impl ActiveSetKkt {
             // iterative refinement against K₀, until the residual stops halving
             let mut res_last = f64::INFINITY;
             let mut refinements = 0;
-            let (mut res_dual, mut res_primal);
+            let (mut res_dual, mut res_primal, mut dual_scale, mut primal_scale);
             loop {
                 self.products(p, p_nz, a, a_nz, &e, &x, &mut prod);
                 for i in 0..n {
@@ -291,13 +291,15 @@ impl ActiveSetKkt {
                 }
                 res_dual = norm_inf(&r[..n]);
                 res_primal = norm_inf(&r[n..]);
+                dual_scale = qmax.max(norm_inf(&prod.pd)).max(norm_inf(&prod.atz));
+                primal_scale = bmax.max(norm_inf(&prod.ad));
                 let res = res_dual.max(res_primal);
                 refinements += 1;
-                if !res.is_finite()
-                    || res == 0.0
-                    || res > 0.5 * res_last
-                    || refinements > REFINE_STEPS
-                {
+                // done when both residuals are a hundredth of what the check allows (room
+                // for setting rounding-size negative multipliers to zero), or stagnating
+                let small = res_dual <= 0.01 * tol.feas * dual_scale
+                    && res_primal <= 0.01 * tol.feas * primal_scale;
+                if !res.is_finite() || small || res > 0.5 * res_last || refinements > REFINE_STEPS {
                     break;
                 }
                 res_last = res;
@@ -309,8 +311,6 @@ impl ActiveSetKkt {
             // the linear algebra must be as accurate as Clarabel's own stopping test asks of
             // its solutions: dual residual ≤ tol·max(1, ‖q‖, ‖P d‖, ‖Aᵀz‖), primal residual
             // ≤ tol·max(1, ‖b‖, ‖A d‖)
-            let dual_scale = qmax.max(norm_inf(&prod.pd)).max(norm_inf(&prod.atz));
-            let primal_scale = bmax.max(norm_inf(&prod.ad));
             let accurate = res_dual <= tol.feas * dual_scale
                 && res_primal <= tol.feas * primal_scale
                 && x.iter().all(|v| v.is_finite());

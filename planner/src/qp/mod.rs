@@ -158,7 +158,7 @@ pub struct QpSettings {
     /// Relative tolerance of the iterative refinement (Clarabel's
     /// `iterative_refinement_reltol`; default 1e-13, Clarabel's own).
     pub refine_reltol: f64,
-    /// Most KKT factorizations of the active-set shortcut per QP (default 4; 0 switches the
+    /// Most KKT factorizations of the active-set shortcut per QP (default 12; 0 switches the
     /// shortcut off, so that Clarabel solves every QP). From the second solve on, the QP is
     /// first solved as one equality-constrained KKT system for the active set of the
     /// previous solution, and the result is accepted only when it satisfies the QP's KKT
@@ -179,7 +179,7 @@ impl Default for QpSettings {
             equilibrate: true,
             refine_max_iter: 10,
             refine_reltol: 1e-13,
-            active_set_max_factorizations: 4,
+            active_set_max_factorizations: 12,
         }
     }
 }
