@@ -9,7 +9,9 @@
 //!   multiplier 1 so each term is evaluated.
 //! - `qp/first_sqp_qp/5x10`: one Clarabel solve of the first SQP QP of that problem
 //!   (5 × 10) at the spline guess ([`planner::sqp::first_qp`]), the solver updated in place
-//!   as in the SQP iterations.
+//!   as in the SQP iterations (the active-set shortcut off).
+//! - `qp/first_sqp_qp_active_set/5x10`: the same QP solved by the active-set shortcut with
+//!   its own active set as the guess (the best case: one KKT factorization and the check).
 //! - `sqp/joint_spline/N20`: one whole SQP solve of the paper's joint objective at 20 LG
 //!   points (2 × 10) from the spline guess ([`planner::plan_setup`]: no coarse warm start).
 //!
@@ -87,27 +89,34 @@ fn transcription(c: &mut Criterion) {
 }
 
 fn qp(c: &mut Criterion) {
-    let s = paper_setup("min-time", 50, 5);
-    let mut qp = sqp::first_qp(&s.transcription, &s.z0, &s.settings).expect("first QP");
-    let first = qp.solve();
-    assert!(first.status.is_usable(), "first QP: {:?}", first.status);
-    eprintln!(
-        "first SQP QP (min-time, 5x10, spline): {} variables, {} rows, {:?} in {} \
-         interior-point iterations, P {} (shift {:e})",
-        qp.n(),
-        qp.m(),
-        first.status,
-        first.iterations,
-        if qp.exact_hessian {
-            "augmented Lagrangian"
-        } else {
-            "block-eigenvalue convexified"
-        },
-        qp.hessian_reg
-    );
+    let mut s = paper_setup("min-time", 50, 5);
     let mut g = c.benchmark_group("qp");
     g.measurement_time(Duration::from_secs(5));
-    g.bench_function("first_sqp_qp/5x10", |b| b.iter(|| black_box(qp.solve())));
+    for (name, factorizations) in [("first_sqp_qp", 0), ("first_sqp_qp_active_set", 12)] {
+        s.settings.qp.active_set_max_factorizations = factorizations;
+        let mut qp = sqp::first_qp(&s.transcription, &s.z0, &s.settings).expect("first QP");
+        let first = qp.solve();
+        assert!(first.status.is_usable(), "first QP: {:?}", first.status);
+        let again = qp.solve();
+        assert!(again.status.is_usable(), "{name}: {:?}", again.status);
+        assert_eq!(again.by_active_set, factorizations > 0, "{name}");
+        eprintln!(
+            "{name} (min-time, 5x10, spline): {} variables, {} rows, {:?} in {} \
+             interior-point iterations, P {} (shift {:e}); again: {} KKT factorizations",
+            qp.n(),
+            qp.m(),
+            first.status,
+            first.iterations,
+            if qp.exact_hessian {
+                "augmented Lagrangian"
+            } else {
+                "block-eigenvalue convexified"
+            },
+            qp.hessian_reg,
+            again.kkt_factorizations
+        );
+        g.bench_function(format!("{name}/5x10"), |b| b.iter(|| black_box(qp.solve())));
+    }
     g.finish();
 }
 

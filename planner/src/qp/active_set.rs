@@ -295,10 +295,10 @@ impl ActiveSetKkt {
                 primal_scale = bmax.max(norm_inf(&prod.ad));
                 let res = res_dual.max(res_primal);
                 refinements += 1;
-                // done when both residuals are a hundredth of what the check allows (room
-                // for setting rounding-size negative multipliers to zero), or stagnating
-                let small = res_dual <= 0.01 * tol.feas * dual_scale
-                    && res_primal <= 0.01 * tol.feas * primal_scale;
+                // done at rounding level (the SQP may ask for more than the QP tolerance:
+                // measured, stopping at a hundredth of the check's allowance left an SQP
+                // test at tol 1e-11 `acceptable`), or when the residual stagnates
+                let small = res_dual <= 1e-15 * dual_scale && res_primal <= 1e-15 * primal_scale;
                 if !res.is_finite() || small || res > 0.5 * res_last || refinements > REFINE_STEPS {
                     break;
                 }
