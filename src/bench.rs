@@ -571,7 +571,7 @@ pub fn run(
 }
 
 /// Columns of `bench.csv`, one row per configuration.
-pub const CSV_COLUMNS: [&str; 26] = [
+pub const CSV_COLUMNS: [&str; 28] = [
     "sweep",
     "scenario",
     "obstacles",
@@ -590,6 +590,8 @@ pub const CSV_COLUMNS: [&str; 26] = [
     "last_solve_sqp_iterations",
     "qp_solves",
     "qp_ip_iterations",
+    "qp_by_active_set",
+    "active_set_factorizations",
     "deriv_time_s",
     "qp_setup_time_s",
     "qp_solve_time_s",
@@ -629,11 +631,13 @@ pub fn csv_values(row: &Row) -> Vec<String> {
                 m.stats.n_iter.to_string(),
                 m.stats.n_qp.to_string(),
                 m.stats.n_qp_iter.to_string(),
+                m.stats.n_qp_active_set.to_string(),
+                m.stats.n_kkt_factorizations.to_string(),
             ]);
             v.extend(m.split().parts().iter().map(|&x| cell(x)));
             v.extend([cell(m.tf_s), cell(m.cost)]);
         }
-        None => v.extend(std::iter::repeat_n(String::new(), 12)),
+        None => v.extend(std::iter::repeat_n(String::new(), 14)),
     }
     v
 }
@@ -669,10 +673,10 @@ pub struct Header {
 }
 
 const TABLE_HEAD: &str = "| obstacles | N | segments | objective | guess | runs | status | \
-tf (s) | J | SQP iterations | QP solves | QP IP iterations | median time (s) | min (s) | \
-max (s) | ms / QP IP iter | deriv % | QP setup % | QP solve % | line search % | other SQP % | \
+tf (s) | J | SQP iterations | QP solves | by active set | QP IP iterations | active-set \
+factorizations | median time (s) | min (s) | max (s) | ms / factorization | deriv % | QP setup % | QP solve % | line search % | other SQP % | \
 outside SQP % |\n\
-|---:|---:|---:|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+|---:|---:|---:|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 
 /// One markdown table row.
 fn table_row(row: &Row) -> String {
@@ -697,11 +701,12 @@ fn table_row(row: &Row) -> String {
             m.iterations.to_string()
         }
     });
-    let ms_per_ip = opt(&|m| {
-        if m.stats.n_qp_iter > 0 {
+    let ms_per_factorization = opt(&|m| {
+        let factorizations = m.stats.n_qp_iter + m.stats.n_kkt_factorizations;
+        if factorizations > 0 {
             format!(
                 "{:.3}",
-                1e3 * m.stats.qp_solve_time_s / m.stats.n_qp_iter as f64
+                1e3 * m.stats.qp_solve_time_s / factorizations as f64
             )
         } else {
             String::new()
@@ -733,11 +738,13 @@ fn table_row(row: &Row) -> String {
         opt(&|m| format!("{:.3}", m.cost)),
         sqp,
         opt(&|m| m.stats.n_qp.to_string()),
+        opt(&|m| m.stats.n_qp_active_set.to_string()),
         opt(&|m| m.stats.n_qp_iter.to_string()),
+        opt(&|m| m.stats.n_kkt_factorizations.to_string()),
         time(0),
         time(1),
         time(2),
-        ms_per_ip,
+        ms_per_factorization,
     ];
     format!("| {} | {} |\n", cells.join(" | "), split.join(" | "))
 }
@@ -844,8 +851,12 @@ from the run of median time (the faster middle one for an even count). **status*
 every run's status (in bold when one did not succeed: not `converged` or `acceptable`). \
 **SQP iterations** is the plan's total, written total (earlier + last) when the plan ran \
 more than one SQP solve (the coarse warm start of objectives with an energy term; earlier \
-rounds of the safe formulation). **QP solves**, **QP IP iterations** (Clarabel \
-interior-point iterations) and **ms / QP IP iter** are of the last SQP solve. The split is in \
+rounds of the safe formulation). **QP solves**, **by active set** (QPs answered by \
+the active-set shortcut, a single KKT solve verified at Clarabel's tolerances), **QP IP \
+iterations** (Clarabel interior-point iterations), **active-set factorizations** (KKT \
+factorizations of the shortcut, successful or not) and **ms / factorization** (QP solve time \
+over the sum of the last two: each is about one sparse LDL factorization) are of the last SQP \
+solve. The split is in \
 % of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \
 convexification and its positive-definiteness tests; **QP setup** QP assembly and Clarabel \
 setup/update; **QP solve** Clarabel; **line search** its function evaluations (its \
@@ -930,7 +941,7 @@ mod tests {
         let v = csv_values(&row);
         assert_eq!(v.len(), CSV_COLUMNS.len());
         let table = table_row(&row);
-        assert_eq!(table.matches('|').count(), 23, "{table}");
+        assert_eq!(table.matches('|').count(), 25, "{table}");
         assert!(table.contains("**converged ×2"), "{table}");
         // no plan at all: empty measurements, still the right width
         let none = Row {
@@ -938,7 +949,7 @@ mod tests {
             outcomes: vec![Outcome::Error("boom".into())],
         };
         assert_eq!(csv_values(&none).len(), CSV_COLUMNS.len());
-        assert_eq!(table_row(&none).matches('|').count(), 23);
+        assert_eq!(table_row(&none).matches('|').count(), 25);
         assert!(none.representative().is_none());
     }
 

@@ -8,8 +8,8 @@ use crate::{assert_no_panic, auv, first_line, is_success, num, outcome, read_csv
 /// The exact header of bench.csv.
 const BENCH_CSV_HEADER: &str = "sweep,scenario,obstacles,nodes,segments,objective,guess,\
 formulation,runs,failed,status,solve_time_median_s,solve_time_min_s,solve_time_max_s,\
-sqp_iterations,last_solve_sqp_iterations,qp_solves,qp_ip_iterations,deriv_time_s,\
-qp_setup_time_s,qp_solve_time_s,line_search_time_s,other_sqp_time_s,outside_sqp_time_s,\
+sqp_iterations,last_solve_sqp_iterations,qp_solves,qp_ip_iterations,qp_by_active_set,\
+active_set_factorizations,deriv_time_s,qp_setup_time_s,qp_solve_time_s,line_search_time_s,other_sqp_time_s,outside_sqp_time_s,\
 tf_s,cost";
 
 /// `auv bench` on the smallest configuration: N = 10 and 4 obstacles at N = 10, one run of
@@ -84,7 +84,18 @@ fn bench_writes_markdown_and_csv_tables() {
         assert_eq!(row["solve_time_max_s"], row["solve_time_median_s"]);
         assert!(num(row, "sqp_iterations") >= 1.0);
         assert!(num(row, "qp_solves") >= num(row, "last_solve_sqp_iterations"));
-        assert!(num(row, "qp_ip_iterations") >= num(row, "qp_solves"));
+        // a QP is answered either by Clarabel (at least one interior-point iteration) or by
+        // the active-set shortcut (at least one KKT factorization)
+        let by_active_set = num(row, "qp_by_active_set");
+        assert!(by_active_set <= num(row, "qp_solves"), "{row:?}");
+        assert!(
+            num(row, "qp_ip_iterations") + by_active_set >= num(row, "qp_solves"),
+            "{row:?}"
+        );
+        assert!(
+            num(row, "active_set_factorizations") >= by_active_set,
+            "{row:?}"
+        );
         // the split adds up to the plan's wall time
         let split: f64 = [
             "deriv_time_s",
@@ -121,7 +132,7 @@ fn bench_writes_markdown_and_csv_tables() {
     let table_rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| 4 | 10 |")).collect();
     assert_eq!(table_rows.len(), 2, "{md}");
     for r in table_rows {
-        assert_eq!(r.matches('|').count(), 23, "22 columns: {r}");
+        assert_eq!(r.matches('|').count(), 25, "24 columns: {r}");
         assert!(r.contains("| joint | spline | 1 | converged |"), "{r}");
     }
     // the tables are printed as well
