@@ -1488,7 +1488,14 @@ impl Workspace {
             }
             let ap = CscPattern::new(r0 + 2 * m_eq + m_in, ne, &ae);
             self.elastic_a_slots = ap.slot.clone();
-            self.elastic = Some(QpSolver::new(pp, ap, m_eq, self.qp_settings()));
+            // no active-set shortcut: the elastic QP is linear in its slacks (P is singular
+            // there), and measured (paper scenario, minimum time from the linear guess, N = 20
+            // and 50) the shortcut never passed its check on it
+            let qs = crate::qp::QpSettings {
+                active_set_max_factorizations: 0,
+                ..self.qp_settings()
+            };
+            self.elastic = Some(QpSolver::new(pp, ap, m_eq, qs));
         }
         let Some(eqp) = self.elastic.as_mut() else {
             unreachable!("invariant: elastic QP built above")
