@@ -27,7 +27,7 @@ fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
 /// Options from the arguments and the SQP overrides from the environment: SCEN (scenario
 /// file), COARSE, MAXIT, RHO, RHOMAX, ERAD, QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1),
 /// FILTER (0|1), ASMAX (active-set factorizations per QP, 0 = off), ASFAIL (the same after a
-/// failed shortcut).
+/// failed shortcut), RETRY0 (0|1: try the exact Hessian first in every iteration).
 fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     let sc = match std::env::var("SCEN") {
         Ok(path) => Scenario::from_file(std::path::Path::new(&path)).map_err(|e| e.to_string())?,
@@ -70,6 +70,9 @@ fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     }
     if let Some(v) = env("ASMAX")? {
         s.qp.active_set_max_factorizations = v;
+    }
+    if let Some(v) = env::<u8>("RETRY0")? {
+        s.shift_retry_zero = v != 0;
     }
     if let Some(v) = env("ASFAIL")? {
         s.qp.active_set_factorizations_after_failure = v;

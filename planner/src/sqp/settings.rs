@@ -61,12 +61,22 @@ pub struct SqpSettings {
     /// cluttered scenario's joint plan then stalls infeasible).
     pub al_rho_raise_feas: f64,
     /// First nonzero shift δ tried when P is not positive definite (default 1e-4). The shift
-    /// follows the inertia correction of IPOPT (Wächter and Biegler 2006, §3.1): δ = 0 first,
-    /// then max(`shift_min`, δ_last/3) (or `shift_init` when δ_last = 0), multiplied by 8 (100
+    /// follows the inertia correction of IPOPT (Wächter and Biegler 2006, §3.1): δ = 0 first
+    /// (see `shift_retry_zero`), then max(`shift_min`, δ_last/3) (or `shift_init` when δ_last = 0), multiplied by 8 (100
     /// when δ_last = 0) until a sparse LDLᵀ shows P positive definite.
     pub shift_init: f64,
     /// Smallest nonzero shift (default 1e-20).
     pub shift_min: f64,
+    /// Try δ = 0 first in every iteration, as IPOPT does (default false). With false, once an
+    /// iteration needed a shift, the search starts at max(`shift_min`, δ_last/3) until an
+    /// elastic step resets the multipliers: the exact Hessian is not tried again, saving a
+    /// factorization per iteration and keeping a decaying proximal term along the singular
+    /// thrust arc. Measured (paper scenario, paper formulation, spline guess, one run each):
+    /// minimum time 1.3-2x faster at every N from 20 to 200 (N = 50: 1.12 -> 0.61 s,
+    /// N = 200: 6.3 -> 3.3 s, and `converged` instead of `acceptable` at N = 80 to 200);
+    /// joint objective 6-14 more SQP iterations for the same J (N = 50: 38 -> 44), time within
+    /// the run-to-run noise.
+    pub shift_retry_zero: bool,
     /// Largest shift (default 1e10); beyond it the iteration falls back to the
     /// block-eigenvalue convexification.
     pub shift_max: f64,
@@ -126,6 +136,7 @@ impl Default for SqpSettings {
             al_rho_raise_feas: 1e-3,
             shift_init: 1e-4,
             shift_min: 1e-20,
+            shift_retry_zero: false,
             shift_max: 1e10,
             filter: true,
             armijo: 1e-4,

@@ -404,6 +404,9 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             );
             let next_shift = |shift: f64, last: f64| next_shift(shift, last, settings);
             let mut shift = shift_floor;
+            if shift == 0.0 && shift_last > 0.0 && !settings.shift_retry_zero {
+                shift = next_shift(0.0, shift_last);
+            }
             let mut qp_tries = 0;
             stats.deriv_time_s += td.elapsed().as_secs_f64();
             while shift <= settings.shift_max {
