@@ -12,8 +12,9 @@
 //! Clarabel's dual vector `z` satisfies `P d + q + Aᵀ z = 0`, so `z[..n_eq]` are the
 //! multipliers of the equalities and `z[n_eq..] ≥ 0` those of the inequalities.
 //!
-//! From the second solve on, the QP is first tried as one equality-constrained KKT system for
-//! the active set of the previous solution (module `active_set`); that result is returned only
+//! Each QP is first tried as one equality-constrained KKT system for a guess of its active set
+//! (module `active_set`): the previous solution's, or for the first solve the rows active or
+//! violated at d = 0. That result is returned only
 //! when it passes the QP's KKT test at Clarabel's tolerances (`by_active_set` in the
 //! solution), otherwise Clarabel solves the QP. Within an SQP solve consecutive QPs often
 //! share their active set, and one sparse factorization then replaces an interior-point solve
@@ -163,9 +164,10 @@ pub struct QpSettings {
     /// `iterative_refinement_reltol`; default 1e-13, Clarabel's own).
     pub refine_reltol: f64,
     /// Most KKT factorizations of the active-set shortcut per QP (default 12; 0 switches the
-    /// shortcut off, so that Clarabel solves every QP). From the second solve on, the QP is
-    /// first solved as one equality-constrained KKT system for the active set of the
-    /// previous solution, and the result is accepted only when it satisfies the QP's KKT
+    /// shortcut off, so that Clarabel solves every QP). The QP is first solved as one
+    /// equality-constrained KKT system for the active set of the previous solution (for the
+    /// first solve: the rows with b ≤ 0, active or violated at d = 0), and the result is
+    /// accepted only when it satisfies the QP's KKT
     /// conditions to `tol_feas` and `tol_gap` (then it is the QP's minimizer, unique when P is
     /// positive definite); a failed check updates the guess (primal-dual active-set rule) up
     /// to this many factorizations in all, then Clarabel solves the QP.
@@ -338,6 +340,12 @@ impl QpSolver {
         } else {
             self.settings.active_set_max_factorizations
         };
+        if budget > 0 && self.active.is_none() {
+            // first solve: the rows active or violated at d = 0 (measured, paper scenario: the
+            // joint objective's first QPs, coarse and fine, then need no Clarabel solve;
+            // 0.133 -> 0.109 s at N = 50)
+            self.active = Some((self.n_eq..self.a.m).map(|i| b[i] <= 0.0).collect());
+        }
         if budget > 0
             && let Some(active) = self.active.as_mut()
         {
@@ -720,7 +728,7 @@ mod tests {
             ..QpSettings::default()
         };
         let mut without = QpSolver::new(pp.clone(), ap.clone(), 1, off);
-        let (mut by_shortcut, mut by_clarabel) = (0, 0);
+        let mut by_shortcut = 0;
         for step in 0..60 {
             let (_, _, q, _, _, b) = moving_qp(n, 0.05 * f64::from(step));
             let s = with.solve(&pnz, &q, &anz, &b);
@@ -730,8 +738,6 @@ mod tests {
             if s.by_active_set {
                 by_shortcut += 1;
                 assert_eq!(s.iterations, 0);
-            } else {
-                by_clarabel += 1;
             }
             // the shortcut's point is a KKT point to a tighter tolerance than Clarabel's, so
             // at least as good; near a change of the active set Clarabel's own point is only
@@ -761,7 +767,6 @@ mod tests {
             assert!(s.z[1..].iter().all(|&v| v >= 0.0));
         }
         assert!(by_shortcut >= 30, "shortcut solved {by_shortcut} of 60");
-        assert!(by_clarabel >= 1, "the first solve is always Clarabel's");
     }
 
     /// A wrong guess (the previous solution's active set, after the QP moved far) is either
