@@ -39,7 +39,13 @@ use crate::sparse::CscPattern;
 /// Static regularization of the KKT factorization (relative to max(1, largest |P_ii|)).
 const REG: f64 = 1e-12;
 /// Most iterative-refinement steps per solve.
-const REFINE_STEPS: usize = 10;
+const REFINE_STEPS: usize = 30;
+/// Refinement goes on while each step shrinks the residual at least by this factor. The
+/// regularized factorization can converge slowly on the unregularized system (measured:
+/// factors of 0.3-0.8 per step near the minimum-time solution); stopping at 0.5 with 10 steps
+/// left 9 of the 10 QPs of one minimum-time solve (paper, N = 50) short of the check's
+/// accuracy and to Clarabel, and the plan took 80 SQP iterations instead of 61.
+const REFINE_RATE: f64 = 0.9;
 
 /// The fixed KKT pattern of a QP and its factorization.
 pub(super) struct ActiveSetKkt {
@@ -256,6 +262,8 @@ impl ActiveSetKkt {
         let qmax = q.iter().fold(1.0_f64, |acc, v| acc.max(v.abs()));
         let bmax = b.iter().fold(1.0_f64, |acc, v| acc.max(v.abs()));
         let mut factorizations = 0;
+        // the guess before the last update: coming back to it is a cycle
+        let mut before_last: Option<Vec<bool>> = None;
         for _ in 0..=max_updates {
             e[n_eq..].copy_from_slice(active);
             if !self.factor(p_nz, a, a_nz, &e) {
@@ -299,7 +307,11 @@ impl ActiveSetKkt {
                 // measured, stopping at a hundredth of the check's allowance left an SQP
                 // test at tol 1e-11 `acceptable`), or when the residual stagnates
                 let small = res_dual <= 1e-15 * dual_scale && res_primal <= 1e-15 * primal_scale;
-                if !res.is_finite() || small || res > 0.5 * res_last || refinements > REFINE_STEPS {
+                if !res.is_finite()
+                    || small
+                    || res > REFINE_RATE * res_last
+                    || refinements > REFINE_STEPS
+                {
                     break;
                 }
                 res_last = res;
@@ -324,9 +336,14 @@ impl ActiveSetKkt {
                     })
                     .collect();
                 if !bad.is_empty() {
+                    let last = active.to_vec();
                     for row in bad {
                         active[row - n_eq] = false;
                     }
+                    if before_last.as_deref() == Some(&*active) {
+                        return Err(factorizations);
+                    }
+                    before_last = Some(last);
                     continue;
                 }
                 return Err(factorizations);
@@ -373,11 +390,16 @@ impl ActiveSetKkt {
                     factorizations,
                 });
             }
+            let last = active.to_vec();
             for (k, u) in update.iter().enumerate() {
                 if *u {
                     active[k] = !active[k];
                 }
             }
+            if before_last.as_deref() == Some(&*active) {
+                return Err(factorizations);
+            }
+            before_last = Some(last);
         }
         Err(factorizations)
     }
