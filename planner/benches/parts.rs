@@ -89,30 +89,45 @@ fn transcription(c: &mut Criterion) {
 }
 
 fn qp(c: &mut Criterion) {
-    let mut s = paper_setup("min-time", 50, 5);
     let mut g = c.benchmark_group("qp");
     g.measurement_time(Duration::from_secs(5));
-    for (name, factorizations) in [("first_sqp_qp", 0), ("first_sqp_qp_active_set", 12)] {
-        s.settings.qp.active_set_max_factorizations = factorizations;
-        let mut qp = sqp::first_qp(&s.transcription, &s.z0, &s.settings).expect("first QP");
+    // Clarabel alone (shortcut off) on the first SQP QP of the min-time problem; the shortcut
+    // on the first QP at the joint objective's SQP solution, whose active set is the settled
+    // one of the late iterations (on the first QP from the guess the shortcut fails and hands
+    // over to Clarabel; at the min-time solution Clarabel fails on that QP numerically)
+    let mut min_time = paper_setup("min-time", 50, 5);
+    min_time.settings.qp.active_set_max_factorizations = 0;
+    let mut joint = paper_setup("joint", 50, 5);
+    let res = sqp::solve(&joint.transcription, &joint.z0, &joint.settings).expect("solve");
+    assert!(res.status.is_success(), "joint N = 50: {}", res.status);
+    joint.z0.clone_from(&res.z);
+    for (name, s) in [
+        ("first_sqp_qp", &min_time),
+        ("qp_at_solution_active_set", &joint),
+    ] {
+        let by_shortcut = s.settings.qp.active_set_max_factorizations > 0;
+        let mut qp = sqp::first_qp(&s.transcription, &s.z0, &s.settings).expect("QP");
         let first = qp.solve();
-        assert!(first.status.is_usable(), "first QP: {:?}", first.status);
+        assert!(first.status.is_usable(), "{name}: {:?}", first.status);
         let again = qp.solve();
         assert!(again.status.is_usable(), "{name}: {:?}", again.status);
-        assert_eq!(again.by_active_set, factorizations > 0, "{name}");
+        assert_eq!(again.by_active_set, by_shortcut, "{name}");
         eprintln!(
-            "{name} (min-time, 5x10, spline): {} variables, {} rows, {:?} in {} \
-             interior-point iterations, P {} (shift {:e}); again: {} KKT factorizations",
+            "{name} (5x10): {} variables, {} rows, {:?} in {} interior-point iterations and {} \
+             KKT factorizations, P {} (shift {:e}); again: {} interior-point iterations, {} \
+             KKT factorizations",
             qp.n(),
             qp.m(),
             first.status,
             first.iterations,
+            first.kkt_factorizations,
             if qp.exact_hessian {
                 "augmented Lagrangian"
             } else {
                 "block-eigenvalue convexified"
             },
             qp.hessian_reg,
+            again.iterations,
             again.kkt_factorizations
         );
         g.bench_function(format!("{name}/5x10"), |b| b.iter(|| black_box(qp.solve())));
