@@ -31,7 +31,7 @@ use std::time::Instant;
 
 use crate::error::PlannerError;
 use crate::nlp::{HessianStructure, Nlp};
-use crate::qp::{QpSolution, QpSolver};
+use crate::qp::{QpSolution, QpSolver, QpStatus};
 use crate::sparse::CscPattern;
 
 use super::eigen::jacobi_eigen;
@@ -390,6 +390,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     .any(|v| v.abs() > settings.elastic_switch_multiplier)
         };
         let mut sol_al = None;
+        let mut infeasible_qp = None;
         if settings.al_rho > 0.0 {
             // inertia correction: smallest shift δ (IPOPT's rule) that makes P positive definite
             let td = Instant::now();
@@ -444,6 +445,14 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     sol_al = Some(sol);
                     break;
                 }
+                // infeasible linearized constraints do not depend on P: no other shift (and
+                // no other convexification below) can make this QP feasible
+                // (measured, paper scenario, minimum time from the linear guess, N = 50: the
+                // same 189 iterations with 413 instead of 602 QP solves, 13.2 s instead of 18.1)
+                if sol.status == QpStatus::PrimalInfeasible {
+                    infeasible_qp = Some(sol);
+                    break;
+                }
                 if qp_tries >= 3 {
                     break;
                 }
@@ -457,10 +466,16 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 let td = Instant::now();
                 ws.convexify(&hess_vals, delta, &mut p_nz);
                 stats.deriv_time_s += td.elapsed().as_secs_f64();
-                let sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
-                stats.add_qp(&sol);
-                rec.qp_iterations += sol.iterations;
-                sol
+                match infeasible_qp {
+                    // the elastic QP below uses the convexified P, as after a failed solve
+                    Some(sol) => sol,
+                    None => {
+                        let sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
+                        stats.add_qp(&sol);
+                        rec.qp_iterations += sol.iterations;
+                        sol
+                    }
+                }
             }
         };
         let th1 = theta1(&ev.c, &ev.g);
