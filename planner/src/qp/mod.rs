@@ -658,12 +658,8 @@ mod tests {
         (pe, pv, q, ae, av, b)
     }
 
-    /// Solves the moving QP with the shortcut on and with it off (Clarabel alone): the same
-    /// minimizer; the shortcut must solve some of them (the active set is often unchanged
-    /// between neighbouring t) and Clarabel the rest.
-    #[test]
-    fn active_set_budget_drops_after_a_failure_streak_and_recovers() {
-        let n = 12;
+    /// The patterns and stored values of the moving QP's P and A (which do not move).
+    fn moving_qp_matrices(n: usize) -> (CscPattern, Vec<f64>, CscPattern, Vec<f64>) {
         let (pe, pv, _, ae, av, _) = moving_qp(n, 0.0);
         let pp = CscPattern::new(n, n, &pe);
         let ap = CscPattern::new(2 + 2 * n, n, &ae);
@@ -671,6 +667,15 @@ mod tests {
         pp.scatter(&pv, &mut pnz);
         let mut anz = vec![0.0; ap.nnz()];
         ap.scatter(&av, &mut anz);
+        (pp, pnz, ap, anz)
+    }
+
+    /// After `ACTIVE_SET_FAILURE_STREAK` failed attempts in a row the shortcut gets the reduced
+    /// budget, and a success gives it the full budget back.
+    #[test]
+    fn active_set_budget_drops_after_a_failure_streak_and_recovers() {
+        let n = 12;
+        let (pp, pnz, ap, anz) = moving_qp_matrices(n);
         let settings = QpSettings {
             active_set_max_factorizations: 2,
             active_set_factorizations_after_failure: 1,
@@ -712,16 +717,13 @@ mod tests {
         assert!(last_succeeded, "small steps end by the shortcut");
     }
 
+    /// Solves the moving QP with the shortcut on and with it off (Clarabel alone): the same
+    /// minimizer; the shortcut must solve some of them (the active set is often unchanged
+    /// between neighbouring t).
     #[test]
     fn active_set_shortcut_returns_the_interior_point_minimizer() {
         let n = 12;
-        let (pe, pv, _, ae, av, _) = moving_qp(n, 0.0);
-        let pp = CscPattern::new(n, n, &pe);
-        let ap = CscPattern::new(2 + 2 * n, n, &ae);
-        let mut pnz = vec![0.0; pp.nnz()];
-        pp.scatter(&pv, &mut pnz);
-        let mut anz = vec![0.0; ap.nnz()];
-        ap.scatter(&av, &mut anz);
+        let (pp, pnz, ap, anz) = moving_qp_matrices(n);
         let mut with = QpSolver::new(pp.clone(), ap.clone(), 1, QpSettings::default());
         let off = QpSettings {
             active_set_max_factorizations: 0,
