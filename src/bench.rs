@@ -674,8 +674,8 @@ pub struct Header {
 
 const TABLE_HEAD: &str = "| obstacles | N | segments | objective | guess | runs | status | \
 tf (s) | J | SQP iterations | QP solves | by active set | QP IP iterations | active-set \
-factorizations | median time (s) | min (s) | max (s) | ms / factorization | deriv % | QP setup % | QP solve % | line search % | other SQP % | \
-outside SQP % |\n\
+factorizations | median time (s) | min (s) | max (s) | ms / factorization | deriv % | \
+QP setup % | QP solve % | line search % | other SQP % | outside SQP % |\n\
 |---:|---:|---:|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 
 /// One markdown table row.
@@ -856,8 +856,7 @@ the active-set shortcut, a single KKT solve verified at Clarabel's tolerances), 
 iterations** (Clarabel interior-point iterations), **active-set factorizations** (KKT \
 factorizations of the shortcut, successful or not) and **ms / factorization** (QP solve time \
 over the sum of the last two: each is about one sparse LDL factorization) are of the last SQP \
-solve. The split is in \
-% of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \
+solve. The split is in % of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \
 convexification and its positive-definiteness tests; **QP setup** QP assembly and Clarabel \
 setup/update; **QP solve** Clarabel; **line search** its function evaluations (its \
 second-order-correction QPs are under QP setup / solve); **other SQP** the rest of the last \

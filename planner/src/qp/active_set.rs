@@ -262,9 +262,15 @@ impl ActiveSetKkt {
         let qmax = q.iter().fold(1.0_f64, |acc, v| acc.max(v.abs()));
         let bmax = b.iter().fold(1.0_f64, |acc, v| acc.max(v.abs()));
         let mut factorizations = 0;
-        // the guess before the last update: coming back to it is a cycle
-        let mut before_last: Option<Vec<bool>> = None;
+        // the guesses of the last two passes: coming back to the one before the last is a
+        // cycle (the next guess depends on the current one alone)
+        let mut previous: Option<Vec<bool>> = None;
+        let mut before_previous: Option<Vec<bool>> = None;
         for _ in 0..=max_updates {
+            if before_previous.as_deref() == Some(&*active) {
+                return Err(factorizations);
+            }
+            before_previous = previous.replace(active.to_vec());
             e[n_eq..].copy_from_slice(active);
             if !self.factor(p_nz, a, a_nz, &e) {
                 return Err(factorizations);
@@ -336,14 +342,9 @@ impl ActiveSetKkt {
                     })
                     .collect();
                 if !bad.is_empty() {
-                    let last = active.to_vec();
                     for row in bad {
                         active[row - n_eq] = false;
                     }
-                    if before_last.as_deref() == Some(&*active) {
-                        return Err(factorizations);
-                    }
-                    before_last = Some(last);
                     continue;
                 }
                 return Err(factorizations);
@@ -390,16 +391,11 @@ impl ActiveSetKkt {
                     factorizations,
                 });
             }
-            let last = active.to_vec();
             for (k, u) in update.iter().enumerate() {
                 if *u {
                     active[k] = !active[k];
                 }
             }
-            if before_last.as_deref() == Some(&*active) {
-                return Err(factorizations);
-            }
-            before_last = Some(last);
         }
         Err(factorizations)
     }

@@ -14,9 +14,8 @@
 //!
 //! Each QP is first tried as one equality-constrained KKT system for a guess of its active set
 //! (module `active_set`): the previous solution's, or for the first solve the rows active or
-//! violated at d = 0. That result is returned only
-//! when it passes the QP's KKT test at Clarabel's tolerances (`by_active_set` in the
-//! solution), otherwise Clarabel solves the QP. Within an SQP solve consecutive QPs often
+//! violated at d = 0. That result is returned only when it passes the QP's KKT test at
+//! Clarabel's tolerances (`by_active_set` in the solution), otherwise Clarabel solves the QP. Within an SQP solve consecutive QPs often
 //! share their active set, and one sparse factorization then replaces an interior-point solve
 //! of 10-20. `QpSettings::active_set_max_factorizations = 0` switches this off.
 
@@ -167,10 +166,10 @@ pub struct QpSettings {
     /// shortcut off, so that Clarabel solves every QP). The QP is first solved as one
     /// equality-constrained KKT system for the active set of the previous solution (for the
     /// first solve: the rows with b ≤ 0, active or violated at d = 0), and the result is
-    /// accepted only when it satisfies the QP's KKT
-    /// conditions to `tol_feas` and `tol_gap` (then it is the QP's minimizer, unique when P is
-    /// positive definite); a failed check updates the guess (primal-dual active-set rule) up
-    /// to this many factorizations in all, then Clarabel solves the QP.
+    /// accepted only when it satisfies the QP's KKT conditions to `tol_feas` and `tol_gap`
+    /// (then it is the QP's minimizer, unique when P is positive definite); a failed check
+    /// updates the guess (primal-dual active-set rule) up to this many factorizations in
+    /// all, ending early when the guesses cycle, then Clarabel solves the QP.
     pub active_set_max_factorizations: u32,
     /// Most KKT factorizations of the shortcut once it has failed on
     /// [`ACTIVE_SET_FAILURE_STREAK`] QPs in a row (default 2, at most
@@ -340,15 +339,14 @@ impl QpSolver {
         } else {
             self.settings.active_set_max_factorizations
         };
-        if budget > 0 && self.active.is_none() {
+        if budget > 0 {
             // first solve: the rows active or violated at d = 0 (measured, paper scenario: the
             // joint objective's first QPs, coarse and fine, then need no Clarabel solve;
             // 0.133 -> 0.109 s at N = 50)
-            self.active = Some((self.n_eq..self.a.m).map(|i| b[i] <= 0.0).collect());
-        }
-        if budget > 0
-            && let Some(active) = self.active.as_mut()
-        {
+            let (n_eq, m) = (self.n_eq, self.a.m);
+            let active = self
+                .active
+                .get_or_insert_with(|| (n_eq..m).map(|i| b[i] <= 0.0).collect());
             let kkt = self
                 .kkt
                 .get_or_insert_with(|| ActiveSetKkt::new(&self.p, &self.a, self.n_eq));

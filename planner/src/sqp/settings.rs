@@ -62,8 +62,9 @@ pub struct SqpSettings {
     pub al_rho_raise_feas: f64,
     /// First nonzero shift δ tried when P is not positive definite (default 1e-4). The shift
     /// follows the inertia correction of IPOPT (Wächter and Biegler 2006, §3.1): δ = 0 first
-    /// (see `shift_retry_zero`), then max(`shift_min`, δ_last/3) (or `shift_init` when δ_last = 0), multiplied by 8 (100
-    /// when δ_last = 0) until a sparse LDLᵀ shows P positive definite.
+    /// (but see `shift_retry_zero`), then max(`shift_min`, δ_last/3) (or `shift_init` when
+    /// δ_last = 0), multiplied by 8 (100 when δ_last = 0) until a sparse LDLᵀ shows P
+    /// positive definite.
     pub shift_init: f64,
     /// Smallest nonzero shift (default 1e-20).
     pub shift_min: f64,
