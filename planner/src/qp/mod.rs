@@ -103,7 +103,7 @@ impl PdTest {
 }
 
 /// Failed shortcut attempts in a row after which the shortcut gets only
-/// [`QpSettings::active_set_factorizations_after_failure`] factorizations per QP.
+/// [`QpSettings::active_set_factorizations_after_failure`] passes per QP.
 pub const ACTIVE_SET_FAILURE_STREAK: u32 = 3;
 
 /// Outcome of one QP solve.
@@ -162,16 +162,18 @@ pub struct QpSettings {
     /// Relative tolerance of the iterative refinement (Clarabel's
     /// `iterative_refinement_reltol`; default 1e-13, Clarabel's own).
     pub refine_reltol: f64,
-    /// Most KKT factorizations of the active-set shortcut per QP (default 12; 0 switches the
-    /// shortcut off, so that Clarabel solves every QP). The QP is first solved as one
+    /// Most passes of the active-set shortcut per QP (default 12; 0 switches the shortcut
+    /// off, so that Clarabel solves every QP). A pass solves the KKT system of one active-set
+    /// guess, by a new factorization or, when the guess differs from the last factorized one
+    /// in at most four rows, by a low-rank update of that factorization. The QP is first solved as one
     /// equality-constrained KKT system for the active set of the previous solution (for the
     /// first solve: the rows with b ≤ 0, active or violated at d = 0), and the result is
     /// accepted only when it satisfies the QP's KKT conditions to `tol_feas` and `tol_gap`
     /// (then it is the QP's minimizer, unique when P is positive definite); a failed check
-    /// updates the guess (primal-dual active-set rule) up to this many factorizations in
-    /// all, ending early when the guesses cycle, then Clarabel solves the QP.
+    /// updates the guess (primal-dual active-set rule) up to this many passes in all, ending
+    /// early when the guesses cycle, then Clarabel solves the QP.
     pub active_set_max_factorizations: u32,
-    /// Most KKT factorizations of the shortcut once it has failed on
+    /// Most passes of the shortcut once it has failed on
     /// [`ACTIVE_SET_FAILURE_STREAK`] QPs in a row (default 2, at most
     /// `active_set_max_factorizations`); a success restores the full budget. Measured (paper
     /// scenario, minimum time from the linear guess, 300 SQP iterations and no QP answered by
@@ -212,6 +214,9 @@ pub struct QpSolution {
     pub iterations: u32,
     /// KKT factorizations of the active-set shortcut, successful or not.
     pub kkt_factorizations: u32,
+    /// Passes of the active-set shortcut solved by a low-rank update of its last KKT
+    /// factorization instead of a new one (the guess changed in at most four rows).
+    pub kkt_updates: u32,
     /// True when the active-set shortcut solved the QP (a verified KKT point).
     pub by_active_set: bool,
     /// Setup (first build or update) time, s.
@@ -318,6 +323,7 @@ impl QpSolver {
             z: vec![0.0; self.a.m],
             iterations: 0,
             kkt_factorizations: 0,
+            kkt_updates: 0,
             by_active_set: false,
             setup_time_s: t0.elapsed().as_secs_f64(),
             solve_time_s: 0.0,
@@ -329,7 +335,7 @@ impl QpSolver {
         {
             return fail(QpStatus::SetupFailed);
         }
-        let mut kkt_factorizations = 0;
+        let (mut kkt_factorizations, mut kkt_updates) = (0, 0);
         // time spent in a failed shortcut counts as solve time, not setup
         let mut shortcut_time_s = 0.0;
         let budget = if self.active_set_failures >= ACTIVE_SET_FAILURE_STREAK {
@@ -362,14 +368,16 @@ impl QpSolver {
                         x: v.x,
                         z: v.z,
                         iterations: 0,
-                        kkt_factorizations: v.factorizations,
+                        kkt_factorizations: v.work.factorizations,
+                        kkt_updates: v.work.updates,
                         by_active_set: true,
                         setup_time_s: 0.0,
                         solve_time_s: t0.elapsed().as_secs_f64(),
                     };
                 }
-                Err(k) => {
-                    kkt_factorizations = k;
+                Err(w) => {
+                    kkt_factorizations = w.factorizations;
+                    kkt_updates = w.updates;
                     self.active_set_failures += 1;
                     shortcut_time_s = t0.elapsed().as_secs_f64();
                 }
@@ -455,6 +463,7 @@ impl QpSolver {
             z: sol.z.clone(),
             iterations: sol.iterations,
             kkt_factorizations,
+            kkt_updates,
             by_active_set: false,
             setup_time_s,
             solve_time_s: shortcut_time_s + t1.elapsed().as_secs_f64(),
@@ -692,16 +701,18 @@ mod tests {
             assert!(s.status.is_usable(), "step {step}: {:?}", s.status);
             if streak >= ACTIVE_SET_FAILURE_STREAK {
                 assert!(
-                    s.kkt_factorizations <= 1,
-                    "step {step}: {}",
-                    s.kkt_factorizations
+                    s.kkt_factorizations + s.kkt_updates <= 1,
+                    "step {step}: {} + {}",
+                    s.kkt_factorizations,
+                    s.kkt_updates
                 );
                 reduced += 1;
             } else {
                 assert!(
-                    s.kkt_factorizations <= 2,
-                    "step {step}: {}",
-                    s.kkt_factorizations
+                    s.kkt_factorizations + s.kkt_updates <= 2,
+                    "step {step}: {} + {}",
+                    s.kkt_factorizations,
+                    s.kkt_updates
                 );
             }
             last_succeeded = s.by_active_set;
@@ -792,7 +803,7 @@ mod tests {
                 let (_, _, q, _, _, b) = moving_qp(n, t);
                 let sol = s.solve(&pnz, &q, &anz, &b);
                 assert!(sol.status.is_usable());
-                assert!(sol.kkt_factorizations <= max_f);
+                assert!(sol.kkt_factorizations + sol.kkt_updates <= max_f);
                 let res = kkt_residual(&pp, &pnz, &q, &ap, &anz, &b, 1, &sol);
                 assert!(res < 1e-7, "t {t}: KKT residual {res:e}");
             }

@@ -1599,6 +1599,7 @@ impl Workspace {
                 z: zz,
                 iterations: sol.iterations,
                 kkt_factorizations: sol.kkt_factorizations,
+                kkt_updates: sol.kkt_updates,
                 by_active_set: sol.by_active_set,
                 setup_time_s: sol.setup_time_s,
                 solve_time_s: sol.solve_time_s,

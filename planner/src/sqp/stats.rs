@@ -102,6 +102,9 @@ pub struct SqpStats {
     pub n_qp_active_set: usize,
     /// KKT factorizations of the active-set shortcut, successful or not.
     pub n_kkt_factorizations: u64,
+    /// Passes of the active-set shortcut solved by a low-rank update of its last
+    /// factorization instead of a new one.
+    pub n_kkt_updates: u64,
     /// Function evaluations (objective + constraints).
     pub n_fun_eval: usize,
     /// Derivative evaluations (gradient + Jacobian + Hessian).
@@ -129,6 +132,7 @@ impl SqpStats {
         self.n_qp_iter += u64::from(sol.iterations);
         self.n_qp_active_set += usize::from(sol.by_active_set);
         self.n_kkt_factorizations += u64::from(sol.kkt_factorizations);
+        self.n_kkt_updates += u64::from(sol.kkt_updates);
         self.qp_setup_time_s += sol.setup_time_s;
         self.qp_solve_time_s += sol.solve_time_s;
     }
