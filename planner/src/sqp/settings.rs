@@ -63,8 +63,8 @@ pub struct SqpSettings {
     /// First nonzero shift δ tried when P is not positive definite (default 1e-4). The shift
     /// follows the inertia correction of IPOPT (Wächter and Biegler 2006, §3.1): δ = 0 first
     /// (but see `shift_retry_zero`), then max(`shift_min`, δ_last/3) (or `shift_init` when
-    /// δ_last = 0), multiplied by 8 (100 when δ_last = 0) until a sparse LDLᵀ shows P
-    /// positive definite.
+    /// δ_last = 0), multiplied by 8 (100 when δ_last = 0; but see `shift_retry_last`) until a
+    /// sparse LDLᵀ shows P positive definite.
     pub shift_init: f64,
     /// Smallest nonzero shift (default 1e-20).
     pub shift_min: f64,
@@ -78,6 +78,15 @@ pub struct SqpSettings {
     /// joint objective 6-14 more SQP iterations for the same J (N = 50: 38 -> 44), time within
     /// the run-to-run noise.
     pub shift_retry_zero: bool,
+    /// When the search's first shift, below δ_last, fails the test, try δ_last next (it made
+    /// the previous iteration's P positive definite) before growing by 8 (default true; false
+    /// is IPOPT's rule, 8·δ_last/3 next). Along the singular arc the smallest shift that works
+    /// stays near δ_last, so IPOPT's rule accepts about 2.7·δ_last every few iterations: a
+    /// larger proximal term and shorter steps. Measured (paper scenario, spline guess, one run
+    /// each, true against false): minimum time N = 50 44 against 61 SQP iterations, N = 200
+    /// 40 against 62, safe formulation 47 `converged` against 91 `acceptable`; joint N = 200
+    /// 59 against 64.
+    pub shift_retry_last: bool,
     /// Largest shift (default 1e10); beyond it the iteration falls back to the
     /// block-eigenvalue convexification.
     pub shift_max: f64,
@@ -138,6 +147,7 @@ impl Default for SqpSettings {
             shift_init: 1e-4,
             shift_min: 1e-20,
             shift_retry_zero: false,
+            shift_retry_last: true,
             shift_max: 1e10,
             filter: true,
             armijo: 1e-4,

@@ -419,7 +419,11 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 let pd = ws.pd.is_positive_definite(&p_nz);
                 stats.deriv_time_s += td.elapsed().as_secs_f64();
                 if !pd {
-                    shift = next_shift(shift, shift_last);
+                    shift = if settings.shift_retry_last && shift < shift_last {
+                        shift_last
+                    } else {
+                        next_shift(shift, shift_last)
+                    };
                     continue;
                 }
                 // P is positive definite; a QP that still fails numerically (P nearly
