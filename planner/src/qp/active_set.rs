@@ -169,6 +169,10 @@ pub(super) struct Verified {
 pub(super) struct Work {
     pub factorizations: u32,
     pub updates: u32,
+    /// The attempt ended because refinement could not make the solution of a guess as
+    /// accurate as the check asks, with every row of the guess consistent: the KKT matrix is
+    /// too ill-conditioned at this P.
+    pub ill_conditioned: bool,
 }
 
 /// Work vectors of [`ActiveSetKkt::products`].
@@ -497,51 +501,66 @@ impl ActiveSetKkt {
             for row in 0..m {
                 rhs[n + row] = if e[row] { b[row] } else { 0.0 };
             }
-            x.copy_from_slice(&rhs);
-            self.solve_in_place(a_nz, &mut x);
-            // iterative refinement against K₀, until the residual stops halving
-            let mut res_last = f64::INFINITY;
-            let mut refinements = 0;
             let (mut res_dual, mut res_primal, mut dual_scale, mut primal_scale);
+            let mut accurate;
             loop {
-                self.products(p, p_nz, a, a_nz, &e, &x, &mut prod);
-                for i in 0..n {
-                    r[i] = -q[i] - prod.pd[i] - prod.atz[i];
+                x.copy_from_slice(&rhs);
+                self.solve_in_place(a_nz, &mut x);
+                // iterative refinement against K₀, until the residual stops halving
+                let mut res_last = f64::INFINITY;
+                let mut refinements = 0;
+                loop {
+                    self.products(p, p_nz, a, a_nz, &e, &x, &mut prod);
+                    for i in 0..n {
+                        r[i] = -q[i] - prod.pd[i] - prod.atz[i];
+                    }
+                    for row in 0..m {
+                        r[n + row] = if e[row] {
+                            b[row] - prod.ad[row]
+                        } else {
+                            -x[n + row]
+                        };
+                    }
+                    res_dual = norm_inf(&r[..n]);
+                    res_primal = norm_inf(&r[n..]);
+                    dual_scale = qmax.max(norm_inf(&prod.pd)).max(norm_inf(&prod.atz));
+                    primal_scale = bmax.max(norm_inf(&prod.ad));
+                    let res = res_dual.max(res_primal);
+                    refinements += 1;
+                    // done at rounding level (the SQP may ask for more than the QP tolerance:
+                    // measured, stopping at a hundredth of the check's allowance left an SQP
+                    // test at tol 1e-11 `acceptable`), or when the residual stagnates
+                    let small =
+                        res_dual <= 1e-15 * dual_scale && res_primal <= 1e-15 * primal_scale;
+                    if !res.is_finite()
+                        || small
+                        || res > REFINE_RATE * res_last
+                        || refinements > REFINE_STEPS
+                    {
+                        break;
+                    }
+                    res_last = res;
+                    self.solve_in_place(a_nz, &mut r);
+                    x.iter_mut().zip(&r).for_each(|(xi, ri)| *xi += ri);
                 }
-                for row in 0..m {
-                    r[n + row] = if e[row] {
-                        b[row] - prod.ad[row]
-                    } else {
-                        -x[n + row]
-                    };
-                }
-                res_dual = norm_inf(&r[..n]);
-                res_primal = norm_inf(&r[n..]);
-                dual_scale = qmax.max(norm_inf(&prod.pd)).max(norm_inf(&prod.atz));
-                primal_scale = bmax.max(norm_inf(&prod.ad));
-                let res = res_dual.max(res_primal);
-                refinements += 1;
-                // done at rounding level (the SQP may ask for more than the QP tolerance:
-                // measured, stopping at a hundredth of the check's allowance left an SQP
-                // test at tol 1e-11 `acceptable`), or when the residual stagnates
-                let small = res_dual <= 1e-15 * dual_scale && res_primal <= 1e-15 * primal_scale;
-                if !res.is_finite()
-                    || small
-                    || res > REFINE_RATE * res_last
-                    || refinements > REFINE_STEPS
-                {
+                // the linear algebra must be as accurate as Clarabel's own stopping test asks of
+                // its solutions: dual residual ≤ tol·max(1, ‖q‖, ‖P d‖, ‖Aᵀz‖), primal residual
+                // ≤ tol·max(1, ‖b‖, ‖A d‖)
+                accurate = res_dual <= tol.feas * dual_scale
+                    && res_primal <= tol.feas * primal_scale
+                    && x.iter().all(|v| v.is_finite());
+                // a low-rank update can lose the accuracy a new factorization has (C nearly
+                // singular): the same guess again, factorized
+                if accurate || self.update.is_none() {
                     break;
                 }
-                res_last = res;
-                self.solve_in_place(a_nz, &mut r);
-                x.iter_mut().zip(&r).for_each(|(xi, ri)| *xi += ri);
+                if !self.factor(p_nz, a, a_nz, &e) {
+                    return Err(work);
+                }
+                // the pass is solved by a factorization after all
+                work.updates -= 1;
+                work.factorizations += 1;
             }
-            // the linear algebra must be as accurate as Clarabel's own stopping test asks of
-            // its solutions: dual residual ≤ tol·max(1, ‖q‖, ‖P d‖, ‖Aᵀz‖), primal residual
-            // ≤ tol·max(1, ‖b‖, ‖A d‖)
-            let accurate = res_dual <= tol.feas * dual_scale
-                && res_primal <= tol.feas * primal_scale
-                && x.iter().all(|v| v.is_finite());
             if !accurate {
                 // active inequality rows that cannot be met together with the rest (their
                 // multipliers grow with every refinement step) are taken out of the guess
@@ -557,6 +576,7 @@ impl ActiveSetKkt {
                     }
                     continue;
                 }
+                work.ill_conditioned = true;
                 return Err(work);
             }
             let (d, z) = x.split_at(n);
@@ -680,6 +700,7 @@ mod tests {
             let one_each = Work {
                 factorizations: 1,
                 updates: 1,
+                ill_conditioned: false,
             };
             assert_eq!(w, one_each, "the second row set must not be factorized");
             assert!(kkt.update.is_some());

@@ -316,6 +316,29 @@ impl QpSolver {
 
     /// Solves with the given stored values (`p_nz`, `a_nz` in pattern order).
     pub fn solve(&mut self, p_nz: &[f64], q: &[f64], a_nz: &[f64], b: &[f64]) -> QpSolution {
+        self.solve_inner(p_nz, q, a_nz, b, false)
+    }
+
+    /// As [`QpSolver::solve`], but when the active-set shortcut finds the KKT matrix of its
+    /// guess too ill-conditioned to solve to the tolerance (every row of the guess consistent,
+    /// refinement stalled above it), returns [`QpStatus::NumericalError`] at once instead of
+    /// an interior-point solve, for a caller that can retry with a larger Hessian shift.
+    /// Measured (paper scenario, minimum time, N = 50): each of the three QPs where this
+    /// happened (shifts 4e-7-1.2e-6 along the singular arc) then also ended in Clarabel with
+    /// a numerical error after 12-14 interior-point iterations, and the retry with a larger
+    /// shift passed the shortcut.
+    pub fn try_solve(&mut self, p_nz: &[f64], q: &[f64], a_nz: &[f64], b: &[f64]) -> QpSolution {
+        self.solve_inner(p_nz, q, a_nz, b, true)
+    }
+
+    fn solve_inner(
+        &mut self,
+        p_nz: &[f64],
+        q: &[f64],
+        a_nz: &[f64],
+        b: &[f64],
+        defer_ill_conditioned: bool,
+    ) -> QpSolution {
         let t0 = Instant::now();
         let fail = |status| QpSolution {
             status,
@@ -380,6 +403,19 @@ impl QpSolver {
                     kkt_updates = w.updates;
                     self.active_set_failures += 1;
                     shortcut_time_s = t0.elapsed().as_secs_f64();
+                    if w.ill_conditioned && defer_ill_conditioned {
+                        return QpSolution {
+                            status: QpStatus::NumericalError,
+                            x: vec![0.0; self.n],
+                            z: vec![0.0; self.a.m],
+                            iterations: 0,
+                            kkt_factorizations,
+                            kkt_updates,
+                            by_active_set: false,
+                            setup_time_s: 0.0,
+                            solve_time_s: shortcut_time_s,
+                        };
+                    }
                 }
             }
         }
@@ -808,6 +844,26 @@ mod tests {
                 assert!(res < 1e-7, "t {t}: KKT residual {res:e}");
             }
         }
+    }
+
+    /// A KKT matrix too ill-conditioned for the shortcut's refinement (P's eigenvalues 1e8 and
+    /// 1e-5: the static regularization, 1e-4 here, swamps the small one and refinement
+    /// stalls): `try_solve` hands the QP back as a numerical error without an interior-point
+    /// solve, `solve` gives it to Clarabel.
+    #[test]
+    fn ill_conditioned_shortcut_is_deferred_by_try_solve() {
+        let pp = CscPattern::new(2, 2, &[(0, 0), (1, 1)]);
+        let pnz = [1e8, 1e-5];
+        let ap = CscPattern::new(2, 2, &[(0, 0), (1, 1)]);
+        let anz = [1.0, -1.0];
+        let (q, b) = ([0.0, 1.0], [1e6, 1e6]);
+        let mut s = QpSolver::new(pp, ap, 0, QpSettings::default());
+        let t = s.try_solve(&pnz, &q, &anz, &b);
+        assert_eq!(t.status, QpStatus::NumericalError);
+        assert_eq!(t.iterations, 0);
+        assert!(!t.by_active_set && t.kkt_factorizations >= 1);
+        let c = s.solve(&pnz, &q, &anz, &b);
+        assert!(c.iterations > 0 && !c.by_active_set, "{c:?}");
     }
 
     #[test]

@@ -114,6 +114,10 @@ struct Eval {
     jac_nz: Vec<f64>,
 }
 
+/// QP solves per iteration with the exact-Hessian P and growing shifts before the
+/// block-eigenvalue convexification.
+const QP_SHIFT_TRIES: u32 = 3;
+
 /// The lower limit of the Hessian shift after a failed line search or QP: ten times the
 /// previous limit or the last shift, at least 1e-2, at most `shift_max`.
 fn raised_shift_floor(floor: f64, last: f64, settings: &SqpSettings) -> f64 {
@@ -428,7 +432,12 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 }
                 // P is positive definite; a QP that still fails numerically (P nearly
                 // singular, e.g. along a singular arc) is retried with a larger shift
-                let sol = ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b);
+                // the last try always gets an interior-point solve if the shortcut fails
+                let sol = if qp_tries + 1 < QP_SHIFT_TRIES {
+                    ws.qp.try_solve(&p_nz, &ev.grad, &a_nz, &b)
+                } else {
+                    ws.qp.solve(&p_nz, &ev.grad, &a_nz, &b)
+                };
                 stats.add_qp(&sol);
                 rec.qp_iterations += sol.iterations;
                 qp_tries += 1;
@@ -457,7 +466,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     infeasible_qp = Some(sol);
                     break;
                 }
-                if qp_tries >= 3 {
+                if qp_tries >= QP_SHIFT_TRIES {
                     break;
                 }
                 shift = next_shift(shift, shift_last).max(settings.shift_init);
