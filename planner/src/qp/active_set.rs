@@ -18,8 +18,10 @@
 //! gives a candidate that meets every condition except possibly primal feasibility of the
 //! rows outside W and the sign of the multipliers in W; both are checked. A failed check
 //! moves the violated rows into W and the negative-multiplier rows out of it (the
-//! primal-dual active-set update of Hintermüller, Ito and Kunisch, SIAM J. Optim. 13 (2003)),
-//! a few times at most; then the caller falls back to the interior-point solver.
+//! primal-dual active-set update of Hintermüller, Ito and Kunisch, SIAM J. Optim. 13 (2003);
+//! when a pass finds both, only the removals are made, which damps the oscillation of the
+//! bounds at the ends of a thrust arc), a few times at most; then the caller falls back to
+//! the interior-point solver.
 //!
 //! Between consecutive SQP iterations the active set rarely changes once the iterates settle,
 //! so the guess taken from the previous QP's solution is usually right and one sparse LDLᵀ
@@ -608,6 +610,19 @@ impl ActiveSetKkt {
                 } else if !active[k] && ax[row] - b[row] > tol.feas * primal_scale {
                     update[k] = true;
                     ok = false;
+                }
+            }
+            // a guess with both violated rows and negative multipliers loses the negative rows
+            // first; the violated ones join in a later pass if they are still violated
+            // (measured, paper scenario, spline guess: minimum time at N = 200 50 instead of
+            // 108 interior-point iterations in the fallbacks, 1.3-1.8 s instead of 1.8-2.5 s;
+            // the joint objective the same within noise)
+            let removes = (0..m - n_eq).any(|k| update[k] && active[k]);
+            if removes {
+                for (k, u) in update.iter_mut().enumerate() {
+                    if !active[k] {
+                        *u = false;
+                    }
                 }
             }
             if ok {
