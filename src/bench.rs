@@ -571,7 +571,7 @@ pub fn run(
 }
 
 /// Columns of `bench.csv`, one row per configuration.
-pub const CSV_COLUMNS: [&str; 29] = [
+pub const CSV_COLUMNS: [&str; 30] = [
     "sweep",
     "scenario",
     "obstacles",
@@ -593,6 +593,7 @@ pub const CSV_COLUMNS: [&str; 29] = [
     "qp_by_active_set",
     "active_set_factorizations",
     "active_set_updates",
+    "pd_tests",
     "deriv_time_s",
     "qp_setup_time_s",
     "qp_solve_time_s",
@@ -635,11 +636,12 @@ pub fn csv_values(row: &Row) -> Vec<String> {
                 m.stats.n_qp_active_set.to_string(),
                 m.stats.n_kkt_factorizations.to_string(),
                 m.stats.n_kkt_updates.to_string(),
+                m.stats.n_pd_tests.to_string(),
             ]);
             v.extend(m.split().parts().iter().map(|&x| cell(x)));
             v.extend([cell(m.tf_s), cell(m.cost)]);
         }
-        None => v.extend(std::iter::repeat_n(String::new(), 15)),
+        None => v.extend(std::iter::repeat_n(String::new(), 16)),
     }
     v
 }
@@ -676,9 +678,9 @@ pub struct Header {
 
 const TABLE_HEAD: &str = "| obstacles | N | segments | objective | guess | runs | status | \
 tf (s) | J | SQP iterations | QP solves | by active set | QP IP iterations | active-set \
-factorizations | active-set updates | median time (s) | min (s) | max (s) | ms / factorization | deriv % | \
+factorizations | active-set updates | PD tests | median time (s) | min (s) | max (s) | ms / factorization | deriv % | \
 QP setup % | QP solve % | line search % | other SQP % | outside SQP % |\n\
-|---:|---:|---:|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+|---:|---:|---:|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 
 /// One markdown table row.
 fn table_row(row: &Row) -> String {
@@ -744,6 +746,7 @@ fn table_row(row: &Row) -> String {
         opt(&|m| m.stats.n_qp_iter.to_string()),
         opt(&|m| m.stats.n_kkt_factorizations.to_string()),
         opt(&|m| m.stats.n_kkt_updates.to_string()),
+        opt(&|m| m.stats.n_pd_tests.to_string()),
         time(0),
         time(1),
         time(2),
@@ -858,10 +861,11 @@ rounds of the safe formulation). **QP solves**, **by active set** (QPs answered 
 the active-set shortcut, a single KKT solve verified at Clarabel's tolerances), **QP IP \
 iterations** (Clarabel interior-point iterations), **active-set factorizations** (KKT \
 factorizations of the shortcut, successful or not), **active-set updates** (passes of the \
-shortcut solved by a low-rank update of its last factorization instead of a new one) and \
-**ms / factorization** (QP solve time over QP IP iterations plus active-set factorizations: \
-each is about one sparse LDL factorization; the updates' time is in it too) are of the last \
-SQP solve. The split is in % of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \
+shortcut solved by a low-rank update of its last factorization instead of a new one), **PD \
+tests** (positive-definiteness tests of the QP's Hessian P in the shift search, one sparse \
+LDL factorization of P each, passed or not) and **ms / factorization** (QP solve time over \
+QP IP iterations plus active-set factorizations: each is about one sparse LDL \
+factorization; the updates' time is in it too) are of the last SQP solve. The split is in % of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \
 convexification and its positive-definiteness tests; **QP setup** QP assembly and Clarabel \
 setup/update; **QP solve** Clarabel; **line search** its function evaluations (its \
 second-order-correction QPs are under QP setup / solve); **other SQP** the rest of the last \
@@ -945,7 +949,7 @@ mod tests {
         let v = csv_values(&row);
         assert_eq!(v.len(), CSV_COLUMNS.len());
         let table = table_row(&row);
-        assert_eq!(table.matches('|').count(), 26, "{table}");
+        assert_eq!(table.matches('|').count(), 27, "{table}");
         assert!(table.contains("**converged ×2"), "{table}");
         // no plan at all: empty measurements, still the right width
         let none = Row {
@@ -953,7 +957,7 @@ mod tests {
             outcomes: vec![Outcome::Error("boom".into())],
         };
         assert_eq!(csv_values(&none).len(), CSV_COLUMNS.len());
-        assert_eq!(table_row(&none).matches('|').count(), 26);
+        assert_eq!(table_row(&none).matches('|').count(), 27);
         assert!(none.representative().is_none());
     }
 

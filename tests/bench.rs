@@ -9,7 +9,7 @@ use crate::{assert_no_panic, auv, first_line, is_success, num, outcome, read_csv
 const BENCH_CSV_HEADER: &str = "sweep,scenario,obstacles,nodes,segments,objective,guess,\
 formulation,runs,failed,status,solve_time_median_s,solve_time_min_s,solve_time_max_s,\
 sqp_iterations,last_solve_sqp_iterations,qp_solves,qp_ip_iterations,qp_by_active_set,\
-active_set_factorizations,active_set_updates,deriv_time_s,qp_setup_time_s,qp_solve_time_s,line_search_time_s,\
+active_set_factorizations,active_set_updates,pd_tests,deriv_time_s,qp_setup_time_s,qp_solve_time_s,line_search_time_s,\
 other_sqp_time_s,outside_sqp_time_s,tf_s,cost";
 
 /// `auv bench` on the smallest configuration: N = 10 and 4 obstacles at N = 10, one run of
@@ -96,6 +96,8 @@ fn bench_writes_markdown_and_csv_tables() {
             num(row, "active_set_factorizations") >= by_active_set,
             "{row:?}"
         );
+        // every exact-Hessian iteration tests P + δI at least once
+        assert!(num(row, "pd_tests") >= 1.0, "{row:?}");
         // the split adds up to the plan's wall time
         let split: f64 = [
             "deriv_time_s",
@@ -132,7 +134,7 @@ fn bench_writes_markdown_and_csv_tables() {
     let table_rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| 4 | 10 |")).collect();
     assert_eq!(table_rows.len(), 2, "{md}");
     for r in table_rows {
-        assert_eq!(r.matches('|').count(), 26, "25 columns: {r}");
+        assert_eq!(r.matches('|').count(), 27, "26 columns: {r}");
         assert!(r.contains("| joint | spline | 1 | converged |"), "{r}");
     }
     // the tables are printed as well

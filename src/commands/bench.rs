@@ -64,8 +64,8 @@ pub enum SweepArg {
         objective,guess,formulation,runs,failed,status,solve_time_median_s,\
         solve_time_min_s,solve_time_max_s,sqp_iterations,last_solve_sqp_iterations,\
         qp_solves,qp_ip_iterations,qp_by_active_set,active_set_factorizations,\
-        active_set_updates,deriv_time_s,qp_setup_time_s,qp_solve_time_s,line_search_time_s,\
-        other_sqp_time_s,outside_sqp_time_s,tf_s,cost\n\n\
+        active_set_updates,pd_tests,deriv_time_s,qp_setup_time_s,qp_solve_time_s,\
+        line_search_time_s,other_sqp_time_s,outside_sqp_time_s,tf_s,cost\n\n\
         One progress line per configuration goes to stderr. Build with --release for \
         meaningful times.",
     after_help = "Exit status: 0 every plan succeeded (converged or acceptable); 3 some plan \

@@ -421,6 +421,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     p_nz[s] += shift;
                 }
                 let pd = ws.pd.is_positive_definite(&p_nz);
+                stats.n_pd_tests += 1;
                 stats.deriv_time_s += td.elapsed().as_secs_f64();
                 if !pd {
                     shift = if settings.shift_retry_last && shift < shift_last {

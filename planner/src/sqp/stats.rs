@@ -105,6 +105,9 @@ pub struct SqpStats {
     /// Passes of the active-set shortcut solved by a low-rank update of its last
     /// factorization instead of a new one.
     pub n_kkt_updates: u64,
+    /// Positive-definiteness tests of the QP's P in the Hessian-shift search (one sparse
+    /// LDLᵀ of P + δI each, passed or not).
+    pub n_pd_tests: u64,
     /// Function evaluations (objective + constraints).
     pub n_fun_eval: usize,
     /// Derivative evaluations (gradient + Jacobian + Hessian).
