@@ -26,8 +26,8 @@ fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
 
 /// Options from the arguments and the SQP overrides from the environment: SCEN (scenario
 /// file), COARSE, MAXIT, RHO, RHOMAX, ERAD, QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1),
-/// FILTER (0|1), ASMAX (active-set factorizations per QP, 0 = off), ASFAIL (the same after a
-/// failed shortcut), RETRY0 (0|1: try the exact Hessian first in every iteration), RETRYLAST
+/// FILTER (0|1), ASMAX (active-set passes per QP, 0 = off), ASFAIL (the same after a failed
+/// shortcut streak), RETRY0 (0|1: try the exact Hessian first in every iteration), RETRYLAST
 /// (0|1: retry the last iteration's shift after a smaller one failed).
 fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     let sc = match std::env::var("SCEN") {

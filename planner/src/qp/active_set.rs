@@ -62,6 +62,8 @@ const REFINE_RATE: f64 = 0.9;
 /// Woodbury identity, two extra triangular solves per changed row), one with more
 /// refactorizes.
 const UPDATE_ROWS_MAX: usize = 4;
+/// Largest order of the capacitance matrix: two columns of W per changed row.
+const CAPACITANCE_MAX: usize = 2 * UPDATE_ROWS_MAX;
 
 /// The fixed KKT pattern of a QP and its factorization.
 pub(super) struct ActiveSetKkt {
@@ -141,10 +143,14 @@ fn lu_factor(k: usize, a: &mut [f64], perm: &mut [usize]) -> bool {
     true
 }
 
-/// Solves with the factors of [`lu_factor`]: `b` is replaced by the solution.
+/// Solves with the factors of [`lu_factor`]: `b` is replaced by the solution (k at most
+/// `CAPACITANCE_MAX`).
 fn lu_solve(k: usize, lu: &[f64], perm: &[usize], b: &mut [f64]) {
-    let pb: Vec<f64> = perm.iter().map(|&p| b[p]).collect();
-    b.copy_from_slice(&pb);
+    let mut pb = [0.0; CAPACITANCE_MAX];
+    for (v, &p) in pb.iter_mut().zip(perm) {
+        *v = b[p];
+    }
+    b.copy_from_slice(&pb[..k]);
     for i in 0..k {
         for j in 0..i {
             b[i] -= lu[i * k + j] * b[j];
@@ -330,7 +336,7 @@ impl ActiveSetKkt {
         e: &[bool],
         work: &mut Work,
     ) -> bool {
-        if self.fact_current && self.fact.is_some() {
+        if self.fact_current {
             let changed: Vec<usize> = (0..self.m).filter(|&r| e[r] != self.e_fact[r]).collect();
             if changed.is_empty() {
                 self.update = None;
@@ -344,6 +350,19 @@ impl ActiveSetKkt {
                 return true;
             }
         }
+        self.factor_counted(p_nz, a, a_nz, e, work)
+    }
+
+    /// A new factorization of the regularized KKT matrix of the rows in `e`, counted in
+    /// `work`; false when it fails.
+    fn factor_counted(
+        &mut self,
+        p_nz: &[f64],
+        a: &CscPattern,
+        a_nz: &[f64],
+        e: &[bool],
+        work: &mut Work,
+    ) -> bool {
         self.fact_current = self.factor(p_nz, a, a_nz, e);
         if self.fact_current {
             work.factorizations += 1;
@@ -400,9 +419,10 @@ impl ActiveSetKkt {
         if let Some(u) = &self.update {
             let dim = self.n + self.m;
             let k = 2 * u.rows.len();
-            let mut t = vec![0.0; k];
-            self.wt_mul(&u.rows, a_nz, x, &mut t);
-            lu_solve(k, &u.lu, &u.perm, &mut t);
+            let mut t = [0.0; CAPACITANCE_MAX];
+            let t = &mut t[..k];
+            self.wt_mul(&u.rows, a_nz, x, t);
+            lu_solve(k, &u.lu, &u.perm, t);
             for (jc, tj) in t.iter().enumerate() {
                 for (xi, yi) in x.iter_mut().zip(&u.y[jc * dim..(jc + 1) * dim]) {
                     *xi -= yi * tj;
@@ -556,12 +576,11 @@ impl ActiveSetKkt {
                 if accurate || self.update.is_none() {
                     break;
                 }
-                if !self.factor(p_nz, a, a_nz, &e) {
-                    return Err(work);
-                }
                 // the pass is solved by a factorization after all
                 work.updates -= 1;
-                work.factorizations += 1;
+                if !self.factor_counted(p_nz, a, a_nz, &e, &mut work) {
+                    return Err(work);
+                }
             }
             if !accurate {
                 // active inequality rows that cannot be met together with the rest (their

@@ -15,9 +15,10 @@
 //! Each QP is first tried as one equality-constrained KKT system for a guess of its active set
 //! (module `active_set`): the previous solution's, or for the first solve the rows active or
 //! violated at d = 0. That result is returned only when it passes the QP's KKT test at
-//! Clarabel's tolerances (`by_active_set` in the solution), otherwise Clarabel solves the QP. Within an SQP solve consecutive QPs often
-//! share their active set, and one sparse factorization then replaces an interior-point solve
-//! of 10-20. `QpSettings::active_set_max_factorizations = 0` switches this off.
+//! Clarabel's tolerances (`by_active_set` in the solution), otherwise Clarabel solves the QP.
+//! Within an SQP solve consecutive QPs often share their active set, and one sparse
+//! factorization then replaces an interior-point solve of 10-20.
+//! `QpSettings::active_set_max_factorizations = 0` switches this off.
 
 use std::time::Instant;
 
@@ -165,13 +166,13 @@ pub struct QpSettings {
     /// Most passes of the active-set shortcut per QP (default 12; 0 switches the shortcut
     /// off, so that Clarabel solves every QP). A pass solves the KKT system of one active-set
     /// guess, by a new factorization or, when the guess differs from the last factorized one
-    /// in at most four rows, by a low-rank update of that factorization. The QP is first solved as one
-    /// equality-constrained KKT system for the active set of the previous solution (for the
-    /// first solve: the rows with b ≤ 0, active or violated at d = 0), and the result is
-    /// accepted only when it satisfies the QP's KKT conditions to `tol_feas` and `tol_gap`
-    /// (then it is the QP's minimizer, unique when P is positive definite); a failed check
-    /// updates the guess (primal-dual active-set rule) up to this many passes in all, ending
-    /// early when the guesses cycle, then Clarabel solves the QP.
+    /// in at most four rows, by a low-rank update of that factorization. The QP is first
+    /// solved as one equality-constrained KKT system for the active set of the previous
+    /// solution (for the first solve: the rows with b ≤ 0, active or violated at d = 0), and
+    /// the result is accepted only when it satisfies the QP's KKT conditions to `tol_feas`
+    /// and `tol_gap` (then it is the QP's minimizer, unique when P is positive definite); a
+    /// failed check updates the guess (primal-dual active-set rule) up to this many passes in
+    /// all, ending early when the guesses cycle, then Clarabel solves the QP.
     pub active_set_max_factorizations: u32,
     /// Most passes of the shortcut once it has failed on
     /// [`ACTIVE_SET_FAILURE_STREAK`] QPs in a row (default 2, at most
@@ -405,15 +406,11 @@ impl QpSolver {
                     shortcut_time_s = t0.elapsed().as_secs_f64();
                     if w.ill_conditioned && defer_ill_conditioned {
                         return QpSolution {
-                            status: QpStatus::NumericalError,
-                            x: vec![0.0; self.n],
-                            z: vec![0.0; self.a.m],
-                            iterations: 0,
                             kkt_factorizations,
                             kkt_updates,
-                            by_active_set: false,
                             setup_time_s: 0.0,
                             solve_time_s: shortcut_time_s,
+                            ..fail(QpStatus::NumericalError)
                         };
                     }
                 }

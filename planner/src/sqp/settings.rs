@@ -82,10 +82,12 @@ pub struct SqpSettings {
     /// the previous iteration's P positive definite) before growing by 8 (default true; false
     /// is IPOPT's rule, 8·δ_last/3 next). Along the singular arc the smallest shift that works
     /// stays near δ_last, so IPOPT's rule accepts about 2.7·δ_last every few iterations: a
-    /// larger proximal term and shorter steps. Measured (paper scenario, spline guess, one run
-    /// each, true against false): minimum time N = 50 44 against 61 SQP iterations, N = 200
-    /// 40 against 62, safe formulation 47 `converged` against 91 `acceptable`; joint N = 200
-    /// 59 against 64.
+    /// larger proximal term and shorter steps. Measured (paper scenario, 3 runs each, true
+    /// against false): from the spline guess minimum time N = 50 44 against 61 SQP
+    /// iterations, N = 200 40 against 62, safe formulation 47 `converged` against 91
+    /// `acceptable`; joint N = 200 59 against 64 iterations but 0.98-1.03 against 0.91-0.96 s
+    /// (one QP more goes to Clarabel); from the linear guess mixed (minimum time N = 80 115
+    /// against 59 iterations, N = 120 39 against 51).
     pub shift_retry_last: bool,
     /// Largest shift (default 1e10); beyond it the iteration falls back to the
     /// block-eigenvalue convexification.
