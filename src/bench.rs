@@ -865,7 +865,8 @@ shortcut solved by a low-rank update of its last factorization instead of a new 
 tests** (positive-definiteness tests of the QP's Hessian P in the shift search, one sparse \
 LDL factorization of P each, passed or not) and **ms / factorization** (QP solve time over \
 QP IP iterations plus active-set factorizations: each is about one sparse LDL \
-factorization; the updates' time is in it too) are of the last SQP solve. The split is in % of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \
+factorization; the updates' time is in it too) are of the last SQP solve. The split is in \
+% of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \
 convexification and its positive-definiteness tests; **QP setup** QP assembly and Clarabel \
 setup/update; **QP solve** Clarabel; **line search** its function evaluations (its \
 second-order-correction QPs are under QP setup / solve); **other SQP** the rest of the last \

@@ -213,6 +213,12 @@ fn bench_help_lists_the_sweep_options() {
     ] {
         assert!(out.contains(option), "bench --help lacks {option}:\n{out}");
     }
+    // the help lists bench.csv's columns as the command writes them (its text is kept by
+    // hand beside `CSV_COLUMNS`)
+    assert!(
+        out.contains(BENCH_CSV_HEADER),
+        "bench --help lists other CSV columns than {BENCH_CSV_HEADER}:\n{out}"
+    );
 }
 
 #[test]
