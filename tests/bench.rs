@@ -96,8 +96,10 @@ fn bench_writes_markdown_and_csv_tables() {
             num(row, "active_set_factorizations") >= by_active_set,
             "{row:?}"
         );
-        // every exact-Hessian iteration tests P + δI at least once
-        assert!(num(row, "pd_tests") >= 1.0, "{row:?}");
+        // a count (the iterations whose step passed the inertia test of the shortcut's KKT
+        // matrix need no test of P + δI, so it may be 0)
+        let pd = num(row, "pd_tests");
+        assert!(pd >= 0.0 && pd.fract() == 0.0, "{row:?}");
         // the split adds up to the plan's wall time
         let split: f64 = [
             "deriv_time_s",

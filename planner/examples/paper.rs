@@ -28,7 +28,8 @@ fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
 /// file), COARSE, MAXIT, RHO, RHOMAX, ERAD, QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1),
 /// FILTER (0|1), ASMAX (active-set passes per QP, 0 = off), ASFAIL (the same after a failed
 /// shortcut streak), RETRY0 (0|1: try the exact Hessian first in every iteration), RETRYLAST
-/// (0|1: retry the last iteration's shift after a smaller one failed).
+/// (0|1: retry the last iteration's shift after a smaller one failed), INERTIA (0|1: the
+/// inertia test of the shortcut's KKT matrix before the positive-definiteness test of P).
 fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     let sc = match std::env::var("SCEN") {
         Ok(path) => Scenario::from_file(std::path::Path::new(&path)).map_err(|e| e.to_string())?,
@@ -77,6 +78,9 @@ fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     }
     if let Some(v) = env::<u8>("RETRYLAST")? {
         s.shift_retry_last = v != 0;
+    }
+    if let Some(v) = env::<u8>("INERTIA")? {
+        s.inertia_test = v != 0;
     }
     if let Some(v) = env("ASFAIL")? {
         s.qp.active_set_factorizations_after_failure = v;

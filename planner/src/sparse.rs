@@ -80,6 +80,19 @@ impl CscPattern {
         }
     }
 
+    /// xᵀ A x for a symmetric matrix stored as its upper triangle (square pattern).
+    pub fn quad_form(&self, nz: &[f64], x: &[f64]) -> f64 {
+        let mut s = 0.0;
+        for j in 0..self.n {
+            for p in self.colptr[j]..self.colptr[j + 1] {
+                let i = self.rowval[p];
+                let v = nz[p] * x[i] * x[j];
+                s += if i == j { v } else { 2.0 * v };
+            }
+        }
+        s
+    }
+
     /// y += Aᵀ x for the stored values `nz`.
     pub fn mul_t_add(&self, nz: &[f64], x: &[f64], y: &mut [f64]) {
         for j in 0..self.n {

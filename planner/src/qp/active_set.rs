@@ -45,6 +45,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
 
 use crate::sparse::CscPattern;
+use crate::sqp::eigen::jacobi_eigen;
 
 /// Static regularization of the KKT factorization (relative to max(1, largest |P_ii|)).
 const REG: f64 = 1e-12;
@@ -107,6 +108,11 @@ struct LowRank {
     /// LU factors of C (row-major, 2k × 2k) and its row permutation.
     lu: Vec<f64>,
     perm: Vec<usize>,
+    /// Negative eigenvalues of C (symmetric): the target matrix has as many positive
+    /// eigenvalues as the factorized one plus this count minus the changed rows
+    /// (Haynsworth's inertia additivity on [[K_f, W], [Wᵀ, −S⁻¹]], each 2 × 2 block of −S⁻¹
+    /// having one eigenvalue of each sign).
+    negative_c: usize,
 }
 
 /// LU factorization with partial pivoting of the k × k row-major matrix `a` in place; false
@@ -181,6 +187,10 @@ pub(super) struct Work {
     /// accurate as the check asks, with every row of the guess consistent: the KKT matrix is
     /// too ill-conditioned at this P.
     pub ill_conditioned: bool,
+    /// The attempt (asked to check inertia) ended because the KKT matrix of a guess has
+    /// fewer than n positive eigenvalues: P is not positive definite on the null space of the
+    /// guess's rows.
+    pub indefinite: bool,
 }
 
 /// Work vectors of [`ActiveSetKkt::products`].
@@ -304,6 +314,9 @@ impl ActiveSetKkt {
                 signs[n..].iter_mut().for_each(|s| *s = -1);
                 let settings = QDLDLSettings {
                     Dsigns: Some(signs),
+                    // no dynamic regularization: a pivot of the wrong sign stays as it is, so
+                    // the signs of D give the inertia (Sylvester's law)
+                    regularize_enable: false,
                     ..QDLDLSettings::default()
                 };
                 match QDLDLFactorisation::new(&k, Some(settings)) {
@@ -370,6 +383,23 @@ impl ActiveSetKkt {
         self.fact_current
     }
 
+    /// True when the matrix the solver represents has exactly n positive eigenvalues (as many
+    /// as P has rows): with the constraint rows of the guess linearly independent, the
+    /// reduced Hessian of P on their null space is positive definite. The factorization has
+    /// no dynamic regularization (a zero pivot fails it), so its D has the inertia of the
+    /// regularized KKT matrix whatever the pivot order.
+    fn inertia_ok(&self) -> bool {
+        let Some(f) = self.fact.as_ref() else {
+            return false;
+        };
+        if f.positive_inertia() != self.n || f.D.iter().any(|d| !d.is_finite()) {
+            return false;
+        }
+        self.update
+            .as_ref()
+            .is_none_or(|u| u.negative_c == u.rows.len())
+    }
+
     /// The low-rank update for the changed rows; None when C is nearly singular.
     fn low_rank(&mut self, a_nz: &[f64], rows: Vec<usize>) -> Option<LowRank> {
         let (n, dim) = (self.n, self.n + self.m);
@@ -401,12 +431,25 @@ impl ActiveSetKkt {
             c[(2 * i + 1) * k + 2 * i] += sigma;
             c[(2 * i + 1) * k + 2 * i + 1] -= sigma * gamma;
         }
+        // the inertia of C (symmetric up to rounding) before its LU overwrites it
+        let mut sym = [0.0; CAPACITANCE_MAX * CAPACITANCE_MAX];
+        let sym = &mut sym[..k * k];
+        for i in 0..k {
+            for j in 0..k {
+                sym[i * k + j] = 0.5 * (c[i * k + j] + c[j * k + i]);
+            }
+        }
+        let mut w = [0.0; CAPACITANCE_MAX];
+        let mut v = [0.0; CAPACITANCE_MAX * CAPACITANCE_MAX];
+        jacobi_eigen(k, sym, &mut w[..k], &mut v[..k * k]);
+        let negative_c = w[..k].iter().filter(|&&l| l < 0.0).count();
         let mut perm = vec![0; k];
         lu_factor(k, &mut c, &mut perm).then_some(LowRank {
             rows,
             y,
             lu: c,
             perm,
+            negative_c,
         })
     }
 
@@ -485,6 +528,7 @@ impl ActiveSetKkt {
         active: &mut [bool],
         max_updates: u32,
         tol: Tolerances,
+        inertia: bool,
     ) -> Result<Verified, Work> {
         let (n, m, n_eq) = (self.n, self.m, self.n_eq);
         let dim = n + m;
@@ -515,6 +559,10 @@ impl ActiveSetKkt {
             before_previous = previous.replace(active.to_vec());
             e[n_eq..].copy_from_slice(active);
             if !self.prepare(p_nz, a, a_nz, &e, &mut work) {
+                return Err(work);
+            }
+            if inertia && !self.inertia_ok() {
+                work.indefinite = true;
                 return Err(work);
             }
             for i in 0..n {
@@ -579,6 +627,10 @@ impl ActiveSetKkt {
                 // the pass is solved by a factorization after all
                 work.updates -= 1;
                 if !self.factor_counted(p_nz, a, a_nz, &e, &mut work) {
+                    return Err(work);
+                }
+                if inertia && !self.inertia_ok() {
+                    work.indefinite = true;
                     return Err(work);
                 }
             }
@@ -734,7 +786,7 @@ mod tests {
             let one_each = Work {
                 factorizations: 1,
                 updates: 1,
-                ill_conditioned: false,
+                ..Work::default()
             };
             assert_eq!(w, one_each, "the second row set must not be factorized");
             assert!(kkt.update.is_some());
@@ -752,5 +804,102 @@ mod tests {
             assert_eq!(w.updates, 1);
             assert!(kkt.update.is_none());
         }
+    }
+
+    /// The number of positive eigenvalues of the regularized KKT matrix of the rows in `e`,
+    /// from a dense symmetric eigen-decomposition.
+    fn dense_positive(
+        kkt: &ActiveSetKkt,
+        p: &CscPattern,
+        p_nz: &[f64],
+        a: &CscPattern,
+        a_nz: &[f64],
+        e: &[bool],
+    ) -> usize {
+        let (n, m) = (kkt.n, kkt.m);
+        let dim = n + m;
+        let eps = kkt.eps;
+        let mut k = vec![0.0; dim * dim];
+        for j in 0..n {
+            for q in p.colptr[j]..p.colptr[j + 1] {
+                let i = p.rowval[q];
+                k[i * dim + j] += p_nz[q];
+                if i != j {
+                    k[j * dim + i] += p_nz[q];
+                }
+            }
+            k[j * dim + j] += eps;
+            for q in a.colptr[j]..a.colptr[j + 1] {
+                let r = a.rowval[q];
+                if e[r] {
+                    k[(n + r) * dim + j] = a_nz[q];
+                    k[j * dim + n + r] = a_nz[q];
+                }
+            }
+        }
+        for r in 0..m {
+            k[(n + r) * dim + n + r] = if e[r] { -eps } else { -1.0 };
+        }
+        let mut w = vec![0.0; dim];
+        let mut v = vec![0.0; dim * dim];
+        jacobi_eigen(dim, &mut k, &mut w, &mut v);
+        w.iter().filter(|&&l| l > 0.0).count()
+    }
+
+    /// The inertia test gives the inertia of the dense eigen-decomposition after a new
+    /// factorization, and after a low-rank update (whose inertia comes from the capacitance
+    /// matrix) whenever the factorization it updates has the right inertia itself. P is
+    /// indefinite (a quarter of its diagonal −1), so whether the reduced Hessian is positive
+    /// definite depends on the rows; both answers must occur.
+    #[test]
+    fn inertia_test_matches_the_dense_eigenvalues() {
+        let (n, m, n_eq) = (12, 9, 2);
+        let (mut accepted, mut rejected) = (0, 0);
+        for seed in 1..40_u64 {
+            let (p, mut p_nz, a, a_nz) = random_qp(n, m, seed);
+            for j in (0..n).step_by(4) {
+                let q = p.colptr[j + 1] - 1; // the diagonal, last in its column
+                p_nz[q] = -1.0;
+            }
+            let mut st = seed + 7;
+            let e1: Vec<bool> = (0..m).map(|r| r < n_eq || next(&mut st) > 0.0).collect();
+            let mut e2 = e1.clone();
+            for _ in 0..3 {
+                let r = n_eq + ((next(&mut st) + 1.0) * 0.5 * (m - n_eq) as f64) as usize;
+                let r = r.min(m - 1);
+                e2[r] = !e2[r];
+            }
+            if e1 == e2 {
+                continue;
+            }
+            let mut fresh = ActiveSetKkt::new(&p, &a, n_eq);
+            let mut w = Work::default();
+            assert!(fresh.prepare(&p_nz, &a, &a_nz, &e2, &mut w));
+            let dense_ok = dense_positive(&fresh, &p, &p_nz, &a, &a_nz, &e2) == n;
+            assert_eq!(fresh.inertia_ok(), dense_ok, "seed {seed}");
+
+            let mut kkt = ActiveSetKkt::new(&p, &a, n_eq);
+            assert!(kkt.prepare(&p_nz, &a, &a_nz, &e1, &mut w));
+            assert!(kkt.prepare(&p_nz, &a, &a_nz, &e2, &mut w));
+            if kkt.update.is_none() {
+                continue; // C nearly singular: factorized instead
+            }
+            let ok = kkt.inertia_ok();
+            if ok {
+                assert!(dense_ok, "seed {seed}: an update accepted a wrong inertia");
+            }
+            if kkt.fact.as_ref().is_some_and(|f| f.positive_inertia() == n) {
+                assert_eq!(ok, dense_ok, "seed {seed}");
+            }
+            if ok {
+                accepted += 1;
+            } else {
+                rejected += 1;
+            }
+        }
+        assert!(
+            accepted > 0 && rejected > 0,
+            "{accepted} accepted, {rejected} rejected"
+        );
     }
 }

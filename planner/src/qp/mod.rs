@@ -127,6 +127,10 @@ pub enum QpStatus {
     NumericalError,
     /// The solver could not be set up (bad data).
     SetupFailed,
+    /// Only from [`QpSolver::solve_local`]: the KKT matrix of the active-set guess has the
+    /// wrong inertia (P is not positive definite on the null space of the guess's rows), so
+    /// the point it gives would not be a local minimizer.
+    Indefinite,
 }
 
 impl QpStatus {
@@ -183,6 +187,14 @@ pub struct QpSettings {
     /// a single failure instead slowed the spline-guess plan at N = 50 from 1.1 to 2.5 s (its
     /// QPs after a Clarabel solve often need several active-set updates).
     pub active_set_factorizations_after_failure: u32,
+    /// Most passes of the shortcut in [`QpSolver::solve_local`] (default 2, at most
+    /// `active_set_max_factorizations`). A local solve is the optimistic first attempt of an
+    /// SQP iteration; when it does not succeed the SQP solves the same QP convexified, with
+    /// the full budget. Measured (paper scenario, joint objective, spline guess): 2 passes
+    /// against 12, N = 50 in 28 SQP iterations both, 0.075-0.088 s against 0.083-0.131 s; N =
+    /// 200 47 against 41-42 iterations, 0.73-0.79 s against 0.95-1.11 s (12 passes spend
+    /// 9-12 factorizations on each local attempt that fails).
+    pub local_max_factorizations: u32,
 }
 
 impl Default for QpSettings {
@@ -198,6 +210,7 @@ impl Default for QpSettings {
             refine_reltol: 1e-13,
             active_set_max_factorizations: 12,
             active_set_factorizations_after_failure: 2,
+            local_max_factorizations: 2,
         }
     }
 }
@@ -220,10 +233,25 @@ pub struct QpSolution {
     pub kkt_updates: u32,
     /// True when the active-set shortcut solved the QP (a verified KKT point).
     pub by_active_set: bool,
+    /// True when the shortcut's attempt ended because the KKT matrix of its guess was too
+    /// ill-conditioned to solve to the tolerance (every row of the guess consistent,
+    /// refinement stalled above it), whatever solved the QP after it.
+    pub ill_conditioned: bool,
     /// Setup (first build or update) time, s.
     pub setup_time_s: f64,
     /// Solve time, s.
     pub solve_time_s: f64,
+}
+
+/// What [`QpSolver::solve_inner`] does when the shortcut fails.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Clarabel solves the QP.
+    Full,
+    /// Clarabel solves it unless the shortcut's KKT matrix was too ill-conditioned.
+    DeferIllConditioned,
+    /// No Clarabel solve (P may be indefinite); the shortcut checks inertia.
+    Local,
 }
 
 /// A QP with fixed sparsity, solved repeatedly with new values.
@@ -317,7 +345,7 @@ impl QpSolver {
 
     /// Solves with the given stored values (`p_nz`, `a_nz` in pattern order).
     pub fn solve(&mut self, p_nz: &[f64], q: &[f64], a_nz: &[f64], b: &[f64]) -> QpSolution {
-        self.solve_inner(p_nz, q, a_nz, b, false)
+        self.solve_inner(p_nz, q, a_nz, b, Mode::Full)
     }
 
     /// As [`QpSolver::solve`], but when the active-set shortcut finds the KKT matrix of its
@@ -329,7 +357,20 @@ impl QpSolver {
     /// a numerical error after 12-14 interior-point iterations, and the retry with a larger
     /// shift passed the shortcut.
     pub fn try_solve(&mut self, p_nz: &[f64], q: &[f64], a_nz: &[f64], b: &[f64]) -> QpSolution {
-        self.solve_inner(p_nz, q, a_nz, b, true)
+        self.solve_inner(p_nz, q, a_nz, b, Mode::DeferIllConditioned)
+    }
+
+    /// The QP with a P that need not be positive semidefinite, solved by the active-set
+    /// shortcut alone (never by Clarabel, which needs a convex QP): the result is a verified
+    /// KKT point of the QP whose KKT matrix has the inertia (n, rows, 0), so P is positive
+    /// definite on the null space of the active rows and the point is a strict local
+    /// minimizer (the second-order test of an SQP step, as IPOPT's inertia test of its KKT
+    /// matrix). Returns [`QpStatus::Indefinite`] when the inertia of a guess is wrong (a
+    /// larger Hessian shift may fix it) and [`QpStatus::NumericalError`] when the shortcut
+    /// does not find the solution (or is switched off); then the active-set guess is left
+    /// as it was, for a convex solve of the same QP.
+    pub fn solve_local(&mut self, p_nz: &[f64], q: &[f64], a_nz: &[f64], b: &[f64]) -> QpSolution {
+        self.solve_inner(p_nz, q, a_nz, b, Mode::Local)
     }
 
     fn solve_inner(
@@ -338,7 +379,7 @@ impl QpSolver {
         q: &[f64],
         a_nz: &[f64],
         b: &[f64],
-        defer_ill_conditioned: bool,
+        mode: Mode,
     ) -> QpSolution {
         let t0 = Instant::now();
         let fail = |status| QpSolution {
@@ -349,6 +390,7 @@ impl QpSolver {
             kkt_factorizations: 0,
             kkt_updates: 0,
             by_active_set: false,
+            ill_conditioned: false,
             setup_time_s: t0.elapsed().as_secs_f64(),
             solve_time_s: 0.0,
         };
@@ -360,6 +402,7 @@ impl QpSolver {
             return fail(QpStatus::SetupFailed);
         }
         let (mut kkt_factorizations, mut kkt_updates) = (0, 0);
+        let mut ill_conditioned = false;
         // time spent in a failed shortcut counts as solve time, not setup
         let mut shortcut_time_s = 0.0;
         let budget = if self.active_set_failures >= ACTIVE_SET_FAILURE_STREAK {
@@ -369,6 +412,14 @@ impl QpSolver {
         } else {
             self.settings.active_set_max_factorizations
         };
+        let budget = if mode == Mode::Local {
+            budget.min(self.settings.local_max_factorizations)
+        } else {
+            budget
+        };
+        if budget == 0 && mode == Mode::Local {
+            return fail(QpStatus::NumericalError);
+        }
         if budget > 0 {
             // first solve: the rows active or violated at d = 0 (measured, paper scenario: the
             // joint objective's first QPs, coarse and fine, then need no Clarabel solve;
@@ -384,7 +435,21 @@ impl QpSolver {
                 feas: self.settings.tol_feas,
                 gap: self.settings.tol_gap,
             };
-            match kkt.solve(&self.p, p_nz, q, &self.a, a_nz, b, active, budget - 1, tol) {
+            let local = mode == Mode::Local;
+            let saved = local.then(|| active.clone());
+            let result = kkt.solve(
+                &self.p,
+                p_nz,
+                q,
+                &self.a,
+                a_nz,
+                b,
+                active,
+                budget - 1,
+                tol,
+                local,
+            );
+            match result {
                 Ok(v) => {
                     self.active_set_failures = 0;
                     return QpSolution {
@@ -395,6 +460,7 @@ impl QpSolver {
                         kkt_factorizations: v.work.factorizations,
                         kkt_updates: v.work.updates,
                         by_active_set: true,
+                        ill_conditioned: false,
                         setup_time_s: 0.0,
                         solve_time_s: t0.elapsed().as_secs_f64(),
                     };
@@ -402,12 +468,29 @@ impl QpSolver {
                 Err(w) => {
                     kkt_factorizations = w.factorizations;
                     kkt_updates = w.updates;
-                    self.active_set_failures += 1;
+                    ill_conditioned = w.ill_conditioned;
                     shortcut_time_s = t0.elapsed().as_secs_f64();
-                    if w.ill_conditioned && defer_ill_conditioned {
+                    if let Some(saved) = saved {
+                        self.active = Some(saved);
                         return QpSolution {
                             kkt_factorizations,
                             kkt_updates,
+                            ill_conditioned: w.ill_conditioned,
+                            setup_time_s: 0.0,
+                            solve_time_s: shortcut_time_s,
+                            ..fail(if w.indefinite {
+                                QpStatus::Indefinite
+                            } else {
+                                QpStatus::NumericalError
+                            })
+                        };
+                    }
+                    self.active_set_failures += 1;
+                    if w.ill_conditioned && mode == Mode::DeferIllConditioned {
+                        return QpSolution {
+                            kkt_factorizations,
+                            kkt_updates,
+                            ill_conditioned: true,
                             setup_time_s: 0.0,
                             solve_time_s: shortcut_time_s,
                             ..fail(QpStatus::NumericalError)
@@ -498,6 +581,7 @@ impl QpSolver {
             kkt_factorizations,
             kkt_updates,
             by_active_set: false,
+            ill_conditioned,
             setup_time_s,
             solve_time_s: shortcut_time_s + t1.elapsed().as_secs_f64(),
         }
@@ -861,6 +945,51 @@ mod tests {
         assert!(!t.by_active_set && t.kkt_factorizations >= 1);
         let c = s.solve(&pnz, &q, &anz, &b);
         assert!(c.iterations > 0 && !c.by_active_set, "{c:?}");
+    }
+
+    /// A nonconvex QP whose Hessian is positive definite on the null space of its active
+    /// rows is solved locally (by the shortcut alone, no interior-point iteration) at its
+    /// local minimizer; with the row inactive the reduced Hessian is P itself, indefinite,
+    /// and the answer is `Indefinite` with the active-set guess left as it was.
+    #[test]
+    fn local_solve_accepts_reduced_convexity_only() {
+        // min ½(d₀² − d₁²) + d₀ − d₁ s.t. d₁ ≤ 1 (and d₁ ≥ −3): the minimizer on the active
+        // row d₁ = 1 is d = (−1, 1), multiplier 2
+        let pp = CscPattern::new(2, 2, &[(0, 0), (1, 1)]);
+        let ap = CscPattern::new(2, 2, &[(0, 1), (1, 1)]);
+        let (pnz, anz) = ([1.0, -1.0], [1.0, -1.0]);
+        let (q, b) = ([1.0, -1.0], [1.0, 3.0]);
+        let mut s = QpSolver::new(pp.clone(), ap.clone(), 0, QpSettings::default());
+        // the first guess is the rows with b ≤ 0: none, so d₁ is free and the KKT matrix
+        // has the inertia of P
+        let sol = s.solve_local(&pnz, &q, &anz, &b);
+        assert_eq!(sol.status, QpStatus::Indefinite, "{sol:?}");
+        assert_eq!(sol.iterations, 0);
+        assert_eq!(s.active.as_deref(), Some(&[false, false][..]));
+        // with the row active the reduced Hessian is [1]
+        s.active = Some(vec![true, false]);
+        let sol = s.solve_local(&pnz, &q, &anz, &b);
+        assert_eq!(sol.status, QpStatus::Solved, "{sol:?}");
+        assert!(sol.by_active_set && sol.iterations == 0);
+        assert!((sol.x[0] + 1.0).abs() < 1e-9 && (sol.x[1] - 1.0).abs() < 1e-9);
+        assert!((sol.z[0] - 2.0).abs() < 1e-9 && sol.z[1].abs() < 1e-12);
+        // convex (P = I) with q = (1, 0): the minimizer (−1, 0) is inside, so the second pass
+        // drops the row (its multiplier on d₁ = 1 would be −1)
+        let sol = s.solve_local(&[1.0, 1.0], &[1.0, 0.0], &anz, &b);
+        assert_eq!(sol.status, QpStatus::Solved, "{sol:?}");
+        assert_eq!(sol.kkt_factorizations + sol.kkt_updates, 2);
+        assert!((sol.x[0] + 1.0).abs() < 1e-9 && sol.x[1].abs() < 1e-9);
+        assert!(sol.z.iter().all(|v| v.abs() < 1e-12));
+        // with the shortcut off there is no local solve
+        let off = QpSettings {
+            active_set_max_factorizations: 0,
+            ..QpSettings::default()
+        };
+        let mut s = QpSolver::new(pp, ap, 0, off);
+        assert_eq!(
+            s.solve_local(&pnz, &q, &anz, &b).status,
+            QpStatus::NumericalError
+        );
     }
 
     #[test]

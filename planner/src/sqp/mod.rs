@@ -1,6 +1,6 @@
 //! Sequential quadratic programming with Clarabel QP subproblems.
 
-mod eigen;
+pub(crate) mod eigen;
 mod settings;
 mod solver;
 mod stats;

@@ -89,6 +89,16 @@ pub struct SqpSettings {
     /// (one QP more goes to Clarabel); from the linear guess mixed (minimum time N = 80 115
     /// against 59 iterations, N = 120 39 against 51).
     pub shift_retry_last: bool,
+    /// Try each iteration's QP first with the inertia test of its KKT matrix instead of the
+    /// positive-definiteness test of P (default true): the active-set shortcut solves the QP
+    /// with P = ∇²L + ρΣ∇cᵢ∇cᵢᵀ + δI for the search's shifts (no factorization of P alone)
+    /// and accepts its solution when the KKT matrix of the final guess has n positive
+    /// eigenvalues (P positive definite on the null space of the active rows) and the step
+    /// has positive curvature dᵀPd; a wrong inertia moves δ on as a failed test of P does.
+    /// When the shortcut does not solve the QP, the search goes on with the test of P from
+    /// the shift reached (P must then be positive definite: the interior-point fallback
+    /// solves convex QPs only).
+    pub inertia_test: bool,
     /// Largest shift (default 1e10); beyond it the iteration falls back to the
     /// block-eigenvalue convexification.
     pub shift_max: f64,
@@ -150,6 +160,7 @@ impl Default for SqpSettings {
             shift_min: 1e-20,
             shift_retry_zero: false,
             shift_retry_last: true,
+            inertia_test: true,
             shift_max: 1e10,
             filter: true,
             armijo: 1e-4,

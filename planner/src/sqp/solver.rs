@@ -254,6 +254,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     // constraints' complement)
     let mut al_rho = settings.al_rho;
     let mut big_shift_count = 0usize;
+    let mut local_mode = settings.inertia_test;
     #[allow(clippy::type_complexity)]
     let mut best_acceptable: Option<(f64, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = None;
     // filter entries (θ, f); θ_max and θ_min as in IPOPT, relative to the initial violation
@@ -395,6 +396,9 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         };
         let mut sol_al = None;
         let mut infeasible_qp = None;
+        // P of the step may be indefinite (accepted by the inertia test): the line search's
+        // second-order correction then uses the shortcut alone
+        let mut local_p = false;
         if settings.al_rho > 0.0 {
             // inertia correction: smallest shift δ (IPOPT's rule) that makes P positive definite
             let td = Instant::now();
@@ -414,7 +418,57 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             }
             let mut qp_tries = 0;
             stats.deriv_time_s += td.elapsed().as_secs_f64();
-            while shift <= settings.shift_max {
+            // the shift after `shift` failed (a wrong inertia or a P that is not positive
+            // definite)
+            let raise = |shift: f64| {
+                if settings.shift_retry_last && shift < shift_last {
+                    shift_last
+                } else {
+                    next_shift(shift, shift_last)
+                }
+            };
+            let mut accepted_shift = None;
+            if local_mode {
+                // the inertia of the shortcut's KKT matrix as the test (P may be indefinite)
+                while shift <= settings.shift_max {
+                    p_nz.copy_from_slice(&p_base);
+                    for &s in &ws.diag_slots {
+                        p_nz[s] += shift;
+                    }
+                    let sol = ws.qp.solve_local(&p_nz, &ev.grad, &a_nz, &b);
+                    // an ill-conditioned KKT matrix at a shift with the right inertia: a nearly
+                    // singular reduced Hessian (a singular arc), where small shifts give long
+                    // steps along the arc that the linearization does not predict; the test of
+                    // P keeps the larger shifts for the rest of the solve (measured with the
+                    // test forced on for minimum time, paper scenario, spline guess, N = 200:
+                    // `converged` in 49 SQP iterations instead of `acceptable` in 80)
+                    if sol.ill_conditioned {
+                        local_mode = false;
+                    }
+                    // a step with non-positive curvature dᵀPd or multipliers that call for the
+                    // elastic QP is left to the convexified QP below
+                    let accept = sol.status.is_usable()
+                        && !huge(&sol)
+                        && ws.p.quad_form(&p_nz, &sol.x[..n]) > 0.0;
+                    if accept {
+                        stats.add_qp(&sol);
+                        local_p = true;
+                        accepted_shift = Some(shift);
+                        sol_al = Some(sol);
+                        break;
+                    }
+                    stats.add_failed_local(&sol);
+                    match sol.status {
+                        QpStatus::Indefinite => {
+                            stats.n_inertia_fails += 1;
+                            shift = raise(shift);
+                        }
+                        // the shortcut did not solve it: the convexified QP below, from this shift
+                        _ => break,
+                    }
+                }
+            }
+            while accepted_shift.is_none() && shift <= settings.shift_max {
                 let td = Instant::now();
                 p_nz.copy_from_slice(&p_base);
                 for &s in &ws.diag_slots {
@@ -424,11 +478,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 stats.n_pd_tests += 1;
                 stats.deriv_time_s += td.elapsed().as_secs_f64();
                 if !pd {
-                    shift = if settings.shift_retry_last && shift < shift_last {
-                        shift_last
-                    } else {
-                        next_shift(shift, shift_last)
-                    };
+                    shift = raise(shift);
                     continue;
                 }
                 // P is positive definite; a QP that still fails numerically (P nearly
@@ -443,19 +493,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 rec.qp_iterations += sol.iterations;
                 qp_tries += 1;
                 if sol.status.is_usable() {
-                    shift_last = shift;
-                    rec.hessian_reg = shift;
-                    big_shift_count = if shift > settings.al_rho_raise_shift
-                        && infeas <= settings.al_rho_raise_feas
-                    {
-                        big_shift_count + 1
-                    } else {
-                        0
-                    };
-                    if big_shift_count >= 10 && al_rho < settings.al_rho_max {
-                        al_rho = (10.0 * al_rho).min(settings.al_rho_max);
-                        big_shift_count = 0;
-                    }
+                    accepted_shift = Some(shift);
                     sol_al = Some(sol);
                     break;
                 }
@@ -471,6 +509,21 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     break;
                 }
                 shift = next_shift(shift, shift_last).max(settings.shift_init);
+            }
+            if let Some(shift) = accepted_shift {
+                shift_last = shift;
+                rec.hessian_reg = shift;
+                big_shift_count = if shift > settings.al_rho_raise_shift
+                    && infeas <= settings.al_rho_raise_feas
+                {
+                    big_shift_count + 1
+                } else {
+                    0
+                };
+                if big_shift_count >= 10 && al_rho < settings.al_rho_max {
+                    al_rho = (10.0 * al_rho).min(settings.al_rho_max);
+                    big_shift_count = 0;
+                }
             }
         }
         rec.exact_hessian = sol_al.is_some();
@@ -627,9 +680,9 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                 }
                 if k == 0 && settings.second_order_correction && ft.is_finite() && th.is_finite() {
                     // second-order correction: re-solve the QP with the constraint values at z + d
-                    if let Some(zs) =
-                        ws.soc(nlp, &z, d, &ev, &p_nz, &a_nz, &mut b, &mut stats, &mut rec)
-                    {
+                    if let Some(zs) = ws.soc(
+                        nlp, &z, d, &ev, &p_nz, &a_nz, &mut b, local_p, &mut stats, &mut rec,
+                    ) {
                         let (fs, ths) = ws.merit_parts(nlp, &zs);
                         stats.n_fun_eval += 1;
                         let (ok, ftype) = accept(fs, ths, 1.0, &filter);
@@ -1430,6 +1483,7 @@ impl Workspace {
         p_nz: &[f64],
         a_nz: &[f64],
         b: &mut [f64],
+        local_p: bool,
         stats: &mut SqpStats,
         rec: &mut IterRecord,
     ) -> Option<Vec<f64>> {
@@ -1453,7 +1507,11 @@ impl Workspace {
             g[j] -= jd[self.m_eq + j];
         }
         self.fill_b(z, &c, &g, b);
-        let sol = self.qp.solve(p_nz, &ev.grad, a_nz, b);
+        let sol = if local_p {
+            self.qp.solve_local(p_nz, &ev.grad, a_nz, b)
+        } else {
+            self.qp.solve(p_nz, &ev.grad, a_nz, b)
+        };
         stats.add_qp(&sol);
         stats.line_search_qp_time_s += sol.setup_time_s + sol.solve_time_s;
         rec.qp_iterations += sol.iterations;
@@ -1615,6 +1673,7 @@ impl Workspace {
                 kkt_factorizations: sol.kkt_factorizations,
                 kkt_updates: sol.kkt_updates,
                 by_active_set: sol.by_active_set,
+                ill_conditioned: sol.ill_conditioned,
                 setup_time_s: sol.setup_time_s,
                 solve_time_s: sol.solve_time_s,
             },

@@ -108,6 +108,10 @@ pub struct SqpStats {
     /// Positive-definiteness tests of the QP's P in the Hessian-shift search (one sparse
     /// LDLᵀ of P + δI each, passed or not).
     pub n_pd_tests: u64,
+    /// QPs of the inertia test (`SqpSettings::inertia_test`) whose KKT matrix had the wrong
+    /// inertia at the shift tried (each one shortcut factorization, counted in
+    /// `n_kkt_factorizations` too).
+    pub n_inertia_fails: u64,
     /// Function evaluations (objective + constraints).
     pub n_fun_eval: usize,
     /// Derivative evaluations (gradient + Jacobian + Hessian).
@@ -130,6 +134,15 @@ pub struct SqpStats {
 
 impl SqpStats {
     /// Counts one QP solve: its interior-point iterations and its setup and solve times.
+    /// Counts the work of a local QP attempt that did not give the step (wrong inertia or
+    /// no verified solution): its factorizations and time, not a QP solve.
+    pub(crate) fn add_failed_local(&mut self, sol: &crate::qp::QpSolution) {
+        self.n_kkt_factorizations += u64::from(sol.kkt_factorizations);
+        self.n_kkt_updates += u64::from(sol.kkt_updates);
+        self.qp_setup_time_s += sol.setup_time_s;
+        self.qp_solve_time_s += sol.solve_time_s;
+    }
+
     pub(crate) fn add_qp(&mut self, sol: &crate::qp::QpSolution) {
         self.n_qp += 1;
         self.n_qp_iter += u64::from(sol.iterations);
