@@ -93,6 +93,10 @@ pub(super) struct ActiveSetKkt {
     eps: f64,
     /// The low-rank update to the rows whose status changed since the factorization.
     update: Option<LowRank>,
+    /// QDLDL's dynamic regularization (a pivot of the wrong sign or below 1e-12 replaced by
+    /// ±1e-7) in the factorization: on, except in tests of the inertia, where the signs of
+    /// D must be the exact inertia of the matrix.
+    dynamic_regularization: bool,
 }
 
 /// K_t = K_f + W S Wᵀ: the target matrix as a low-rank change of the factorized one. Each
@@ -262,6 +266,7 @@ impl ActiveSetKkt {
             fact_current: false,
             eps: 0.0,
             update: None,
+            dynamic_regularization: true,
         }
     }
 
@@ -314,9 +319,7 @@ impl ActiveSetKkt {
                 signs[n..].iter_mut().for_each(|s| *s = -1);
                 let settings = QDLDLSettings {
                     Dsigns: Some(signs),
-                    // no dynamic regularization: a pivot of the wrong sign stays as it is, so
-                    // the signs of D give the inertia (Sylvester's law)
-                    regularize_enable: false,
+                    regularize_enable: self.dynamic_regularization,
                     ..QDLDLSettings::default()
                 };
                 match QDLDLFactorisation::new(&k, Some(settings)) {
@@ -385,19 +388,22 @@ impl ActiveSetKkt {
 
     /// True when the matrix the solver represents has exactly n positive eigenvalues (as many
     /// as P has rows): with the constraint rows of the guess linearly independent, the
-    /// reduced Hessian of P on their null space is positive definite. The factorization has
-    /// no dynamic regularization (a zero pivot fails it), so its D has the inertia of the
-    /// regularized KKT matrix whatever the pivot order.
+    /// reduced Hessian of P on their null space is positive definite. With a low-rank update
+    /// the count is the factorization's plus the negative eigenvalues of C minus the changed
+    /// rows. A factorization in which QDLDL corrected a pivot of the wrong sign (dynamic
+    /// regularization, on outside tests) does not tell the inertia and counts as wrong: the
+    /// test is conservative, never accepting a wrong inertia.
     fn inertia_ok(&self) -> bool {
         let Some(f) = self.fact.as_ref() else {
             return false;
         };
-        if f.positive_inertia() != self.n || f.D.iter().any(|d| !d.is_finite()) {
+        if f.regularize_count() != 0 || f.D.iter().any(|d| !d.is_finite()) {
             return false;
         }
-        self.update
-            .as_ref()
-            .is_none_or(|u| u.negative_c == u.rows.len())
+        match &self.update {
+            None => f.positive_inertia() == self.n,
+            Some(u) => f.positive_inertia() + u.negative_c == self.n + u.rows.len(),
+        }
     }
 
     /// The low-rank update for the changed rows; None when C is nearly singular.
@@ -846,11 +852,11 @@ mod tests {
         w.iter().filter(|&&l| l > 0.0).count()
     }
 
-    /// The inertia test gives the inertia of the dense eigen-decomposition after a new
-    /// factorization, and after a low-rank update (whose inertia comes from the capacitance
-    /// matrix) whenever the factorization it updates has the right inertia itself. P is
-    /// indefinite (a quarter of its diagonal −1), so whether the reduced Hessian is positive
-    /// definite depends on the rows; both answers must occur.
+    /// Without dynamic regularization the inertia test gives the inertia of the dense
+    /// eigen-decomposition, after a new factorization and after a low-rank update (whose
+    /// inertia comes from the capacitance matrix); with it (as in the solver) it never
+    /// accepts a wrong inertia. P is indefinite (a quarter of its diagonal −1), so whether
+    /// the reduced Hessian is positive definite depends on the rows; both answers must occur.
     #[test]
     fn inertia_test_matches_the_dense_eigenvalues() {
         let (n, m, n_eq) = (12, 9, 2);
@@ -872,25 +878,26 @@ mod tests {
             if e1 == e2 {
                 continue;
             }
-            let mut fresh = ActiveSetKkt::new(&p, &a, n_eq);
             let mut w = Work::default();
+            let mut regularized = ActiveSetKkt::new(&p, &a, n_eq);
+            assert!(regularized.prepare(&p_nz, &a, &a_nz, &e2, &mut w));
+            let dense_ok = dense_positive(&regularized, &p, &p_nz, &a, &a_nz, &e2) == n;
+            assert!(!regularized.inertia_ok() || dense_ok, "seed {seed}");
+
+            let mut fresh = ActiveSetKkt::new(&p, &a, n_eq);
+            fresh.dynamic_regularization = false;
             assert!(fresh.prepare(&p_nz, &a, &a_nz, &e2, &mut w));
-            let dense_ok = dense_positive(&fresh, &p, &p_nz, &a, &a_nz, &e2) == n;
             assert_eq!(fresh.inertia_ok(), dense_ok, "seed {seed}");
 
             let mut kkt = ActiveSetKkt::new(&p, &a, n_eq);
+            kkt.dynamic_regularization = false;
             assert!(kkt.prepare(&p_nz, &a, &a_nz, &e1, &mut w));
             assert!(kkt.prepare(&p_nz, &a, &a_nz, &e2, &mut w));
             if kkt.update.is_none() {
                 continue; // C nearly singular: factorized instead
             }
             let ok = kkt.inertia_ok();
-            if ok {
-                assert!(dense_ok, "seed {seed}: an update accepted a wrong inertia");
-            }
-            if kkt.fact.as_ref().is_some_and(|f| f.positive_inertia() == n) {
-                assert_eq!(ok, dense_ok, "seed {seed}");
-            }
+            assert_eq!(ok, dense_ok, "seed {seed}");
             if ok {
                 accepted += 1;
             } else {
