@@ -29,7 +29,8 @@ fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
 /// FILTER (0|1), ASMAX (active-set passes per QP, 0 = off), ASFAIL (the same after a failed
 /// shortcut streak), RETRY0 (0|1: try the exact Hessian first in every iteration), RETRYLAST
 /// (0|1: retry the last iteration's shift after a smaller one failed), INERTIA (0|1: the
-/// inertia test of the shortcut's KKT matrix before the positive-definiteness test of P).
+/// inertia test of the shortcut's KKT matrix before the positive-definiteness test of P; the
+/// planner keeps it off for objectives without an energy term whatever this says).
 fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     let sc = match std::env::var("SCEN") {
         Ok(path) => Scenario::from_file(std::path::Path::new(&path)).map_err(|e| e.to_string())?,

@@ -438,9 +438,10 @@ fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, Pla
     let mut settings = opts.sqp.clone().unwrap_or_else(|| sqp_settings_from(sc));
     // without an energy term the thrust enters the Lagrangian linearly: its reduced Hessian is
     // singular along singular arcs, and the inertia test's small shifts give long steps along
-    // them (measured, paper scenario, minimum time, spline guess, with the test on: N = 50 in
-    // 35-53 SQP iterations against 40 with the test of P, N = 80 and 200 `acceptable` in
-    // 62-172 against `converged` in 39-47)
+    // them that the linearization does not predict (measured with the test on, a temporary
+    // switch, paper scenario, minimum time, spline guess: N = 50 in 35-53 SQP iterations
+    // against 40 with the test of P, N = 80 and 200 `acceptable` in 62-172 iterations against
+    // `converged` in 39-47)
     settings.inertia_test &= w.1 > 0.0;
     let (vehicle_radius, margin) = match formulation {
         Formulation::Safe => (sc.hull.circumradius_m(), sc.planner.margin_m),

@@ -90,14 +90,21 @@ pub struct SqpSettings {
     /// against 59 iterations, N = 120 39 against 51).
     pub shift_retry_last: bool,
     /// Try each iteration's QP first with the inertia test of its KKT matrix instead of the
-    /// positive-definiteness test of P (default true): the active-set shortcut solves the QP
-    /// with P = ∇²L + ρΣ∇cᵢ∇cᵢᵀ + δI for the search's shifts (no factorization of P alone)
-    /// and accepts its solution when the KKT matrix of the final guess has n positive
-    /// eigenvalues (P positive definite on the null space of the active rows) and the step
-    /// has positive curvature dᵀPd; a wrong inertia moves δ on as a failed test of P does.
-    /// When the shortcut does not solve the QP, the search goes on with the test of P from
-    /// the shift reached (P must then be positive definite: the interior-point fallback
-    /// solves convex QPs only).
+    /// positive-definiteness test of P (default true; the planner keeps it only for
+    /// objectives with an energy term, see `planner::plan`): the active-set shortcut solves
+    /// the QP with P = ∇²L + ρΣ∇cᵢ∇cᵢᵀ + δI for the search's shifts (no factorization of P
+    /// alone) and its solution is the step when the KKT matrix of the final guess has n
+    /// positive eigenvalues (P positive definite on the null space of the active rows, as
+    /// IPOPT's test of its KKT matrix) and the step has positive curvature dᵀPd; a wrong
+    /// inertia moves δ on as a failed test of P does. When the shortcut does not solve the QP
+    /// in `QpSettings::local_max_factorizations` passes, the search goes on with the test of
+    /// P from the shift reached (P must then be positive definite: the interior-point
+    /// fallback solves convex QPs only); an ill-conditioned KKT matrix turns the inertia test
+    /// off for the rest of the solve. Measured (paper scenario, joint objective, `auv bench`
+    /// node sweep, 3 runs each, against the parent commit): the same J at every N, from the
+    /// spline guess 42 → 28 SQP iterations and 0.094 → 0.075 s at N = 50, 59 → 47 and 1.04 →
+    /// 0.68 s at N = 200, 51 → 7 and 80 → 24 positive-definiteness tests; from the linear
+    /// guess 1.0-1.2× faster.
     pub inertia_test: bool,
     /// Largest shift (default 1e10); beyond it the iteration falls back to the
     /// block-eigenvalue convexification.

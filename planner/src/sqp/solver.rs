@@ -9,7 +9,11 @@
 //! 2. P = ∇²L(z, y) + ρ Σ ∇cᵢ∇cᵢᵀ (equalities, active inequalities and bounds) + δ I, with the
 //!    smallest shift δ (IPOPT's inertia-correction rule, tested by a sparse LDLᵀ) that makes P
 //!    positive definite; ρ is raised ×10 (to `al_rho_max`) when near-feasible iterations keep
-//!    needing a large δ. If no δ works: the block-eigenvalue convexification of ∇²L.
+//!    needing a large δ. If no δ works: the block-eigenvalue convexification of ∇²L. With
+//!    `inertia_test`, each δ of the search is first tested by the active-set shortcut's KKT
+//!    matrix instead (P positive definite on the null space of the active rows), and its
+//!    verified solution is the step; the test of P takes over when the shortcut does not
+//!    solve the QP.
 //! 3. QP  min ½dᵀPd + ∇fᵀd  s.t.  c + J_eq d = 0,  g + J_in d ≤ 0,  lb ≤ z + d ≤ ub
 //!    (Clarabel). If it is infeasible, fails, or needs multipliers above
 //!    `elastic_switch_multiplier` (a nearly inconsistent linearization): the elastic QP, with
@@ -440,8 +444,9 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                     // singular reduced Hessian (a singular arc), where small shifts give long
                     // steps along the arc that the linearization does not predict; the test of
                     // P keeps the larger shifts for the rest of the solve (measured with the
-                    // test forced on for minimum time, paper scenario, spline guess, N = 200:
-                    // `converged` in 49 SQP iterations instead of `acceptable` in 80)
+                    // test forced on for minimum time by a temporary switch, 12 local passes,
+                    // paper scenario, spline guess, N = 200: `converged` in 49 SQP iterations
+                    // instead of `acceptable` in 80; the joint objective never meets it)
                     if sol.ill_conditioned {
                         local_mode = false;
                     }
