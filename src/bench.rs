@@ -856,7 +856,8 @@ Every configuration is planned `runs` times with `planner::plan` (as `auv plan` 
 from the run of median time (the faster middle one for an even count). **status** lists \
 every run's status (in bold when one did not succeed: not `converged` or `acceptable`). \
 **SQP iterations** is the plan's total, written total (earlier + last) when the plan ran \
-more than one SQP solve (the coarse warm start of objectives with an energy term; earlier \
+more than one SQP solve (the coarse warm start of objectives with an energy term and of \
+minimum time from the linear guess; earlier \
 rounds of the safe formulation). **QP solves**, **by active set** (QPs answered by \
 the active-set shortcut, a single KKT solve verified at Clarabel's tolerances), **QP IP \
 iterations** (Clarabel interior-point iterations), **active-set factorizations** (KKT \

@@ -168,9 +168,9 @@ pub struct PlannerSpec {
     /// sparse.
     pub segments: usize,
     /// LG points of a first, single-segment solve from the initial guess whose solution then
-    /// warm-starts the full problem (a two-level mesh; default 10, 0 = off; used only for
-    /// objectives with an energy term (w2 > 0), and ignored when not smaller than `nodes` or
-    /// when the guess is read from a file).
+    /// warm-starts the full problem (a two-level mesh; default 10, 0 = off; used for
+    /// objectives with an energy term (w2 > 0) and for minimum time from the linear guess,
+    /// and ignored when not smaller than `nodes` or when the guess is read from a file).
     pub coarse_nodes: usize,
     /// SQP iteration limit (default 300).
     pub max_iter: usize,

@@ -526,7 +526,8 @@ pub fn plan_setup(sc: &Scenario, opts: &PlanOptions) -> Result<PlanSetup, Planne
 /// nearest LG point at the two ends).
 ///
 /// This is the point the fine solve of [`plan()`] starts from when the coarse warm-start
-/// stage is off (`coarse_nodes` 0, a min-time objective, or a guess file); with the coarse
+/// stage is off (`coarse_nodes` 0, a min-time objective from the spline guess, or a guess
+/// file); with the coarse
 /// stage on, the fine solve starts from the coarse solution instead, which this function
 /// does not compute. Read back as a guess file (same mesh), it reproduces the same LG-point
 /// values; for K > 1 segments the inner segment start states, which the rows do not hold,
@@ -577,11 +578,21 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     // basin of a good local optimum; its continuous solution is the full problem's guess
     let coarse = opts.coarse_nodes.unwrap_or(sc.planner.coarse_nodes);
     let mut coarse_iterations = 0;
-    // Only for objectives with an energy term: a min-time plan's bang-bang thrust is poorly
-    // represented on 10 LG points, and the coarse path cuts obstacles by up to 1-2 m between
-    // nodes, so the fine solve restarts far from feasible (measured on the paper scenario: the
-    // coarse start ends at a worse local optimum, 55.1 s instead of 53.3 s).
-    let g = if coarse >= 3 && coarse < nodes && w.1 > 0.0 && !matches!(choice, GuessChoice::File(_))
+    // For objectives with an energy term, and for minimum time from the linear guess only: a
+    // min-time plan's bang-bang thrust is poorly represented on 10 LG points, and the coarse
+    // path cuts obstacles by up to 1-2 m between nodes, so from the spline guess the fine
+    // solve ends at a worse local optimum (measured, paper scenario: 55.0 s instead of 53.3 s
+    // at N = 50; at N = 200 3.0 s instead of 1.3 s of solve time). The linear guess runs
+    // through the obstacles' centres, where the fine solve alone creeps (elastic steps, see
+    // docs/NUMERICS.md) and fails at N = 20 and 30 and in every random obstacle field of
+    // `auv bench`; with the coarse start it converges at every N of the paper scenario's node
+    // sweep and in 4 of the 5 fields, 1.3-16× faster, at a tf from 1.2 % below to 1.7 % above
+    // the fine solve's own (N = 50: 55.89 s in 0.59 s against 54.95 s in 8.8 s)
+    let coarse_wanted = w.1 > 0.0 || matches!(choice, GuessChoice::Linear);
+    let g = if coarse >= 3
+        && coarse < nodes
+        && coarse_wanted
+        && !matches!(choice, GuessChoice::File(_))
     {
         let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
         match coarse_guess(sc, w, obstacles, formulation, coarse, &g, &settings)? {

@@ -102,6 +102,39 @@ fn min_time_from_the_linear_guess() {
     min_time_from(GuessChoice::Linear);
 }
 
+/// Minimum time from the linear guess on the coarser meshes, where the fine solve alone stalls
+/// in elastic steps near the obstacles' centres (`max_iterations` at N = 20 and 30): the coarse
+/// warm start makes it converge.
+#[test]
+fn min_time_from_the_linear_guess_converges_on_coarse_meshes() {
+    let sc = Scenario::paper();
+    for (nodes, segments) in [(20, 2), (30, 3)] {
+        let opts = PlanOptions {
+            nodes: Some(nodes),
+            segments: Some(segments),
+            ..paper_opts("min-time", GuessChoice::Linear)
+        };
+        let p = plan(&sc, &opts).expect("plan");
+        assert!(
+            p.status.is_success(),
+            "N = {nodes}: status {} after {} iterations",
+            p.status,
+            p.iterations
+        );
+        assert!(p.max_violation <= 1e-6, "N = {nodes}: {}", p.max_violation);
+        assert!(
+            p.min_clearance_nodes_m >= -1e-6,
+            "N = {nodes}: {}",
+            p.min_clearance_nodes_m
+        );
+        assert!(
+            (52.5..=57.0).contains(&p.tf_s),
+            "N = {nodes}: tf {}",
+            p.tf_s
+        );
+    }
+}
+
 /// Bad requests are errors that name the field, not panics.
 #[test]
 fn unknown_objective_and_bad_nodes_are_errors() {
