@@ -635,7 +635,8 @@ def main(argv=None) -> int:
     ap.add_argument("--keep-tmp", action="store_true", help="keep the guess files and our plans")
     ap.add_argument("--no-ours", action="store_true", help="IPOPT only")
     ap.add_argument("--no-coarse-rows", action="store_true",
-                    help="skip our default path with the coarse warm start (objectives with w2 > 0)")
+                    help="skip our default path with the coarse warm start (objectives with w2 > 0, "
+                         "and minimum time from the linear guess)")
     ap.add_argument("--check", action="store_true",
                     help="also evaluate our final plan in this NLP and restart IPOPT from it")
     a = ap.parse_args(argv)
@@ -683,7 +684,10 @@ def main(argv=None) -> int:
                     if a.check and ours:
                         checks.append(check_row(gpm, ours[-1], a, tag))
                         print("  check:", checks[-1], flush=True)
-                    if w[1] > 0.0 and not a.no_ours and not a.no_coarse_rows and guess in ("linear", "spline"):
+                    # the planner's rule: the coarse stage for objectives with an energy term and
+                    # for minimum time from the linear guess
+                    wants_coarse = w[1] > 0.0 or guess == "linear"
+                    if wants_coarse and not a.no_ours and not a.no_coarse_rows and guess in ("linear", "spline"):
                         coarse = sc.planner["coarse_nodes"] or 10
                         oc = [
                             run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
@@ -846,7 +850,8 @@ def report(name, a, rows, coarse_rows, checks, cmd, clearance) -> str:
     if coarse_rows:
         out += [
             "",
-            "Our default path for objectives with an energy term: the coarse warm-start solve "
+            "Our default path for objectives with an energy term and for minimum time from the "
+            "linear guess: the coarse warm-start solve "
             "first (`--guess linear|spline`, `--coarse-nodes` as shown), then the fine solve; "
             "time and iterations include the coarse stage. IPOPT columns repeated from the row "
             "above (no coarse stage) for the ratio.",
