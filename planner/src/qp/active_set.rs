@@ -112,11 +112,23 @@ struct LowRank {
     /// LU factors of C (row-major, 2k × 2k) and its row permutation.
     lu: Vec<f64>,
     perm: Vec<usize>,
-    /// Negative eigenvalues of C (symmetric): the target matrix has as many positive
-    /// eigenvalues as the factorized one plus this count minus the changed rows
-    /// (Haynsworth's inertia additivity on [[K_f, W], [Wᵀ, −S⁻¹]], each 2 × 2 block of −S⁻¹
-    /// having one eigenvalue of each sign).
-    negative_c: usize,
+    /// C symmetrized (row-major, 2k × 2k), kept for its inertia (see [`LowRank::negative_c`]).
+    c_sym: [f64; CAPACITANCE_MAX * CAPACITANCE_MAX],
+}
+
+impl LowRank {
+    /// Negative eigenvalues of C: the target matrix has as many positive eigenvalues as the
+    /// factorized one plus this count minus the changed rows (Haynsworth's inertia additivity
+    /// on [[K_f, W], [Wᵀ, −S⁻¹]], each 2 × 2 block of −S⁻¹ having one eigenvalue of each sign).
+    /// Computed only when the inertia is asked for.
+    fn negative_c(&self) -> usize {
+        let k = 2 * self.rows.len();
+        let mut a = self.c_sym;
+        let mut w = [0.0; CAPACITANCE_MAX];
+        let mut v = [0.0; CAPACITANCE_MAX * CAPACITANCE_MAX];
+        jacobi_eigen(k, &mut a[..k * k], &mut w[..k], &mut v[..k * k]);
+        w[..k].iter().filter(|&&l| l < 0.0).count()
+    }
 }
 
 /// LU factorization with partial pivoting of the k × k row-major matrix `a` in place; false
@@ -402,7 +414,7 @@ impl ActiveSetKkt {
         }
         match &self.update {
             None => f.positive_inertia() == self.n,
-            Some(u) => f.positive_inertia() + u.negative_c == self.n + u.rows.len(),
+            Some(u) => f.positive_inertia() + u.negative_c() == self.n + u.rows.len(),
         }
     }
 
@@ -437,25 +449,20 @@ impl ActiveSetKkt {
             c[(2 * i + 1) * k + 2 * i] += sigma;
             c[(2 * i + 1) * k + 2 * i + 1] -= sigma * gamma;
         }
-        // the inertia of C (symmetric up to rounding) before its LU overwrites it
-        let mut sym = [0.0; CAPACITANCE_MAX * CAPACITANCE_MAX];
-        let sym = &mut sym[..k * k];
+        // C (symmetric up to rounding) for its inertia, before its LU overwrites it
+        let mut c_sym = [0.0; CAPACITANCE_MAX * CAPACITANCE_MAX];
         for i in 0..k {
             for j in 0..k {
-                sym[i * k + j] = 0.5 * (c[i * k + j] + c[j * k + i]);
+                c_sym[i * k + j] = 0.5 * (c[i * k + j] + c[j * k + i]);
             }
         }
-        let mut w = [0.0; CAPACITANCE_MAX];
-        let mut v = [0.0; CAPACITANCE_MAX * CAPACITANCE_MAX];
-        jacobi_eigen(k, sym, &mut w[..k], &mut v[..k * k]);
-        let negative_c = w[..k].iter().filter(|&&l| l < 0.0).count();
         let mut perm = vec![0; k];
         lu_factor(k, &mut c, &mut perm).then_some(LowRank {
             rows,
             y,
             lu: c,
             perm,
-            negative_c,
+            c_sym,
         })
     }
 

@@ -470,30 +470,27 @@ impl QpSolver {
                     kkt_updates = w.updates;
                     ill_conditioned = w.ill_conditioned;
                     shortcut_time_s = t0.elapsed().as_secs_f64();
-                    if let Some(saved) = saved {
+                    // the answers without a Clarabel solve
+                    let early = if let Some(saved) = saved {
                         self.active = Some(saved);
+                        Some(if w.indefinite {
+                            QpStatus::Indefinite
+                        } else {
+                            QpStatus::NumericalError
+                        })
+                    } else {
+                        self.active_set_failures += 1;
+                        (w.ill_conditioned && mode == Mode::DeferIllConditioned)
+                            .then_some(QpStatus::NumericalError)
+                    };
+                    if let Some(status) = early {
                         return QpSolution {
                             kkt_factorizations,
                             kkt_updates,
-                            ill_conditioned: w.ill_conditioned,
+                            ill_conditioned,
                             setup_time_s: 0.0,
                             solve_time_s: shortcut_time_s,
-                            ..fail(if w.indefinite {
-                                QpStatus::Indefinite
-                            } else {
-                                QpStatus::NumericalError
-                            })
-                        };
-                    }
-                    self.active_set_failures += 1;
-                    if w.ill_conditioned && mode == Mode::DeferIllConditioned {
-                        return QpSolution {
-                            kkt_factorizations,
-                            kkt_updates,
-                            ill_conditioned: true,
-                            setup_time_s: 0.0,
-                            solve_time_s: shortcut_time_s,
-                            ..fail(QpStatus::NumericalError)
+                            ..fail(status)
                         };
                     }
                 }

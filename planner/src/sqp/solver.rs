@@ -435,10 +435,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             if local_mode {
                 // the inertia of the shortcut's KKT matrix as the test (P may be indefinite)
                 while shift <= settings.shift_max {
-                    p_nz.copy_from_slice(&p_base);
-                    for &s in &ws.diag_slots {
-                        p_nz[s] += shift;
-                    }
+                    ws.shifted(&p_base, shift, &mut p_nz);
                     let sol = ws.qp.solve_local(&p_nz, &ev.grad, &a_nz, &b);
                     // an ill-conditioned KKT matrix at a shift with the right inertia: a nearly
                     // singular reduced Hessian (a singular arc), where small shifts give long
@@ -475,10 +472,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             }
             while accepted_shift.is_none() && shift <= settings.shift_max {
                 let td = Instant::now();
-                p_nz.copy_from_slice(&p_base);
-                for &s in &ws.diag_slots {
-                    p_nz[s] += shift;
-                }
+                ws.shifted(&p_base, shift, &mut p_nz);
                 let pd = ws.pd.is_positive_definite(&p_nz);
                 stats.n_pd_tests += 1;
                 stats.deriv_time_s += td.elapsed().as_secs_f64();
@@ -943,10 +937,7 @@ pub fn first_qp<P: Nlp + ?Sized>(
         );
         let mut shift = 0.0;
         while shift <= settings.shift_max {
-            p_nz.copy_from_slice(&p_base);
-            for &s in &ws.diag_slots {
-                p_nz[s] += shift;
-            }
+            ws.shifted(&p_base, shift, &mut p_nz);
             if ws.pd.is_positive_definite(&p_nz) {
                 found = Some(shift);
                 break;
@@ -1300,6 +1291,14 @@ impl Workspace {
     /// t–t entry shared equally among the B blocks) has its eigenvalues mapped to
     /// max(|λ|, δ); the sum of these positive definite pieces is positive definite and keeps
     /// the arrow sparsity.
+    /// `p_nz` = `p_base` + `shift` I (values in P's pattern).
+    fn shifted(&self, p_base: &[f64], shift: f64, p_nz: &mut [f64]) {
+        p_nz.copy_from_slice(p_base);
+        for &s in &self.diag_slots {
+            p_nz[s] += shift;
+        }
+    }
+
     fn convexify(&self, hess_vals: &[f64], delta: f64, p_nz: &mut [f64]) {
         p_nz.iter_mut().for_each(|v| *v = 0.0);
         for (k, &v) in hess_vals.iter().enumerate() {
