@@ -305,15 +305,36 @@ mod tests {
         assert!(g[0] > 0.9 / 3.0, "{g:?}");
     }
 
+    /// The distance from (x, y) to the ellipse's boundary by dense sampling of the angle, then
+    /// a golden-section refinement between the best sample's neighbours (near the boundary
+    /// the samples' spacing alone, about 1e-4 m, would over-estimate a distance of 3e-4 m by
+    /// 6e-6 m).
     fn dense_distance(e: &Ellipse, x: f64, y: f64) -> f64 {
         let n = 200_000;
-        let mut best = f64::INFINITY;
-        for k in 0..n {
-            let th = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+        let step = 2.0 * std::f64::consts::PI / n as f64;
+        let dist = |th: f64| {
             let p = e.boundary_point(th);
-            best = best.min(((p[0] - x).powi(2) + (p[1] - y).powi(2)).sqrt());
+            ((p[0] - x).powi(2) + (p[1] - y).powi(2)).sqrt()
+        };
+        let (mut best, mut best_th) = (f64::INFINITY, 0.0);
+        for k in 0..n {
+            let th = step * k as f64;
+            let d = dist(th);
+            if d < best {
+                (best, best_th) = (d, th);
+            }
         }
-        best
+        let (mut lo, mut hi) = (best_th - step, best_th + step);
+        let g = 0.5 * (5.0_f64.sqrt() - 1.0);
+        for _ in 0..60 {
+            let (t1, t2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if dist(t1) < dist(t2) {
+                hi = t2;
+            } else {
+                lo = t1;
+            }
+        }
+        best.min(dist(0.5 * (lo + hi)))
     }
 
     #[test]
@@ -357,7 +378,7 @@ mod tests {
             let e = Ellipse { center: [0.5, -0.25], radii: [a, b] };
             let (d, q) = e.signed_distance(x, y);
             let dd = dense_distance(&e, x, y);
-            // dense sampling over-estimates by at most the chord sagitta, ~1e-9 here
+            // the refined sampling is exact to rounding
             prop_assert!((d.abs() - dd).abs() < 1e-6, "d {} dense {}", d, dd);
             prop_assert!(e.h(q[0], q[1]).abs() < 1e-9);
             prop_assert_eq!(d < 0.0, e.h(x, y) < 0.0);
