@@ -459,7 +459,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
                         sol_al = Some(sol);
                         break;
                     }
-                    stats.add_failed_local(&sol);
+                    stats.add_qp_work(&sol);
                     match sol.status {
                         QpStatus::Indefinite => {
                             stats.n_inertia_fails += 1;

@@ -133,23 +133,22 @@ pub struct SqpStats {
 }
 
 impl SqpStats {
-    /// Counts one QP solve: its interior-point iterations and its setup and solve times.
-    /// Counts the work of a local QP attempt that did not give the step (wrong inertia or
-    /// no verified solution): its factorizations and time, not a QP solve.
-    pub(crate) fn add_failed_local(&mut self, sol: &crate::qp::QpSolution) {
+    /// Counts the work of a QP attempt, its shortcut factorizations and updates and its time,
+    /// but not a QP solve (alone: a local attempt that did not give the step, with a wrong
+    /// inertia or no verified solution).
+    pub(crate) fn add_qp_work(&mut self, sol: &crate::qp::QpSolution) {
         self.n_kkt_factorizations += u64::from(sol.kkt_factorizations);
         self.n_kkt_updates += u64::from(sol.kkt_updates);
         self.qp_setup_time_s += sol.setup_time_s;
         self.qp_solve_time_s += sol.solve_time_s;
     }
 
+    /// Counts one QP solve: its interior-point iterations, its shortcut work and its setup
+    /// and solve times.
     pub(crate) fn add_qp(&mut self, sol: &crate::qp::QpSolution) {
         self.n_qp += 1;
         self.n_qp_iter += u64::from(sol.iterations);
         self.n_qp_active_set += usize::from(sol.by_active_set);
-        self.n_kkt_factorizations += u64::from(sol.kkt_factorizations);
-        self.n_kkt_updates += u64::from(sol.kkt_updates);
-        self.qp_setup_time_s += sol.setup_time_s;
-        self.qp_solve_time_s += sol.solve_time_s;
+        self.add_qp_work(sol);
     }
 }
