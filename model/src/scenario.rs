@@ -186,14 +186,42 @@ pub struct PlannerSpec {
     pub guess_speed_mps: f64,
 }
 
+/// Node count from which the automatic mesh of an objective with an energy term (w2 > 0) uses
+/// segments of 5 LG points instead of 10.
+///
+/// Each segment's collocation rows couple all of its points, so the KKT matrix of every QP
+/// has a dense block of about 15 n rows per segment of n points, and a factorization costs
+/// about K (15 n)³ / 3 = 1125 N n² flops: halving n quarters it. Measured (docs/BENCHMARKS.md,
+/// "Segment size"): from 80 nodes on, the joint objective planned faster with segments of 5
+/// in 23 of 24 configurations (paper and crossing scenarios, both formulations, both
+/// guesses, N = 80, 120, 200; 1.1-2.5× from the spline guess), J within 0.05 %.
+/// Minimum time keeps segments of 10: with segments of 5 it ended at `max_iterations` on the
+/// crossing scenario in the safe formulation (N = 80 and 120), and at 20-50 nodes at worse
+/// local optima.
+pub const FINE_MESH_NODES: usize = 80;
+
+/// LG points per segment of the automatic mesh for `nodes` points: 5 for an objective with
+/// an energy term (`energy_term`) from [`FINE_MESH_NODES`] nodes on, else 10.
+pub fn auto_segment_points(nodes: usize, energy_term: bool) -> usize {
+    if energy_term && nodes >= FINE_MESH_NODES {
+        5
+    } else {
+        10
+    }
+}
+
 impl PlannerSpec {
     /// The segment count for `nodes` LG points: `segments`, or for 0 the largest divisor K
-    /// of `nodes` with `nodes / K >= 10` (1 when there is none).
-    pub fn segments_for(&self, nodes: usize) -> usize {
+    /// of `nodes` with `nodes / K >=` [`auto_segment_points`] (1 when there is none): 10 LG
+    /// points per segment (5 × 10 for 50 nodes), except for an objective with an energy term
+    /// (`energy_term`, w2 > 0) from [`FINE_MESH_NODES`] nodes on, 5 (16 × 5 for 80, 40 × 5
+    /// for 200).
+    pub fn segments_for(&self, nodes: usize, energy_term: bool) -> usize {
         if self.segments > 0 {
             return self.segments;
         }
-        (1..=nodes / 10)
+        let points = auto_segment_points(nodes, energy_term);
+        (1..=nodes / points)
             .rev()
             .find(|&k| nodes.is_multiple_of(k))
             .unwrap_or(1)
@@ -763,6 +791,43 @@ mod tests {
             Err(ScenarioError::Invalid { field, reason, .. }) => (field, reason),
             other => panic!("expected Invalid, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn automatic_segments_use_5_points_for_energy_objectives_from_80_nodes() {
+        let spec = PlannerSpec::default();
+        for (nodes, joint, min_time) in [
+            (10, 1, 1),
+            (19, 1, 1),
+            (20, 2, 2),
+            (50, 5, 5),
+            (79, 1, 1),
+            (80, 16, 8),
+            (97, 1, 1),
+            (120, 24, 12),
+            (200, 40, 20),
+            (400, 80, 40),
+        ] {
+            assert_eq!(
+                spec.segments_for(nodes, true),
+                joint,
+                "{nodes} nodes, w2 > 0"
+            );
+            assert_eq!(
+                spec.segments_for(nodes, false),
+                min_time,
+                "{nodes} nodes, w2 = 0"
+            );
+        }
+        let fixed = PlannerSpec {
+            segments: 4,
+            ..PlannerSpec::default()
+        };
+        assert_eq!(
+            fixed.segments_for(200, true),
+            4,
+            "an explicit count is kept"
+        );
     }
 
     #[test]

@@ -206,3 +206,59 @@ fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() 
         );
     }
 }
+
+/// The automatic mesh of an objective with an energy term uses segments of 5 LG points from
+/// 80 nodes on (`model::scenario::FINE_MESH_NODES`): at 80 nodes the joint plan has 16
+/// segments, and its optimum is within 0.5 % of the single-interval one at 50 nodes (started
+/// from IPOPT's solution, as above) and of the plan on 8 segments of 10; minimum time keeps
+/// segments of 10 (8 at 80 nodes).
+#[test]
+fn fine_automatic_mesh_keeps_the_joint_optimum() {
+    let sc = Scenario::paper();
+    let single = plan(
+        &sc,
+        &PlanOptions {
+            segments: Some(1),
+            coarse_nodes: Some(0),
+            ..paper_opts("joint", GuessChoice::File(data("paper-s3-joint-N50.csv")))
+        },
+    )
+    .expect("single-interval plan");
+    let at80 = |segments| PlanOptions {
+        nodes: Some(80),
+        segments,
+        ..paper_opts("joint", GuessChoice::Spline)
+    };
+    let fine = plan(&sc, &at80(None)).expect("plan on the automatic mesh");
+    let coarse = plan(&sc, &at80(Some(8))).expect("plan on 8 segments");
+    assert_eq!(
+        fine.segments, 16,
+        "the automatic mesh for the joint objective at 80 nodes"
+    );
+    for p in [&single, &fine, &coarse] {
+        assert!(p.status.is_success(), "status {}", p.status);
+        assert!(p.max_violation <= 1e-6, "{}", p.max_violation);
+    }
+    for (name, reference) in [("1 x 50", &single), ("8 x 10", &coarse)] {
+        let rel = (fine.cost - reference.cost).abs() / reference.cost;
+        assert!(
+            rel <= 0.005,
+            "J {} (16 x 5) vs {} ({name}): {:.3} %",
+            fine.cost,
+            reference.cost,
+            100.0 * rel
+        );
+    }
+    let min_time = planner::plan_setup(
+        &sc,
+        &PlanOptions {
+            nodes: Some(80),
+            ..paper_opts("min-time", GuessChoice::Spline)
+        },
+    );
+    assert_eq!(
+        min_time.map(|s| s.transcription.segments()).ok(),
+        Some(8),
+        "minimum time keeps segments of 10"
+    );
+}

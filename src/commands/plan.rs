@@ -62,7 +62,8 @@ pub struct Args {
 
     /// Number of LG segments of the multi-interval transcription; must divide N into
     /// segments of >= 2 points; 0 = the scenario's `planner.segments` (whose 0 is automatic:
-    /// the most segments of >= 10 points) [default: 0].
+    /// the most segments of >= 10 points; of >= 5 from 80 nodes on for objectives with an
+    /// energy term) [default: 0].
     #[arg(long, value_name = "K")]
     pub segments: Option<usize>,
 
