@@ -168,6 +168,20 @@ fn unknown_objective_and_bad_nodes_are_errors() {
     assert!(e.to_string().contains("does-not-exist.csv"), "{e}");
 }
 
+/// The single-interval plan (one segment of 50 LG points, no coarse stage) of `objective`,
+/// started from the IPOPT solution in the reference file `reference`.
+fn single_interval(sc: &Scenario, objective: &str, reference: &str) -> planner::Plan {
+    plan(
+        sc,
+        &PlanOptions {
+            segments: Some(1),
+            coarse_nodes: Some(0),
+            ..paper_opts(objective, GuessChoice::File(data(reference)))
+        },
+    )
+    .expect("single-interval plan")
+}
+
 /// Issue 6: the multi-interval transcription (the default 5 segments of 10 LG points) finds
 /// an optimum within 0.5 % of the single-interval one (one segment of 50 LG points, the
 /// paper's form) on the paper scenario, for both objectives. The single-interval optima are
@@ -180,15 +194,7 @@ fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() 
         ("joint", "paper-s3-joint-N50.csv"),
         ("min-time", "paper-s1-min-time-best-N50.csv"),
     ] {
-        let single = plan(
-            &sc,
-            &PlanOptions {
-                segments: Some(1),
-                coarse_nodes: Some(0),
-                ..paper_opts(objective, GuessChoice::File(data(reference)))
-            },
-        )
-        .expect("single-interval plan");
+        let single = single_interval(&sc, objective, reference);
         let multi = plan(&sc, &paper_opts(objective, GuessChoice::Spline)).expect("plan");
         assert_eq!(single.segments, 1);
         assert_eq!(multi.segments, 5, "the default mesh for 50 nodes");
@@ -215,15 +221,7 @@ fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() 
 #[test]
 fn fine_automatic_mesh_keeps_the_joint_optimum() {
     let sc = Scenario::paper();
-    let single = plan(
-        &sc,
-        &PlanOptions {
-            segments: Some(1),
-            coarse_nodes: Some(0),
-            ..paper_opts("joint", GuessChoice::File(data("paper-s3-joint-N50.csv")))
-        },
-    )
-    .expect("single-interval plan");
+    let single = single_interval(&sc, "joint", "paper-s3-joint-N50.csv");
     let at80 = |segments| PlanOptions {
         nodes: Some(80),
         segments,
