@@ -91,11 +91,11 @@ class Scenario:
     objectives: dict
     obstacles: list  # (cx, cy, a, b)
 
-    def segments_for(self, nodes: int, energy_term: bool) -> int:
+    def segments_for(self, nodes: int) -> int:
         """PlannerSpec::segments_for (FINE_MESH_NODES = 80)."""
         if self.planner["segments"] > 0:
             return self.planner["segments"]
-        points = 5 if energy_term and nodes >= 80 else 10
+        points = 5 if nodes >= 80 else 10
         for k in range(nodes // points, 0, -1):
             if nodes % k == 0:
                 return k
@@ -660,7 +660,7 @@ def main(argv=None) -> int:
             gpath = guess if guess in ("linear", "spline") else str(Path(guess).resolve())
             for N in nodes_list:
                 for K0 in seg_list:
-                    K = K0 if K0 > 0 else sc.segments_for(N, w[1] > 0.0)
+                    K = K0 if K0 > 0 else sc.segments_for(N)
                     if N % K or N // K < 2:
                         sys.exit(f"{N} nodes cannot be split into {K} segments")
                     tag = f"{objective}-{glabel}-N{N}-K{K}"

@@ -829,7 +829,7 @@ pub fn markdown(header: &Header, settings: &BenchSettings, rows: &[Row]) -> Stri
         } else if base.planner.segments > 0 {
             format!("{} (scenario)", base.planner.segments)
         } else {
-            "automatic (largest divisor K of N with N/K >= 10; >= 5 from N = 80 with an energy term)".to_string()
+            "automatic (largest divisor K of N with N/K >= 10; >= 5 from N = 80)".to_string()
         },
         settings.max_iter.unwrap_or(base.planner.max_iter),
         base.planner.time_limit_s,

@@ -186,41 +186,35 @@ pub struct PlannerSpec {
     pub guess_speed_mps: f64,
 }
 
-/// Node count from which the automatic mesh of an objective with an energy term (w2 > 0) uses
-/// segments of 5 LG points instead of 10.
+/// Node count from which the automatic mesh uses segments of 5 LG points instead of 10.
 ///
 /// Each segment's collocation rows couple all of its points, so the KKT matrix of every QP
 /// has a dense block of about 15 n rows per segment of n points, and a factorization costs
 /// about K (15 n)³ / 3 = 1125 N n² flops: halving n quarters it. Measured (docs/BENCHMARKS.md,
-/// "Segment size"): from 80 nodes on, the joint objective planned faster with segments of 5
-/// in 23 of 24 configurations (paper and crossing scenarios, both formulations, both
-/// guesses, N = 80, 120, 200; 1.1-2.5× from the spline guess), J within 0.05 %.
-/// Minimum time keeps segments of 10: with segments of 5 it ended at `max_iterations` on the
-/// crossing scenario in the safe formulation (N = 80 and 120), and at 20-50 nodes at worse
-/// local optima.
+/// "Segment size": paper and crossing scenarios, both formulations, both guesses, N = 80,
+/// 120, 200): from the spline guess segments of 5 planned faster in all 24 configurations
+/// (1.0-3.5×), from the linear guess in 15 of 24 (0.54-1.3×), every run a plan; J within
+/// 0.05 % for the joint objective, tf from 2.2 % above to 1.2 % below for minimum time. At
+/// 20-50 nodes minimum time with segments of 5 ended at worse local optima (tf 54.26 s
+/// against 53.26 s at N = 50), so the coarser meshes keep 10.
 pub const FINE_MESH_NODES: usize = 80;
 
-/// LG points per segment of the automatic mesh for `nodes` points: 5 for an objective with
-/// an energy term (`energy_term`) from [`FINE_MESH_NODES`] nodes on, else 10.
-pub fn auto_segment_points(nodes: usize, energy_term: bool) -> usize {
-    if energy_term && nodes >= FINE_MESH_NODES {
-        5
-    } else {
-        10
-    }
+/// LG points per segment of the automatic mesh for `nodes` points: 10 below
+/// [`FINE_MESH_NODES`], 5 from there on.
+pub fn auto_segment_points(nodes: usize) -> usize {
+    if nodes >= FINE_MESH_NODES { 5 } else { 10 }
 }
 
 impl PlannerSpec {
     /// The segment count for `nodes` LG points: `segments`, or for 0 the largest divisor K
     /// of `nodes` with `nodes / K >=` [`auto_segment_points`] (1 when there is none): 10 LG
-    /// points per segment (5 × 10 for 50 nodes), except for an objective with an energy term
-    /// (`energy_term`, w2 > 0) from [`FINE_MESH_NODES`] nodes on, 5 (16 × 5 for 80, 40 × 5
-    /// for 200).
-    pub fn segments_for(&self, nodes: usize, energy_term: bool) -> usize {
+    /// points per segment below [`FINE_MESH_NODES`] nodes (5 × 10 for 50), 5 from there on
+    /// (16 × 5 for 80, 40 × 5 for 200).
+    pub fn segments_for(&self, nodes: usize) -> usize {
         if self.segments > 0 {
             return self.segments;
         }
-        let points = auto_segment_points(nodes, energy_term);
+        let points = auto_segment_points(nodes);
         (1..=nodes / points)
             .rev()
             .find(|&k| nodes.is_multiple_of(k))
@@ -794,40 +788,27 @@ mod tests {
     }
 
     #[test]
-    fn automatic_segments_use_5_points_for_energy_objectives_from_80_nodes() {
+    fn automatic_segments_use_10_points_below_80_nodes_and_5_from_there_on() {
         let spec = PlannerSpec::default();
-        for (nodes, joint, min_time) in [
-            (10, 1, 1),
-            (19, 1, 1),
-            (20, 2, 2),
-            (50, 5, 5),
-            (79, 1, 1),
-            (80, 16, 8),
-            (97, 1, 1),
-            (120, 24, 12),
-            (200, 40, 20),
-            (400, 80, 40),
+        for (nodes, k) in [
+            (10, 1),
+            (19, 1),
+            (20, 2),
+            (50, 5),
+            (79, 1),
+            (80, 16),
+            (97, 1),
+            (120, 24),
+            (200, 40),
+            (400, 80),
         ] {
-            assert_eq!(
-                spec.segments_for(nodes, true),
-                joint,
-                "{nodes} nodes, w2 > 0"
-            );
-            assert_eq!(
-                spec.segments_for(nodes, false),
-                min_time,
-                "{nodes} nodes, w2 = 0"
-            );
+            assert_eq!(spec.segments_for(nodes), k, "{nodes} nodes");
         }
         let fixed = PlannerSpec {
             segments: 4,
             ..PlannerSpec::default()
         };
-        assert_eq!(
-            fixed.segments_for(200, true),
-            4,
-            "an explicit count is kept"
-        );
+        assert_eq!(fixed.segments_for(200), 4, "an explicit count is kept");
     }
 
     #[test]

@@ -418,7 +418,7 @@ fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, Pla
     let formulation = opts.formulation.unwrap_or(sc.planner.formulation);
     let nodes = opts.nodes.unwrap_or(sc.nodes);
     let segments = match opts.segments.unwrap_or(sc.planner.segments) {
-        0 => sc.planner.segments_for(nodes, w.1 > 0.0),
+        0 => sc.planner.segments_for(nodes),
         k => k,
     };
     if segments == 0 || !nodes.is_multiple_of(segments) || nodes / segments < 2 {

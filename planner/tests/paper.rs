@@ -213,13 +213,13 @@ fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() 
     }
 }
 
-/// The automatic mesh of an objective with an energy term uses segments of 5 LG points from
-/// 80 nodes on (`model::scenario::FINE_MESH_NODES`): at 80 nodes the joint plan has 16
-/// segments, and its optimum is within 0.5 % of the single-interval one at 50 nodes (started
-/// from IPOPT's solution, as above) and of the plan on 8 segments of 10; minimum time keeps
-/// segments of 10 (8 at 80 nodes).
+/// The automatic mesh uses segments of 5 LG points from 80 nodes on
+/// (`model::scenario::FINE_MESH_NODES`): at 80 nodes the joint plan has 16 segments, and its
+/// optimum is within 0.5 % of the single-interval one at 50 nodes (started from IPOPT's
+/// solution, as above) and of the plan on 8 segments of 10; the minimum-time plan on 16
+/// segments converges to a tf no more than 0.5 % above the one on 8.
 #[test]
-fn fine_automatic_mesh_keeps_the_joint_optimum() {
+fn fine_automatic_mesh_keeps_the_optima() {
     let sc = Scenario::paper();
     let single = single_interval(&sc, "joint", "paper-s3-joint-N50.csv");
     let at80 = |segments| PlanOptions {
@@ -247,16 +247,30 @@ fn fine_automatic_mesh_keeps_the_joint_optimum() {
             100.0 * rel
         );
     }
-    let min_time = planner::plan_setup(
-        &sc,
-        &PlanOptions {
-            nodes: Some(80),
-            ..paper_opts("min-time", GuessChoice::Spline)
-        },
-    );
+    let min_time = |segments| {
+        plan(
+            &sc,
+            &PlanOptions {
+                nodes: Some(80),
+                segments,
+                ..paper_opts("min-time", GuessChoice::Spline)
+            },
+        )
+        .expect("minimum-time plan")
+    };
+    let (fine, coarse) = (min_time(None), min_time(Some(8)));
     assert_eq!(
-        min_time.map(|s| s.transcription.segments()).ok(),
-        Some(8),
-        "minimum time keeps segments of 10"
+        fine.segments, 16,
+        "the automatic mesh for minimum time at 80 nodes"
+    );
+    for p in [&fine, &coarse] {
+        assert!(p.status.is_success(), "min time: status {}", p.status);
+        assert!(p.max_violation <= 1e-6, "min time: {}", p.max_violation);
+    }
+    assert!(
+        fine.tf_s <= 1.005 * coarse.tf_s,
+        "min time: tf {} (16 x 5) vs {} (8 x 10)",
+        fine.tf_s,
+        coarse.tf_s
     );
 }

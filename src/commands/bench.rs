@@ -145,8 +145,8 @@ pub struct Args {
     pub formulation: FormulationArg,
 
     /// LG segments K, a divisor of every N with N/K >= 2; 0 = the scenario's choice
-    /// (automatic: the largest divisor K of N with N/K >= 10; N/K >= 5 from N = 80 on for
-    /// objectives with an energy term).
+    /// (automatic: the largest divisor K of N with N/K >= 10 below N = 80, N/K >= 5 from 80
+    /// on).
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub segments: u16,
 

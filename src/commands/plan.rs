@@ -62,8 +62,7 @@ pub struct Args {
 
     /// Number of LG segments of the multi-interval transcription; must divide N into
     /// segments of >= 2 points; 0 = the scenario's `planner.segments` (whose 0 is automatic:
-    /// the most segments of >= 10 points; of >= 5 from 80 nodes on for objectives with an
-    /// energy term) [default: 0].
+    /// the most segments of >= 10 points below 80 nodes, of >= 5 from 80 on) [default: 0].
     #[arg(long, value_name = "K")]
     pub segments: Option<usize>,
 

@@ -112,6 +112,15 @@ pub struct SqpSettings {
     /// Accept trial points by the filter of Wächter and Biegler (2006) as well as by the ℓ1
     /// merit function (default true); false uses the ℓ1 merit alone.
     pub filter: bool,
+    /// The filter accepts no trial point whose constraint violation θ exceeds this multiple of
+    /// the current one (and θ_min = 1e-4 max(1, θ₀)); the ℓ1 merit test may still accept it
+    /// (default 10; infinity turns the bound off, leaving the filter's θ_max = 1e4 max(1, θ₀)
+    /// alone). Without it the filter accepted, on the crossing scenario (minimum time, safe
+    /// formulation, segments of 5 LG points), a step that dropped tf to its lower bound and
+    /// raised θ from 0.19 to 3.8 for a lower f; the elastic phase then crept to
+    /// `max_iterations` at N = 80 and 120. With it both converge (0.6 and 1.0 s), and the
+    /// 96 runs of docs/BENCHMARKS.md "Segment size" end at no worse status.
+    pub filter_theta_growth: f64,
     /// Armijo constant of the merit line search (default 1e-4).
     pub armijo: f64,
     /// Largest number of step halvings (default 40).
@@ -170,6 +179,7 @@ impl Default for SqpSettings {
             inertia_test: true,
             shift_max: 1e10,
             filter: true,
+            filter_theta_growth: 10.0,
             armijo: 1e-4,
             max_backtracks: 40,
             second_order_correction: true,
@@ -250,6 +260,15 @@ impl SqpSettings {
                 format!("must be >= 1, got {}", self.hessian_reg_increase),
             ));
         }
+        if !(self.filter_theta_growth >= 1.0) {
+            return Err((
+                "filter_theta_growth",
+                format!(
+                    "must be >= 1 (infinity = off), got {}",
+                    self.filter_theta_growth
+                ),
+            ));
+        }
         pos("penalty_init", self.penalty_init)?;
         pos("elastic_penalty_max", self.elastic_penalty_max)?;
         pos("elastic_switch_multiplier", self.elastic_switch_multiplier)?;
@@ -286,5 +305,25 @@ impl SqpSettings {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn filter_theta_growth_below_one_or_nan_is_rejected_by_name() {
+        assert!(SqpSettings::default().validate().is_ok());
+        let with = |g: f64| SqpSettings {
+            filter_theta_growth: g,
+            ..SqpSettings::default()
+        };
+        assert!(with(f64::INFINITY).validate().is_ok(), "infinity is off");
+        assert!(with(1.0).validate().is_ok());
+        for bad in [0.5, 0.0, -1.0, f64::NAN] {
+            let (field, _) = with(bad).validate().expect_err("invalid growth bound");
+            assert_eq!(field, "filter_theta_growth", "{bad}");
+        }
     }
 }

@@ -650,7 +650,9 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             if !settings.filter {
                 return (merit_ok, false);
             }
-            if tht > theta_max || filter.iter().any(|&(tj, fj)| tht > tj && ft > fj) {
+            // a step that multiplies the violation is left to the merit test
+            let grows = tht > (settings.filter_theta_growth * th1).max(theta_min);
+            if tht > theta_max || grows || filter.iter().any(|&(tj, fj)| tht > tj && ft > fj) {
                 return (merit_ok, false);
             }
             let switching = gd < 0.0 && alpha * (-gd).powf(2.3) > th1.powf(1.1);
