@@ -193,7 +193,7 @@ pub struct PlannerSpec {
 /// about K (15 n)³ / 3 = 1125 N n² flops: halving n quarters it. Measured (docs/BENCHMARKS.md,
 /// "Segment size": paper and crossing scenarios, both formulations, both guesses, N = 80,
 /// 120, 200): from the spline guess segments of 5 planned faster in all 24 configurations
-/// (1.0-3.5×), from the linear guess in 15 of 24 (0.54-1.3×), every run a plan; J within
+/// (1.05-3.6×), from the linear guess in 18 of 24 (0.55-1.3×), every run a plan; J within
 /// 0.05 % for the joint objective, tf from 2.2 % above to 1.2 % below for minimum time. At
 /// 20-50 nodes minimum time with segments of 5 ended at worse local optima (tf 54.26 s
 /// against 53.26 s at N = 50), so the coarser meshes keep 10.

@@ -118,8 +118,9 @@ pub struct SqpSettings {
     /// alone). Without it the filter accepted, on the crossing scenario (minimum time, safe
     /// formulation, segments of 5 LG points), a step that dropped tf to its lower bound and
     /// raised θ from 0.19 to 3.8 for a lower f; the elastic phase then crept to
-    /// `max_iterations` at N = 80 and 120. With it both converge (0.6 and 1.0 s), and the
-    /// 96 runs of docs/BENCHMARKS.md "Segment size" end at no worse status.
+    /// `max_iterations` at N = 80 and 120. With it both plan (0.6 and 1.0 s); of the other
+    /// 94 runs of docs/BENCHMARKS.md "Segment size" 4 went from `acceptable` to `converged`,
+    /// 1 the other way, and none failed that had planned before.
     pub filter_theta_growth: f64,
     /// Armijo constant of the merit line search (default 1e-4).
     pub armijo: f64,
@@ -260,7 +261,7 @@ impl SqpSettings {
                 format!("must be >= 1, got {}", self.hessian_reg_increase),
             ));
         }
-        if !(self.filter_theta_growth >= 1.0) {
+        if self.filter_theta_growth.is_nan() || self.filter_theta_growth < 1.0 {
             return Err((
                 "filter_theta_growth",
                 format!(
