@@ -182,6 +182,22 @@ fn single_interval(sc: &Scenario, objective: &str, reference: &str) -> planner::
     .expect("single-interval plan")
 }
 
+/// A successful plan whose constraints hold to 1e-6.
+fn assert_feasible_plan(p: &planner::Plan, label: &str) {
+    assert!(p.status.is_success(), "{label}: status {}", p.status);
+    assert!(p.max_violation <= 1e-6, "{label}: {}", p.max_violation);
+}
+
+/// |cost − reference| ≤ 0.5 % of the reference.
+fn assert_cost_within_half_a_percent(cost: f64, reference: f64, label: &str) {
+    let rel = (cost - reference).abs() / reference;
+    assert!(
+        rel <= 0.005,
+        "{label}: J {cost} vs {reference}: {:.3} %",
+        100.0 * rel
+    );
+}
+
 /// Issue 6: the multi-interval transcription (the default 5 segments of 10 LG points) finds
 /// an optimum within 0.5 % of the single-interval one (one segment of 50 LG points, the
 /// paper's form) on the paper scenario, for both objectives. The single-interval optima are
@@ -199,16 +215,12 @@ fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() 
         assert_eq!(single.segments, 1);
         assert_eq!(multi.segments, 5, "the default mesh for 50 nodes");
         for p in [&single, &multi] {
-            assert!(p.status.is_success(), "{objective}: status {}", p.status);
-            assert!(p.max_violation <= 1e-6, "{objective}: {}", p.max_violation);
+            assert_feasible_plan(p, objective);
         }
-        let rel = (multi.cost - single.cost).abs() / single.cost;
-        assert!(
-            rel <= 0.005,
-            "{objective}: J {} (5 x 10) vs {} (1 x 50): {:.3} %",
+        assert_cost_within_half_a_percent(
             multi.cost,
             single.cost,
-            100.0 * rel
+            &format!("{objective}: 5 x 10 vs 1 x 50"),
         );
     }
 }
@@ -234,17 +246,13 @@ fn fine_automatic_mesh_keeps_the_optima() {
         "the automatic mesh for the joint objective at 80 nodes"
     );
     for p in [&single, &fine, &coarse] {
-        assert!(p.status.is_success(), "status {}", p.status);
-        assert!(p.max_violation <= 1e-6, "{}", p.max_violation);
+        assert_feasible_plan(p, "joint");
     }
     for (name, reference) in [("1 x 50", &single), ("8 x 10", &coarse)] {
-        let rel = (fine.cost - reference.cost).abs() / reference.cost;
-        assert!(
-            rel <= 0.005,
-            "J {} (16 x 5) vs {} ({name}): {:.3} %",
+        assert_cost_within_half_a_percent(
             fine.cost,
             reference.cost,
-            100.0 * rel
+            &format!("joint: 16 x 5 vs {name}"),
         );
     }
     let min_time = |segments| {
@@ -264,8 +272,7 @@ fn fine_automatic_mesh_keeps_the_optima() {
         "the automatic mesh for minimum time at 80 nodes"
     );
     for p in [&fine, &coarse] {
-        assert!(p.status.is_success(), "min time: status {}", p.status);
-        assert!(p.max_violation <= 1e-6, "min time: {}", p.max_violation);
+        assert_feasible_plan(p, "min time");
     }
     assert!(
         fine.tf_s <= 1.005 * coarse.tf_s,
