@@ -234,13 +234,19 @@ fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() 
 fn fine_automatic_mesh_keeps_the_optima() {
     let sc = Scenario::paper();
     let single = single_interval(&sc, "joint", "paper-s3-joint-N50.csv");
-    let at80 = |segments| PlanOptions {
-        nodes: Some(80),
-        segments,
-        ..paper_opts("joint", GuessChoice::Spline)
+    // the plan at 80 nodes from the spline guess, on the automatic mesh (None) or K segments
+    let at80 = |objective: &str, segments| {
+        plan(
+            &sc,
+            &PlanOptions {
+                nodes: Some(80),
+                segments,
+                ..paper_opts(objective, GuessChoice::Spline)
+            },
+        )
+        .expect("plan at 80 nodes")
     };
-    let fine = plan(&sc, &at80(None)).expect("plan on the automatic mesh");
-    let coarse = plan(&sc, &at80(Some(8))).expect("plan on 8 segments");
+    let (fine, coarse) = (at80("joint", None), at80("joint", Some(8)));
     assert_eq!(
         fine.segments, 16,
         "the automatic mesh for the joint objective at 80 nodes"
@@ -255,18 +261,7 @@ fn fine_automatic_mesh_keeps_the_optima() {
             &format!("joint: 16 x 5 vs {name}"),
         );
     }
-    let min_time = |segments| {
-        plan(
-            &sc,
-            &PlanOptions {
-                nodes: Some(80),
-                segments,
-                ..paper_opts("min-time", GuessChoice::Spline)
-            },
-        )
-        .expect("minimum-time plan")
-    };
-    let (fine, coarse) = (min_time(None), min_time(Some(8)));
+    let (fine, coarse) = (at80("min-time", None), at80("min-time", Some(8)));
     assert_eq!(
         fine.segments, 16,
         "the automatic mesh for minimum time at 80 nodes"

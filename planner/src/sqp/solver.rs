@@ -638,6 +638,14 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         // (with `filter`) the filter test of Wächter and Biegler (2006, §2.3) with the
         // switching condition; returns (accepted, f-type step)
         let fk = ev.f;
+        // the filter's bound on θ_t in this iteration: θ_max, and max(growth · θ_k, θ_min), so
+        // that a step which multiplies the violation is left to the merit test (an infinite
+        // growth is no bound, also at θ_k = 0, where ∞ · 0 would be NaN)
+        let theta_cap = if settings.filter_theta_growth.is_finite() {
+            theta_max.min((settings.filter_theta_growth * th1).max(theta_min))
+        } else {
+            theta_max
+        };
         let accept = |ft: f64, tht: f64, alpha: f64, filter: &[(f64, f64)]| -> (bool, bool) {
             if !(ft.is_finite() && tht.is_finite()) {
                 return (false, false);
@@ -650,9 +658,7 @@ pub fn solve_warm<P: Nlp + ?Sized>(
             if !settings.filter {
                 return (merit_ok, false);
             }
-            // a step that multiplies the violation is left to the merit test
-            let grows = tht > (settings.filter_theta_growth * th1).max(theta_min);
-            if tht > theta_max || grows || filter.iter().any(|&(tj, fj)| tht > tj && ft > fj) {
+            if tht > theta_cap || filter.iter().any(|&(tj, fj)| tht > tj && ft > fj) {
                 return (merit_ok, false);
             }
             let switching = gd < 0.0 && alpha * (-gd).powf(2.3) > th1.powf(1.1);
