@@ -5,6 +5,7 @@
 
 mod bench;
 mod cli;
+mod fields;
 mod paper;
 mod plan;
 mod plan_mesh;

@@ -27,6 +27,7 @@ fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
 /// Options from the arguments and the SQP overrides from the environment: SCEN (scenario
 /// file), COARSE, MAXIT, RHO, RHOMAX, ERAD, QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1),
 /// FILTER (0|1), THGROW (the filter's bound on the growth of the violation; `inf` = off),
+/// THFLOOR (the violation, times max(1, θ₀), below which that bound does not apply),
 /// ASMAX (active-set passes per QP, 0 = off), ASFAIL (the same after a failed
 /// shortcut streak), RETRY0 (0|1: try the exact Hessian first in every iteration), RETRYLAST
 /// (0|1: retry the last iteration's shift after a smaller one failed), INERTIA (0|1: the
@@ -92,6 +93,9 @@ fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
     }
     if let Some(v) = env("THGROW")? {
         s.filter_theta_growth = v;
+    }
+    if let Some(v) = env("THFLOOR")? {
+        s.filter_theta_floor = v;
     }
     s.validate()
         .map_err(|(field, why)| format!("{field}: {why}"))?;

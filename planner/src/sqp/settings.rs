@@ -113,15 +113,22 @@ pub struct SqpSettings {
     /// merit function (default true); false uses the ℓ1 merit alone.
     pub filter: bool,
     /// The filter accepts no trial point whose constraint violation θ exceeds this multiple of
-    /// the current one (and θ_min = 1e-4 max(1, θ₀)); the ℓ1 merit test may still accept it
-    /// (default 10; infinity turns the bound off, leaving the filter's θ_max = 1e4 max(1, θ₀)
-    /// alone). Without it the filter accepted, on the crossing scenario (minimum time, safe
-    /// formulation, segments of 5 LG points), a step that dropped tf to its lower bound and
-    /// raised θ from 0.19 to 3.8 for a lower f; the elastic phase then crept to
-    /// `max_iterations` at N = 80 and 120. With it both plan (0.6 and 1.0 s); of the other
-    /// 94 runs of docs/BENCHMARKS.md "Segment size" 4 went from `acceptable` to `converged`,
-    /// 1 the other way, and none failed that had planned before.
+    /// the current one θ_k, unless θ stays below [`SqpSettings::filter_theta_floor`]; the ℓ1
+    /// merit test may still accept it (default 2; infinity turns the bound off, leaving the
+    /// filter's θ_max = 1e4 max(1, θ₀) alone). A step that lowers f by multiplying θ is
+    /// typical of minimum time far from feasibility: the linearized dynamics let tf drop to
+    /// its lower bound. Accepted by the filter, such a step leaves an iterate from which the
+    /// SQP creeps (measured: crossing scenario, minimum time, safe formulation, segments of 5,
+    /// θ 0.19 → 3.8, then `max_iterations` at N = 80 and 120 without a bound; the 16-obstacle
+    /// field of `auv bench` from the linear guess, θ 0.3 → 2.15 in the first step,
+    /// `max_iterations` with a bound of 10). docs/BENCHMARKS.md has the sweeps behind 2.
     pub filter_theta_growth: f64,
+    /// Violation below which the filter's growth bound does not apply, as a multiple of
+    /// max(1, θ₀) (default 0.1): near feasibility a step may double a small violation on its
+    /// way to the solution (measured: with the floor at θ_min = 1e-4 max(1, θ₀) and a bound
+    /// of 2, minimum time at N = 200 from the spline guess took 96 SQP iterations instead of
+    /// 44). Finite and at least 0.
+    pub filter_theta_floor: f64,
     /// Armijo constant of the merit line search (default 1e-4).
     pub armijo: f64,
     /// Largest number of step halvings (default 40).
@@ -180,7 +187,8 @@ impl Default for SqpSettings {
             inertia_test: true,
             shift_max: 1e10,
             filter: true,
-            filter_theta_growth: 10.0,
+            filter_theta_growth: 2.0,
+            filter_theta_floor: 0.1,
             armijo: 1e-4,
             max_backtracks: 40,
             second_order_correction: true,
@@ -270,6 +278,12 @@ impl SqpSettings {
                 ),
             ));
         }
+        if !(self.filter_theta_floor.is_finite() && self.filter_theta_floor >= 0.0) {
+            return Err((
+                "filter_theta_floor",
+                format!("must be finite and >= 0, got {}", self.filter_theta_floor),
+            ));
+        }
         pos("penalty_init", self.penalty_init)?;
         pos("elastic_penalty_max", self.elastic_penalty_max)?;
         pos("elastic_switch_multiplier", self.elastic_switch_multiplier)?;
@@ -325,6 +339,23 @@ mod tests {
         for bad in [0.5, 0.0, -1.0, f64::NAN] {
             let (field, _) = with(bad).validate().expect_err("invalid growth bound");
             assert_eq!(field, "filter_theta_growth", "{bad}");
+        }
+    }
+
+    #[test]
+    fn filter_theta_floor_negative_or_not_finite_is_rejected_by_name() {
+        let with = |v: f64| SqpSettings {
+            filter_theta_floor: v,
+            ..SqpSettings::default()
+        };
+        assert!(
+            with(0.0).validate().is_ok(),
+            "0: the bound holds down to θ = 0"
+        );
+        assert!(with(5.0).validate().is_ok());
+        for bad in [-1e-3, f64::INFINITY, f64::NAN] {
+            let (field, _) = with(bad).validate().expect_err("invalid floor");
+            assert_eq!(field, "filter_theta_floor", "{bad}");
         }
     }
 }

@@ -266,6 +266,8 @@ pub fn solve_warm<P: Nlp + ?Sized>(
     let theta0 = theta1(&ev.c, &ev.g);
     let theta_max = 1e4 * theta0.max(1.0);
     let theta_min = 1e-4 * theta0.max(1.0);
+    // below this the filter's growth bound does not apply
+    let theta_floor = settings.filter_theta_floor * theta0.max(1.0);
     let mut rho_elastic = 10.0_f64.max(nu);
     // trust region (∞-norm, scaled units) of the elastic steps, adapted by their line searches
     let mut elastic_radius = settings.elastic_radius_init;
@@ -638,11 +640,11 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         // (with `filter`) the filter test of Wächter and Biegler (2006, §2.3) with the
         // switching condition; returns (accepted, f-type step)
         let fk = ev.f;
-        // the filter's bound on θ_t in this iteration: θ_max, and max(growth · θ_k, θ_min), so
+        // the filter's bound on θ_t in this iteration: θ_max, and max(growth · θ_k, floor), so
         // that a step which multiplies the violation is left to the merit test (an infinite
         // growth is no bound, also at θ_k = 0, where ∞ · 0 would be NaN)
         let theta_cap = if settings.filter_theta_growth.is_finite() {
-            theta_max.min((settings.filter_theta_growth * th1).max(theta_min))
+            theta_max.min((settings.filter_theta_growth * th1).max(theta_floor))
         } else {
             theta_max
         };
