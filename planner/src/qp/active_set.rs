@@ -503,26 +503,35 @@ impl ActiveSetKkt {
         let n = self.n;
         let (xd, xz) = x.split_at(n);
         out.pd.iter_mut().for_each(|v| *v = 0.0);
-        out.atz.iter_mut().for_each(|v| *v = 0.0);
         out.ad.iter_mut().for_each(|v| *v = 0.0);
-        // P is stored as its upper triangle
+        // P is stored as its upper triangle: column j is the first to touch (P d)_j, whose
+        // terms from it are summed in a register (in the order of the entries, as before)
         for j in 0..n {
-            for q in p.colptr[j]..p.colptr[j + 1] {
-                let i = p.rowval[q];
-                out.pd[i] += p_nz[q] * xd[j];
-                if i != j {
-                    out.pd[j] += p_nz[q] * xd[i];
+            let range = p.colptr[j]..p.colptr[j + 1];
+            let xj = xd[j];
+            let mut acc = 0.0;
+            for (&i, &v) in p.rowval[range.clone()].iter().zip(&p_nz[range]) {
+                if i == j {
+                    acc += v * xj;
+                } else {
+                    out.pd[i] += v * xj;
+                    acc += v * xd[i];
                 }
             }
+            out.pd[j] += acc;
         }
         for j in 0..n {
-            for q in a.colptr[j]..a.colptr[j + 1] {
-                let row = a.rowval[q];
+            let range = a.colptr[j]..a.colptr[j + 1];
+            let xj = xd[j];
+            let mut acc = 0.0;
+            // (Aᵀ z)_j is the sum over column j alone
+            for (&row, &v) in a.rowval[range.clone()].iter().zip(&a_nz[range]) {
                 if e[row] {
-                    out.atz[j] += a_nz[q] * xz[row];
-                    out.ad[row] += a_nz[q] * xd[j];
+                    acc += v * xz[row];
+                    out.ad[row] += v * xj;
                 }
             }
+            out.atz[j] = acc;
         }
     }
 
