@@ -247,6 +247,17 @@ impl Ellipse {
     /// exact: its minimum over [0, 1] is negative.
     pub fn segment_enters(&self, p0: [f64; 2], p1: [f64; 2]) -> bool {
         let (a, b) = (self.radii[0], self.radii[1]);
+        // a segment whose bounding box misses the ellipse's cannot enter it (the common case
+        // in a visibility graph among many obstacles: four comparisons instead of the
+        // quadratic's minimum)
+        let [cx, cy] = self.center;
+        if p0[0].max(p1[0]) < cx - a
+            || p0[0].min(p1[0]) > cx + a
+            || p0[1].max(p1[1]) < cy - b
+            || p0[1].min(p1[1]) > cy + b
+        {
+            return false;
+        }
         let qx = (p0[0] - self.center[0]) / a;
         let qy = (p0[1] - self.center[1]) / b;
         let dx = (p1[0] - p0[0]) / a;
@@ -382,6 +393,32 @@ mod tests {
             prop_assert!((d.abs() - dd).abs() < 1e-6, "d {} dense {}", d, dd);
             prop_assert!(e.h(q[0], q[1]).abs() < 1e-9);
             prop_assert_eq!(d < 0.0, e.h(x, y) < 0.0);
+        }
+
+        #[test]
+        fn segment_enters_matches_dense_sampling(a in 0.2f64..4.0, b in 0.2f64..4.0,
+                rho in 0.7f64..1.3, th in 0.0f64..6.3, phi in 0.0f64..6.3,
+                l0 in 0.0f64..3.0, l1 in 0.0f64..3.0) {
+            // segments through a point near the boundary, in every direction
+            let e = Ellipse { center: [0.5, -0.25], radii: [a, b] };
+            let m = [0.5 + rho * a * th.cos(), -0.25 + rho * b * th.sin()];
+            let (x0, y0) = (m[0] - l0 * phi.cos(), m[1] - l0 * phi.sin());
+            let (x1, y1) = (m[0] + l1 * phi.cos(), m[1] + l1 * phi.sin());
+            let hmin = (0..=4000)
+                .map(|k| {
+                    let s = k as f64 / 4000.0;
+                    e.h(x0 + s * (x1 - x0), y0 + s * (y1 - y0))
+                })
+                .fold(f64::INFINITY, f64::min);
+            let enters = e.segment_enters([x0, y0], [x1, y1]);
+            // a sampled point well inside means it enters; one that enters dips below 0
+            // somewhere, which the samples see up to the curvature over half a step
+            if hmin < -1e-3 {
+                prop_assert!(enters, "h {} but no entry", hmin);
+            }
+            if enters {
+                prop_assert!(hmin < 1e-3, "entry but h >= {}", hmin);
+            }
         }
 
         #[test]

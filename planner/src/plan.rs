@@ -335,13 +335,48 @@ pub fn path_clearance(
     }
     ts.push(sol.tf_s);
     let mut x = vec![0.0; 6];
+    // the samples' positions, shared by every obstacle
+    let pos: Vec<[f64; 2]> = ts
+        .iter()
+        .map(|&t| {
+            sol.state_at(t, &mut x);
+            [x[0], x[1]]
+        })
+        .collect();
     let mut dist = |t: f64, e: &Ellipse| {
         sol.state_at(t, &mut x);
         e.signed_distance(x[0], x[1]).0
     };
     let mut path_min = vec![f64::INFINITY; obstacles.len()];
+    let mut lower = vec![0.0; ts.len()];
     for (o, e) in obstacles.iter().enumerate() {
-        let d: Vec<f64> = ts.iter().map(|&t| dist(t, e)).collect();
+        // |p − c| − max radius is a lower bound of the signed distance (the ellipse lies in
+        // that circle). A sample whose bound is at least the best sampled distance + 0.5 m
+        // can neither be the minimum nor start a refinement (below), so its exact distance,
+        // an iteration, is not computed (+∞ in its place changes no comparison below)
+        let rmax = e.radii[0].max(e.radii[1]);
+        for (l, p) in lower.iter_mut().zip(&pos) {
+            *l = (p[0] - e.center[0]).hypot(p[1] - e.center[1]) - rmax;
+        }
+        let closest = (0..pos.len())
+            .min_by(|&i, &j| lower[i].total_cmp(&lower[j]))
+            .unwrap_or(0);
+        let cutoff = pos
+            .get(closest)
+            .map_or(f64::INFINITY, |p| e.signed_distance(p[0], p[1]).0 + 0.5);
+        // a margin for the rounding of the bound
+        let cutoff = cutoff + 1e-9 * (1.0 + cutoff.abs());
+        let d: Vec<f64> = pos
+            .iter()
+            .zip(&lower)
+            .map(|(p, &l)| {
+                if l >= cutoff {
+                    f64::INFINITY
+                } else {
+                    e.signed_distance(p[0], p[1]).0
+                }
+            })
+            .collect();
         let mut best = d.iter().cloned().fold(f64::INFINITY, f64::min);
         // refine every local minimum of the samples
         for k in 0..d.len() {
@@ -741,6 +776,91 @@ mod tests {
             ..Default::default()
         };
         (Scenario::paper(), opts)
+    }
+
+    /// `path_clearance` without its lower-bound skip: every sample's exact distance.
+    fn path_clearance_every_sample(
+        sol: &ContinuousSolution,
+        obstacles: &[Ellipse],
+        samples_per_interval: usize,
+    ) -> Vec<f64> {
+        let mut knots = vec![0.0];
+        knots.extend_from_slice(&sol.node_t_s);
+        knots.push(sol.tf_s);
+        let mut ts = Vec::new();
+        for w in knots.windows(2) {
+            for j in 0..samples_per_interval {
+                ts.push(w[0] + (w[1] - w[0]) * j as f64 / samples_per_interval as f64);
+            }
+        }
+        ts.push(sol.tf_s);
+        let mut x = vec![0.0; 6];
+        let mut dist = |t: f64, e: &Ellipse| {
+            sol.state_at(t, &mut x);
+            e.signed_distance(x[0], x[1]).0
+        };
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        obstacles
+            .iter()
+            .map(|e| {
+                let d: Vec<f64> = ts.iter().map(|&t| dist(t, e)).collect();
+                let mut best = d.iter().cloned().fold(f64::INFINITY, f64::min);
+                for k in 0..d.len() {
+                    let left = if k > 0 { d[k - 1] } else { f64::INFINITY };
+                    let right = d.get(k + 1).copied().unwrap_or(f64::INFINITY);
+                    if d[k] <= left && d[k] <= right && d[k] < best + 0.5 {
+                        let (mut a, mut b) =
+                            (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
+                        let (mut c, mut dd) = (b - g * (b - a), a + g * (b - a));
+                        let (mut fc, mut fd) = (dist(c, e), dist(dd, e));
+                        for _ in 0..40 {
+                            if fc < fd {
+                                (b, dd, fd) = (dd, c, fc);
+                                c = b - g * (b - a);
+                                fc = dist(c, e);
+                            } else {
+                                (a, c, fc) = (c, dd, fd);
+                                dd = a + g * (b - a);
+                                fd = dist(dd, e);
+                            }
+                        }
+                        best = best.min(fc).min(fd);
+                    }
+                }
+                best
+            })
+            .collect()
+    }
+
+    #[test]
+    fn path_clearance_skips_only_samples_that_cannot_matter() {
+        let (sc, opts) = min_time_10();
+        let p = plan(&sc, &opts).expect("plan");
+        let sol = &p.solution;
+        // elongated ellipses on both sides of the path at 0.2-6 m, both orientations, and the
+        // scenario's own obstacles: the skip must not change a single distance
+        let mut obstacles = sc.obstacles.clone();
+        let mut x = vec![0.0; 6];
+        for (i, frac) in [0.1, 0.3, 0.5, 0.7, 0.9].iter().enumerate() {
+            sol.state_at(frac * sol.tf_s, &mut x);
+            for (j, off) in [0.2, 1.0, 2.5, 6.0].iter().enumerate() {
+                let radii: [f64; 2] = if (i + j) % 2 == 0 {
+                    [3.0, 0.4]
+                } else {
+                    [0.4, 3.0]
+                };
+                let r = radii[0].max(radii[1]);
+                obstacles.push(Ellipse {
+                    center: [x[0] + off + r, x[1] - off - r],
+                    radii,
+                });
+            }
+        }
+        let (_, fast) = path_clearance(sol, &obstacles, 20);
+        let every = path_clearance_every_sample(sol, &obstacles, 20);
+        assert_eq!(fast, every);
+        // some of the added obstacles come close to the path, others do not
+        assert!(every.iter().any(|&d| d < 1.0) && every.iter().any(|&d| d > 5.0));
     }
 
     #[test]
