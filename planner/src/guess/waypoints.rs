@@ -1,5 +1,5 @@
 //! A shortest path around the obstacles: the visibility graph of the obstacles inflated by
-//! a margin (each approximated by a circumscribed polygon), searched with Dijkstra.
+//! a margin (each approximated by a circumscribed polygon), searched with A*.
 
 use model::Ellipse;
 
@@ -36,18 +36,47 @@ pub fn shortest_path(
             }
         }
     }
-    let n = pts.len();
     let visible = |a: [f64; 2], b: [f64; 2]| grown.iter().all(|o| !o.segment_enters(a, b));
+    let Some(prev) = graph_search(&pts, &visible, 1.0) else {
+        return vec![start, goal];
+    };
+    let mut path = vec![goal];
+    let mut k = 1;
+    while prev[k] != usize::MAX {
+        k = prev[k];
+        path.push(pts[k]);
+    }
+    path.reverse();
+    path
+}
+
+/// The predecessors of the shortest path from vertex 0 to vertex 1 of the graph on `pts`
+/// whose edges are the visible pairs (lengths: the distances), or None when vertex 1 cannot
+/// be reached. `heuristic` weighs the straight-line distance to vertex 1 in the choice of
+/// the next vertex: 0 is Dijkstra's search, 1 A*, which expands fewer vertices (each
+/// expansion tests the visibility of every other vertex, against every obstacle) and, the
+/// distance being a consistent heuristic, finds the same shortest distance.
+fn graph_search(
+    pts: &[[f64; 2]],
+    visible: &dyn Fn([f64; 2], [f64; 2]) -> bool,
+    heuristic: f64,
+) -> Option<Vec<usize>> {
+    let n = pts.len();
+    let goal = pts[1];
     let mut dist = vec![f64::INFINITY; n];
     let mut prev = vec![usize::MAX; n];
     let mut done = vec![false; n];
+    let to_goal: Vec<f64> = pts
+        .iter()
+        .map(|p| heuristic * (p[0] - goal[0]).hypot(p[1] - goal[1]))
+        .collect();
     dist[0] = 0.0;
     for _ in 0..n {
         let mut u = usize::MAX;
         let mut best = f64::INFINITY;
         for i in 0..n {
-            if !done[i] && dist[i] < best {
-                best = dist[i];
+            if !done[i] && dist[i] + to_goal[i] < best {
+                best = dist[i] + to_goal[i];
                 u = i;
             }
         }
@@ -66,17 +95,7 @@ pub fn shortest_path(
             }
         }
     }
-    if !dist[1].is_finite() {
-        return vec![start, goal];
-    }
-    let mut path = vec![goal];
-    let mut k = 1;
-    while prev[k] != usize::MAX {
-        k = prev[k];
-        path.push(pts[k]);
-    }
-    path.reverse();
-    path
+    dist[1].is_finite().then_some(prev)
 }
 
 #[cfg(test)]
@@ -104,6 +123,62 @@ mod tests {
             .sum();
         // straight line is 14.14; going around a 2.5 m circle costs a little more
         assert!(len > 14.15 && len < 16.0, "len {len}");
+    }
+
+    /// Random fields of circles and ellipses: A* finds Dijkstra's shortest distance.
+    #[test]
+    fn a_star_finds_the_dijkstra_distance() {
+        let mut state = 7_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let length = |pts: &[[f64; 2]], prev: &[usize]| {
+            let (mut k, mut len) = (1, 0.0);
+            while prev[k] != usize::MAX {
+                let j = prev[k];
+                len += (pts[k][0] - pts[j][0]).hypot(pts[k][1] - pts[j][1]);
+                k = j;
+            }
+            len
+        };
+        let mut detours = 0;
+        for _ in 0..20 {
+            let obs: Vec<Ellipse> = (0..12)
+                .map(|_| Ellipse {
+                    center: [4.0 + 32.0 * next(), 4.0 + 32.0 * next()],
+                    radii: [0.5 + 3.0 * next(), 0.5 + 3.0 * next()],
+                })
+                .collect();
+            let mut pts = vec![[0.0, 0.0], [40.0, 40.0]];
+            for e in &obs {
+                for k in 0..POLY_VERTICES {
+                    let th = 2.0 * std::f64::consts::PI * k as f64 / POLY_VERTICES as f64;
+                    let p = [
+                        e.center[0] + 1.01 * e.radii[0] * th.cos(),
+                        e.center[1] + 1.01 * e.radii[1] * th.sin(),
+                    ];
+                    if obs.iter().all(|o| o.h(p[0], p[1]) >= 0.0) {
+                        pts.push(p);
+                    }
+                }
+            }
+            let visible = |a: [f64; 2], b: [f64; 2]| obs.iter().all(|o| !o.segment_enters(a, b));
+            let dijkstra = graph_search(&pts, &visible, 0.0).expect("reachable");
+            let a_star = graph_search(&pts, &visible, 1.0).expect("reachable");
+            let (ld, la) = (length(&pts, &dijkstra), length(&pts, &a_star));
+            assert!((ld - la).abs() <= 1e-9 * ld, "Dijkstra {ld}, A* {la}");
+            if ld > 40.0 * 2f64.sqrt() + 1e-6 {
+                detours += 1;
+            }
+        }
+        // the fields are not all trivial
+        assert!(
+            detours >= 10,
+            "{detours} of 20 fields block the straight line"
+        );
     }
 
     #[test]
