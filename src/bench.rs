@@ -666,7 +666,7 @@ pub struct Header {
     pub base: Scenario,
     /// The host.
     pub machine: machine::Machine,
-    /// The git commit (or why it is unknown).
+    /// The git commit of the measured build (or why it is unknown).
     pub commit: String,
     /// Start of the run (UTC).
     pub date: String,

@@ -83,6 +83,29 @@ fn command_output(cmd: &str, args: &[&str]) -> Option<String> {
     (!s.is_empty()).then_some(s)
 }
 
+/// The git commit this binary was built from (recorded by the build script, with
+/// ` (uncommitted changes)` when tracked files differed from it then).
+pub fn build_commit() -> &'static str {
+    env!("AUV_BUILD_COMMIT")
+}
+
+/// The commit of the measured code: the build's, and the working directory's when it is a
+/// git checkout at another state (a binary of another build run from this tree).
+pub fn commit_note() -> String {
+    let build = build_commit();
+    match command_output("git", &["rev-parse", "HEAD"]) {
+        Some(_) => {
+            let here = git_commit();
+            if here == build {
+                build.to_string()
+            } else {
+                format!("{build} (binary's build; the working directory is at {here})")
+            }
+        }
+        None => build.to_string(),
+    }
+}
+
 /// `git rev-parse HEAD` of the working directory, with ` (uncommitted changes)` when
 /// tracked files differ from it; a note when git does not answer.
 pub fn git_commit() -> String {

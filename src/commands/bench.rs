@@ -58,7 +58,7 @@ pub enum SweepArg {
         iterations, the time split (derivatives, QP setup, QP solve, line search, other), \
         tf and J; and every run's status. The tables are printed and written whole into \
         DIR:\n\n  \
-        bench.md   a header (date, command line, git commit, CPU, cores, load), the tables, \
+        bench.md   a header (date, command line, the git commit the binary was built from, CPU, cores, load), the tables, \
         what the columns mean\n  \
         bench.csv  one row per configuration: sweep,scenario,obstacles,nodes,segments,\
         objective,guess,formulation,runs,failed,status,solve_time_median_s,\
@@ -254,7 +254,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         base_label,
         base,
         machine: machine::Machine::probe(),
-        commit: machine::git_commit(),
+        commit: machine::commit_note(),
         date,
         load: (load_start, machine::load_average()),
         wall_time_s: t0.elapsed().as_secs_f64(),
