@@ -12,32 +12,34 @@ fn git(args: &[&str]) -> Option<String> {
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
+/// The paths whose contents make the binary (a change elsewhere, e.g. in the docs, does not).
+const CODE: [&str; 8] = [
+    "Cargo.toml",
+    "Cargo.lock",
+    "build.rs",
+    "src",
+    "model",
+    "planner",
+    "sim",
+    "tracker",
+];
+
 fn main() {
-    // rebuild the note when a commit is made or the sources change (paths that exist only:
-    // a missing one would rerun this script on every build)
-    for path in [
-        ".git/HEAD",
-        ".git/index",
-        ".git/refs",
-        ".git/packed-refs",
-        "Cargo.toml",
-        "Cargo.lock",
-        "src",
-        "model",
-        "planner",
-        "sim",
-        "tracker",
-    ] {
+    // rebuild the note when a commit is made or the code changes (paths that exist only: a
+    // missing one would rerun this script on every build)
+    let git_state = [".git/HEAD", ".git/index", ".git/refs", ".git/packed-refs"];
+    for path in git_state.iter().chain(&CODE) {
         if Path::new(path).exists() {
             println!("cargo:rerun-if-changed={path}");
         }
     }
     let commit = match git(&["rev-parse", "HEAD"]) {
         Some(c) if !c.is_empty() => {
-            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
-                .is_some_and(|s| !s.is_empty());
+            let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+            status.extend(CODE);
+            let dirty = git(&status).is_some_and(|s| !s.is_empty());
             if dirty {
-                format!("{c} (uncommitted changes)")
+                format!("{c} (uncommitted changes to the code)")
             } else {
                 c
             }

@@ -84,7 +84,7 @@ fn command_output(cmd: &str, args: &[&str]) -> Option<String> {
 }
 
 /// The git commit this binary was built from (recorded by the build script, with
-/// ` (uncommitted changes)` when tracked files differed from it then).
+/// ` (uncommitted changes to the code)` when its sources differed from it then).
 pub fn build_commit() -> &'static str {
     env!("AUV_BUILD_COMMIT")
 }
@@ -94,14 +94,12 @@ pub fn build_commit() -> &'static str {
 pub fn commit_note() -> String {
     let build = build_commit();
     match command_output("git", &["rev-parse", "HEAD"]) {
-        Some(_) => {
-            let here = git_commit();
-            if here == build {
-                build.to_string()
-            } else {
-                format!("{build} (binary's build; the working directory is at {here})")
-            }
-        }
+        // the same commit: the build's note (its dirty flag covers the code only) says it all
+        Some(here) if build.split(' ').next() == Some(here.as_str()) => build.to_string(),
+        Some(_) => format!(
+            "{build} (binary's build; the working directory is at {})",
+            git_commit()
+        ),
         None => build.to_string(),
     }
 }
