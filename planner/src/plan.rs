@@ -316,24 +316,13 @@ pub fn path_clearance(
     obstacles: &[Ellipse],
     samples_per_interval: usize,
 ) -> (Vec<f64>, Vec<f64>) {
-    let nn = sol.node_t_s.len();
     let mut node_min = vec![f64::INFINITY; obstacles.len()];
     for x in &sol.node_x {
         for (o, e) in obstacles.iter().enumerate() {
             node_min[o] = node_min[o].min(e.signed_distance(x[0], x[1]).0);
         }
     }
-    // sample times: [0, t_1, …, t_N, tf] subdivided
-    let mut knots = vec![0.0];
-    knots.extend_from_slice(&sol.node_t_s);
-    knots.push(sol.tf_s);
-    let mut ts = Vec::with_capacity((nn + 1) * samples_per_interval + 1);
-    for w in knots.windows(2) {
-        for j in 0..samples_per_interval {
-            ts.push(w[0] + (w[1] - w[0]) * j as f64 / samples_per_interval as f64);
-        }
-    }
-    ts.push(sol.tf_s);
+    let ts = clearance_sample_times(sol, samples_per_interval);
     let mut x = vec![0.0; 6];
     // the samples' positions, shared by every obstacle
     let pos: Vec<[f64; 2]> = ts
@@ -377,41 +366,62 @@ pub fn path_clearance(
                 }
             })
             .collect();
-        let mut best = d.iter().cloned().fold(f64::INFINITY, f64::min);
-        // refine every local minimum of the samples
-        for k in 0..d.len() {
-            let left = if k > 0 { d[k - 1] } else { f64::INFINITY };
-            let right = if k + 1 < d.len() {
-                d[k + 1]
-            } else {
-                f64::INFINITY
-            };
-            if d[k] <= left && d[k] <= right && d[k] < best + 0.5 {
-                let (mut a, mut b) = (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
-                let g = 0.5 * (5f64.sqrt() - 1.0);
-                let (mut c, mut dd) = (b - g * (b - a), a + g * (b - a));
-                let (mut fc, mut fd) = (dist(c, e), dist(dd, e));
-                for _ in 0..40 {
-                    if fc < fd {
-                        b = dd;
-                        dd = c;
-                        fd = fc;
-                        c = b - g * (b - a);
-                        fc = dist(c, e);
-                    } else {
-                        a = c;
-                        c = dd;
-                        fc = fd;
-                        dd = a + g * (b - a);
-                        fd = dist(dd, e);
-                    }
-                }
-                best = best.min(fc).min(fd);
-            }
-        }
-        path_min[o] = best;
+        path_min[o] = refined_minimum(&ts, &d, &mut |t| dist(t, e));
     }
     (node_min, path_min)
+}
+
+/// The clearance check's sample times: [0, t_1, …, t_N, tf] with every interval divided into
+/// `samples_per_interval` steps.
+fn clearance_sample_times(sol: &ContinuousSolution, samples_per_interval: usize) -> Vec<f64> {
+    let mut knots = vec![0.0];
+    knots.extend_from_slice(&sol.node_t_s);
+    knots.push(sol.tf_s);
+    let mut ts = Vec::with_capacity((knots.len() - 1) * samples_per_interval + 1);
+    for w in knots.windows(2) {
+        for j in 0..samples_per_interval {
+            ts.push(w[0] + (w[1] - w[0]) * j as f64 / samples_per_interval as f64);
+        }
+    }
+    ts.push(sol.tf_s);
+    ts
+}
+
+/// The smallest of the sampled distances `d` (at times `ts`) and of the golden-section
+/// minima of `dist` around every local minimum of the samples within 0.5 m of the best.
+fn refined_minimum(ts: &[f64], d: &[f64], dist: &mut dyn FnMut(f64) -> f64) -> f64 {
+    let mut best = d.iter().cloned().fold(f64::INFINITY, f64::min);
+    for k in 0..d.len() {
+        let left = if k > 0 { d[k - 1] } else { f64::INFINITY };
+        let right = if k + 1 < d.len() {
+            d[k + 1]
+        } else {
+            f64::INFINITY
+        };
+        if d[k] <= left && d[k] <= right && d[k] < best + 0.5 {
+            let (mut a, mut b) = (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            let (mut c, mut dd) = (b - g * (b - a), a + g * (b - a));
+            let (mut fc, mut fd) = (dist(c), dist(dd));
+            for _ in 0..40 {
+                if fc < fd {
+                    b = dd;
+                    dd = c;
+                    fd = fc;
+                    c = b - g * (b - a);
+                    fc = dist(c);
+                } else {
+                    a = c;
+                    c = dd;
+                    fc = fd;
+                    dd = a + g * (b - a);
+                    fd = dist(dd);
+                }
+            }
+            best = best.min(fc).min(fd);
+        }
+    }
+    best
 }
 
 /// A plan's options resolved against its scenario, with the initial guess built.
@@ -784,50 +794,17 @@ mod tests {
         obstacles: &[Ellipse],
         samples_per_interval: usize,
     ) -> Vec<f64> {
-        let mut knots = vec![0.0];
-        knots.extend_from_slice(&sol.node_t_s);
-        knots.push(sol.tf_s);
-        let mut ts = Vec::new();
-        for w in knots.windows(2) {
-            for j in 0..samples_per_interval {
-                ts.push(w[0] + (w[1] - w[0]) * j as f64 / samples_per_interval as f64);
-            }
-        }
-        ts.push(sol.tf_s);
+        let ts = clearance_sample_times(sol, samples_per_interval);
         let mut x = vec![0.0; 6];
         let mut dist = |t: f64, e: &Ellipse| {
             sol.state_at(t, &mut x);
             e.signed_distance(x[0], x[1]).0
         };
-        let g = 0.5 * (5f64.sqrt() - 1.0);
         obstacles
             .iter()
             .map(|e| {
                 let d: Vec<f64> = ts.iter().map(|&t| dist(t, e)).collect();
-                let mut best = d.iter().cloned().fold(f64::INFINITY, f64::min);
-                for k in 0..d.len() {
-                    let left = if k > 0 { d[k - 1] } else { f64::INFINITY };
-                    let right = d.get(k + 1).copied().unwrap_or(f64::INFINITY);
-                    if d[k] <= left && d[k] <= right && d[k] < best + 0.5 {
-                        let (mut a, mut b) =
-                            (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
-                        let (mut c, mut dd) = (b - g * (b - a), a + g * (b - a));
-                        let (mut fc, mut fd) = (dist(c, e), dist(dd, e));
-                        for _ in 0..40 {
-                            if fc < fd {
-                                (b, dd, fd) = (dd, c, fc);
-                                c = b - g * (b - a);
-                                fc = dist(c, e);
-                            } else {
-                                (a, c, fc) = (c, dd, fd);
-                                dd = a + g * (b - a);
-                                fd = dist(dd, e);
-                            }
-                        }
-                        best = best.min(fc).min(fd);
-                    }
-                }
-                best
+                refined_minimum(&ts, &d, &mut |t| dist(t, e))
             })
             .collect()
     }
