@@ -258,8 +258,8 @@ impl Ellipse {
         {
             return false;
         }
-        let qx = (p0[0] - self.center[0]) / a;
-        let qy = (p0[1] - self.center[1]) / b;
+        let qx = (p0[0] - cx) / a;
+        let qy = (p0[1] - cy) / b;
         let dx = (p1[0] - p0[0]) / a;
         let dy = (p1[1] - p0[1]) / b;
         // h(s) = |q + s d|² − 1

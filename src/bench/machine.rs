@@ -90,35 +90,27 @@ pub fn build_commit() -> &'static str {
 }
 
 /// The commit of the measured code: the build's, and the working directory's when it is a
-/// git checkout at another state (a binary of another build run from this tree).
+/// git checkout at another commit (a binary of another build run from this tree).
 pub fn commit_note() -> String {
     let build = build_commit();
-    match command_output("git", &["rev-parse", "HEAD"]) {
+    match working_directory_commit() {
         // the same commit: the build's note (its dirty flag covers the code only) says it all
-        Some(here) if build.split(' ').next() == Some(here.as_str()) => build.to_string(),
-        Some(_) => format!(
-            "{build} (binary's build; the working directory is at {})",
-            git_commit()
-        ),
+        Some(here) if here.split(' ').next() == build.split(' ').next() => build.to_string(),
+        Some(here) => format!("{build} (binary's build; the working directory is at {here})"),
         None => build.to_string(),
     }
 }
 
 /// `git rev-parse HEAD` of the working directory, with ` (uncommitted changes)` when
-/// tracked files differ from it; a note when git does not answer.
-pub fn git_commit() -> String {
-    match command_output("git", &["rev-parse", "HEAD"]) {
-        Some(c) => {
-            let dirty =
-                command_output("git", &["status", "--porcelain", "--untracked-files=no"]).is_some();
-            if dirty {
-                format!("{c} (uncommitted changes)")
-            } else {
-                c
-            }
-        }
-        None => "unknown (git rev-parse HEAD failed)".into(),
-    }
+/// tracked files differ from it; None when git does not answer (no checkout, no git).
+fn working_directory_commit() -> Option<String> {
+    let c = command_output("git", &["rev-parse", "HEAD"])?;
+    let dirty = command_output("git", &["status", "--porcelain", "--untracked-files=no"]).is_some();
+    Some(if dirty {
+        format!("{c} (uncommitted changes)")
+    } else {
+        c
+    })
 }
 
 /// The current time as `YYYY-MM-DD hh:mm:ss UTC`.
