@@ -822,7 +822,7 @@ pub fn markdown(header: &Header, settings: &BenchSettings, rows: &[Row]) -> Stri
     let _ = writeln!(
         s,
         "- planner: formulation {}, segments {}, SQP max_iter {}, time limit {} s per solve, \
-         tol {:e}, coarse_nodes {}; {} run(s) per configuration",
+         tol {:e}, coarse_nodes {}, intermediate_nodes {}; {} run(s) per configuration",
         settings.formulation.as_str(),
         if settings.segments > 0 {
             settings.segments.to_string()
@@ -835,6 +835,7 @@ pub fn markdown(header: &Header, settings: &BenchSettings, rows: &[Row]) -> Stri
         base.planner.time_limit_s,
         base.planner.tol,
         base.planner.coarse_nodes,
+        base.planner.intermediate_nodes,
         settings.repeats
     );
     let total = rows.len();

@@ -172,6 +172,13 @@ pub struct PlannerSpec {
     /// objectives with an energy term (w2 > 0) and for minimum time from the linear guess,
     /// and ignored when not smaller than `nodes` or when the guess is read from a file).
     pub coarse_nodes: usize,
+    /// LG points of an intermediate plan whose continuous solution warm-starts plans with an
+    /// energy term (w2 > 0) on at least four times as many points (a mesh sequence; default
+    /// 50, 0 = off; ignored for minimum time and when the guess is read from a file). The
+    /// intermediate plan is planned as `auv plan --nodes` would plan it (automatic segments,
+    /// its own coarse stage and safe rounds), and the full plan then starts from it instead
+    /// of from the coarse stage.
+    pub intermediate_nodes: usize,
     /// SQP iteration limit (default 300).
     pub max_iter: usize,
     /// Wall-clock limit of one solve, s (default 60).
@@ -230,6 +237,7 @@ impl Default for PlannerSpec {
             thrust_reserve: 0.1,
             segments: 0,
             coarse_nodes: 10,
+            intermediate_nodes: 50,
             max_iter: 300,
             time_limit_s: 60.0,
             tol: 1e-7,
@@ -699,6 +707,15 @@ impl Scenario {
                 format!("must be 0 (off) or in 3..=400, got {}", p.coarse_nodes),
             ));
         }
+        if p.intermediate_nodes != 0 && !(3..=400).contains(&p.intermediate_nodes) {
+            return Err(bad(
+                "planner.intermediate_nodes",
+                format!(
+                    "must be 0 (off) or in 3..=400, got {}",
+                    p.intermediate_nodes
+                ),
+            ));
+        }
         finite("planner.guess_speed_mps", &[p.guess_speed_mps])?;
         if p.guess_speed_mps <= 0.0 {
             return Err(bad(
@@ -897,6 +914,11 @@ mod tests {
             (
                 |s| s.planner.coarse_nodes = 2,
                 "planner.coarse_nodes",
+                "3..=400",
+            ),
+            (
+                |s| s.planner.intermediate_nodes = 401,
+                "planner.intermediate_nodes",
                 "3..=400",
             ),
             (|s| s.planner.max_iter = 0, "planner.max_iter", ">= 1"),

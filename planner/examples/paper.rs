@@ -25,7 +25,7 @@ fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
 }
 
 /// Options from the arguments and the SQP overrides from the environment: SCEN (scenario
-/// file), COARSE, MAXIT, RHO, RHOMAX, ERAD, QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1),
+/// file), COARSE, INTER (intermediate_nodes), MAXIT, RHO, RHOMAX, ERAD, QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1),
 /// FILTER (0|1), THGROW (the filter's bound on the growth of the violation; `inf` = off),
 /// THFLOOR (the violation, times max(1, θ₀), below which that bound does not apply),
 /// ASMAX (active-set passes per QP, 0 = off), ASFAIL (the same after a failed
@@ -106,6 +106,7 @@ fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
         nodes: args.get(3).map(|v| parse("nodes", v)).transpose()?,
         segments: args.get(4).map(|v| parse("segments", v)).transpose()?,
         coarse_nodes: env("COARSE")?,
+        intermediate_nodes: env("INTER")?,
         sqp: Some(s),
     };
     Ok((sc, opts))

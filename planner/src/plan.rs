@@ -62,6 +62,9 @@ pub struct PlanOptions {
     pub segments: Option<usize>,
     /// LG points of the coarse warm-start solve (default: `planner.coarse_nodes`; 0 = off).
     pub coarse_nodes: Option<usize>,
+    /// LG points of the intermediate plan of the mesh sequence (default:
+    /// `planner.intermediate_nodes`; 0 = off).
+    pub intermediate_nodes: Option<usize>,
     /// Formulation (default: `planner.formulation`).
     pub formulation: Option<Formulation>,
     /// SQP settings (default: from `[planner]`).
@@ -622,7 +625,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     // two-level mesh: a cheap single-segment solve on few LG points moves the guess into the
     // basin of a good local optimum; its continuous solution is the full problem's guess
     let coarse = opts.coarse_nodes.unwrap_or(sc.planner.coarse_nodes);
-    let mut coarse_iterations = 0;
+    let mut earlier_iterations = 0;
     // For objectives with an energy term, and for minimum time from the linear guess only: a
     // min-time plan's bang-bang thrust is poorly represented on 10 LG points, and the coarse
     // path cuts obstacles by up to 1-2 m between nodes, so from the spline guess the fine
@@ -634,7 +637,48 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     // sweep and in 4 of the 5 fields, 1.3-16× faster, at a tf from 1.2 % below to 1.7 % above
     // the fine solve's own (N = 50: 55.89 s in 0.59 s against 54.95 s in 8.8 s)
     let coarse_wanted = w.1 > 0.0 || matches!(choice, GuessChoice::Linear);
-    let g = if coarse >= 3
+    // Mesh sequence: with an energy term, a plan on 4x `intermediate_nodes` points or more
+    // starts from the plan on `intermediate_nodes` points instead of the coarse solve.
+    // Measured (AMD machine, one run each, the five scenarios x both formulations x both
+    // guesses, joint objective, against the same build with the stage off; docs/BENCHMARKS.md
+    // "What changed the speed"): at N = 200 1.85x less time in all (21.5 -> 11.6 s), 0.78-7x
+    // per plan (slower on the crossing scenario), J the same except moving_start's paper
+    // formulation (+1.4 %: the N = 50 plan's local optimum) and two narrow-scenario plans
+    // `acceptable` instead of `converged`; at N = 120 slower in 13 of 20 (0.63-1.8x), hence the
+    // factor 4; minimum time is not staged (from the spline guess 0.93-1.76x, from the linear
+    // guess as slow or slower at N = 200, every fine solve creeping as from any start)
+    let intermediate = opts
+        .intermediate_nodes
+        .unwrap_or(sc.planner.intermediate_nodes);
+    let staged = w.1 > 0.0
+        && intermediate >= 3
+        && nodes >= 4 * intermediate
+        && !matches!(choice, GuessChoice::File(_));
+    let staged_guess = if staged {
+        let auto = model::PlannerSpec {
+            segments: 0,
+            ..sc.planner
+        };
+        let o = PlanOptions {
+            nodes: Some(intermediate),
+            segments: Some(auto.segments_for(intermediate)),
+            intermediate_nodes: Some(0),
+            ..opts.clone()
+        };
+        let p = plan(sc, &o)?;
+        earlier_iterations = p.iterations;
+        // a failed intermediate plan falls back to the coarse stage
+        p.status.is_success().then(|| Guess {
+            trajectory: p.solution.sample(20 * intermediate + 1),
+            tf_s: p.tf_s,
+            label: g.label.clone(),
+        })
+    } else {
+        None
+    };
+    let g = if let Some(sg) = staged_guess {
+        sg
+    } else if coarse >= 3
         && coarse < nodes
         && coarse_wanted
         && !matches!(choice, GuessChoice::File(_))
@@ -642,7 +686,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
         match coarse_guess(sc, w, obstacles, formulation, coarse, &g, &settings)? {
             Some((cg, it)) => {
-                coarse_iterations = it;
+                earlier_iterations += it;
                 cg
             }
             None => g,
@@ -656,7 +700,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     let mut rounds = Vec::new();
     let mut z_prev: Option<Vec<f64>> = None;
     let mut y_prev: Option<(Vec<f64>, Vec<f64>)> = None;
-    let mut iterations = coarse_iterations;
+    let mut iterations = earlier_iterations;
     let max_rounds = if formulation == Formulation::Safe {
         5
     } else {

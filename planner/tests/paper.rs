@@ -276,3 +276,51 @@ fn fine_automatic_mesh_keeps_the_optima() {
         coarse.tf_s
     );
 }
+
+/// The mesh sequence: a joint plan on 200 points starts from the plan on
+/// `intermediate_nodes` = 50 (its iterations are the 50-point plan's plus its own last
+/// solve's) and ends at the J of the plan without the stage (within 0.1 %); minimum time is
+/// not staged.
+#[test]
+fn mesh_sequence_warm_starts_fine_joint_plans_only() {
+    let sc = Scenario::paper();
+    let at = |objective: &str, nodes, intermediate| {
+        plan(
+            &sc,
+            &PlanOptions {
+                nodes: Some(nodes),
+                intermediate_nodes: intermediate,
+                ..paper_opts(objective, GuessChoice::Spline)
+            },
+        )
+        .expect("plan")
+    };
+    let staged = at("joint", 200, None);
+    let direct = at("joint", 200, Some(0));
+    let mid = at("joint", 50, None);
+    for p in [&staged, &direct, &mid] {
+        assert_feasible_plan(p, "joint");
+    }
+    assert_eq!(
+        staged.iterations,
+        mid.iterations + staged.stats.n_iter,
+        "the staged plan's iterations: the 50-point plan's and its own"
+    );
+    assert!(
+        direct.iterations > direct.stats.n_iter,
+        "without the stage the coarse solve runs instead"
+    );
+    let rel = (staged.cost - direct.cost).abs() / direct.cost;
+    assert!(
+        rel <= 1e-3,
+        "J {} staged vs {} direct",
+        staged.cost,
+        direct.cost
+    );
+    let min_time = at("min-time", 200, None);
+    assert!(min_time.status.is_success(), "status {}", min_time.status);
+    assert_eq!(
+        min_time.iterations, min_time.stats.n_iter,
+        "minimum time from the spline guess: one solve, no stage"
+    );
+}

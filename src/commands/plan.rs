@@ -72,6 +72,12 @@ pub struct Args {
     #[arg(long, value_name = "N")]
     pub coarse_nodes: Option<usize>,
 
+    /// LG points of the intermediate plan of the mesh sequence, which warm-starts plans with
+    /// an energy term on at least 4x as many points (not minimum time, not a guess file):
+    /// 0 = off, else 3..=400 [default: the scenario's `planner.intermediate_nodes`].
+    #[arg(long, value_name = "N")]
+    pub intermediate_nodes: Option<usize>,
+
     /// Obstacle formulation (default: the scenario's `planner.formulation`).
     #[arg(long, value_enum)]
     pub formulation: Option<FormulationArg>,
@@ -115,12 +121,21 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             "--coarse-nodes {c}: must be 0 (off) or in 3..=400"
         )));
     }
+    if let Some(c) = a.intermediate_nodes
+        && c != 0
+        && !(3..=400).contains(&c)
+    {
+        return Err(auv::error::invalid_input(format!(
+            "--intermediate-nodes {c}: must be 0 (off) or in 3..=400"
+        )));
+    }
     let opts = PlanOptions {
         objective: Some(objective),
         guess,
         nodes: a.nodes.map(usize::from),
         segments: a.segments.filter(|&k| k > 0),
         coarse_nodes: a.coarse_nodes,
+        intermediate_nodes: a.intermediate_nodes,
         formulation: a.formulation.map(Into::into),
         ..Default::default()
     };
