@@ -68,7 +68,8 @@ VEHICLE_DEFAULTS = dict(
     Nr=-50.0, Xuu=-100.0, Yvv=-200.0, Nrr=-100.0,
 )
 PLANNER_DEFAULTS = dict(
-    formulation="safe", margin_m=0.05, segments=0, coarse_nodes=10, max_iter=300,
+    formulation="safe", margin_m=0.05, segments=0, coarse_nodes=10, intermediate_nodes=50,
+    max_iter=300,
     time_limit_s=60.0, tol=1e-7, tf_bounds_s=[1.0, 10000.0], drag_eps=0.0,
     guess_speed_mps=0.5,
 )
@@ -689,10 +690,16 @@ def main(argv=None) -> int:
                     # for minimum time from the linear guess
                     wants_coarse = w[1] > 0.0 or guess == "linear"
                     if wants_coarse and not a.no_ours and not a.no_coarse_rows and guess in ("linear", "spline"):
-                        coarse = sc.planner["coarse_nodes"] or 10
+                        coarse_n = sc.planner["coarse_nodes"] or 10
+                        coarse = coarse_n
+                        # with an energy term on >= 4x intermediate_nodes the planner starts from
+                        # its plan on intermediate_nodes points instead (the mesh sequence)
+                        inter = sc.planner["intermediate_nodes"]
+                        if w[1] > 0.0 and inter >= 3 and N >= 4 * inter:
+                            coarse = f"{inter} (mesh sequence)"
                         oc = [
                             run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
-                                     tmp / f"coarse-{tag}-{r}", coarse=coarse)
+                                     tmp / f"coarse-{tag}-{r}", coarse=coarse_n)
                             for r in range(a.repeats)
                         ]
                         coarse_rows.append(dict(objective=objective, guess=glabel, N=N, K=K,
@@ -852,12 +859,13 @@ def report(name, a, rows, coarse_rows, checks, cmd, clearance) -> str:
         out += [
             "",
             "Our default path for objectives with an energy term and for minimum time from the "
-            "linear guess: the coarse warm-start solve "
-            "first (`--guess linear|spline`, `--coarse-nodes` as shown), then the fine solve; "
-            "time and iterations include the coarse stage. IPOPT columns repeated from the row "
-            "above (no coarse stage) for the ratio.",
+            "linear guess: the coarse warm-start solve on the nodes shown first (`--guess "
+            "linear|spline`, the scenario's `planner.coarse_nodes`), or with an energy term on "
+            "at least 4 x `planner.intermediate_nodes` points the plan on that many points (the "
+            "mesh sequence), then the fine solve; time and iterations include the earlier "
+            "stage. IPOPT columns repeated from the row above (no earlier stage) for the ratio.",
             "",
-            "| scenario | objective | guess | N | K | coarse nodes | our time (s) | our it | our tf (s) | our J | our status | IPOPT time (s) | ratio |",
+            "| scenario | objective | guess | N | K | earlier stage (nodes) | our time (s) | our it | our tf (s) | our J | our status | IPOPT time (s) | ratio |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for r in coarse_rows:

@@ -644,7 +644,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     // "What changed the speed"): at N = 200 1.85x less time in all (21.5 -> 11.6 s), 0.78-7x
     // per plan (slower on the crossing scenario), J the same except moving_start's paper
     // formulation (+1.4 %: the N = 50 plan's local optimum) and two narrow-scenario plans
-    // `acceptable` instead of `converged`; at N = 120 slower in 13 of 20 (0.63-1.8x), hence the
+    // `acceptable` instead of `converged`; at N = 120 slower in 12 of 20 (0.63-1.8x), hence the
     // factor 4; minimum time is not staged (from the spline guess 0.93-1.76x, from the linear
     // guess as slow or slower at N = 200, every fine solve creeping as from any start)
     let intermediate = opts
