@@ -858,7 +858,8 @@ from the run of median time (the faster middle one for an even count). **status*
 every run's status (in bold when one did not succeed: not `converged` or `acceptable`). \
 **SQP iterations** is the plan's total, written total (earlier + last) when the plan ran \
 more than one SQP solve (the coarse warm start of objectives with an energy term and of \
-minimum time from the linear guess; earlier \
+minimum time from the linear guess, or for an energy term on N >= 4 x \
+`planner.intermediate_nodes` the whole plan on that many points, the mesh sequence; earlier \
 rounds of the safe formulation). **QP solves**, **by active set** (QPs answered by \
 the active-set shortcut, a single KKT solve verified at Clarabel's tolerances), **QP IP \
 iterations** (Clarabel interior-point iterations), **active-set factorizations** (KKT \
@@ -872,7 +873,7 @@ factorization; the updates' time is in it too) are of the last SQP solve. The sp
 convexification and its positive-definiteness tests; **QP setup** QP assembly and Clarabel \
 setup/update; **QP solve** Clarabel; **line search** its function evaluations (its \
 second-order-correction QPs are under QP setup / solve); **other SQP** the rest of the last \
-SQP solve; **outside SQP** guess, coarse solve, earlier rounds, transcription and clearance \
+SQP solve; **outside SQP** guess, coarse solve or intermediate plan, earlier rounds, transcription and clearance \
 check. For min-time J = tf.\n";
 
 #[cfg(test)]
