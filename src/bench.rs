@@ -873,8 +873,8 @@ factorization; the updates' time is in it too) are of the last SQP solve. The sp
 convexification and its positive-definiteness tests; **QP setup** QP assembly and Clarabel \
 setup/update; **QP solve** Clarabel; **line search** its function evaluations (its \
 second-order-correction QPs are under QP setup / solve); **other SQP** the rest of the last \
-SQP solve; **outside SQP** guess, coarse solve or intermediate plan, earlier rounds, transcription and clearance \
-check. For min-time J = tf.\n";
+SQP solve; **outside SQP** guess, coarse solve or intermediate plan, earlier rounds, \
+transcription and clearance check. For min-time J = tf.\n";
 
 #[cfg(test)]
 mod tests {
