@@ -176,8 +176,9 @@ pub struct PlannerSpec {
     /// energy term (w2 > 0) on at least four times as many points (a mesh sequence; default
     /// 50, 0 = off; ignored for minimum time and when the guess is read from a file). The
     /// intermediate plan is planned as `auv plan --nodes` would plan it (automatic segments,
-    /// its own coarse stage and safe rounds), and the full plan then starts from it instead
-    /// of from the coarse stage.
+    /// its own coarse stage) but with a single solve in the safe formulation (no re-inflation
+    /// rounds: the full plan runs its own), and the full plan then starts from it instead of
+    /// from the coarse stage.
     pub intermediate_nodes: usize,
     /// SQP iteration limit (default 300).
     pub max_iter: usize,

@@ -608,6 +608,19 @@ pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajecto
 /// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
 /// settings. A solve that does not converge is **not** an error: check `status`.
 pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+    plan_rounds(sc, opts, SAFE_ROUNDS_MAX)
+}
+
+/// Solves of the safe formulation's loop in a plan, the first included.
+const SAFE_ROUNDS_MAX: usize = 5;
+
+/// [`plan`] with at most `safe_rounds` solves in the safe formulation's loop (the
+/// intermediate plan of the mesh sequence, a warm start only, runs one).
+fn plan_rounds(
+    sc: &Scenario,
+    opts: &PlanOptions,
+    safe_rounds: usize,
+) -> Result<Plan, PlannerError> {
     let t_start = Instant::now();
     let Resolved {
         obj,
@@ -638,10 +651,11 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     // the fine solve's own (N = 50: 55.89 s in 0.59 s against 54.95 s in 8.8 s)
     let coarse_wanted = w.1 > 0.0 || matches!(choice, GuessChoice::Linear);
     // Mesh sequence: with an energy term, a plan on 4x `intermediate_nodes` points or more
-    // starts from the plan on `intermediate_nodes` points instead of the coarse solve.
+    // starts from the plan on `intermediate_nodes` points (one solve, see below) instead of
+    // the coarse solve.
     // Measured (AMD machine, one run each, the five scenarios x both formulations x both
     // guesses, joint objective, against the same build with the stage off; docs/BENCHMARKS.md
-    // "What changed the speed"): at N = 200 1.85x less time in all (21.5 -> 11.6 s), 0.78-7x
+    // "What changed the speed"): at N = 200 2.0x less time in all (24.2 -> 12.0 s), 0.77-7.5x
     // per plan (slower on the crossing scenario), J the same except moving_start's paper
     // formulation (+1.4 %: the N = 50 plan's local optimum) and two narrow-scenario plans
     // `acceptable` instead of `converged`; at N = 120 slower in 12 of 20 (0.63-1.8x), hence the
@@ -665,7 +679,10 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
             intermediate_nodes: Some(0),
             ..opts.clone()
         };
-        let p = plan(sc, &o)?;
+        // one solve, no safe rounds: the full plan runs its own (measured, safe formulation,
+        // joint, N = 200, the five scenarios x both guesses, interleaved: 7.55 -> 6.62 s in
+        // all, fewer SQP iterations in 7 of 10, the same J and statuses)
+        let p = plan_rounds(sc, &o, 1)?;
         earlier_iterations = p.iterations;
         // a failed intermediate plan falls back to the coarse stage
         p.status.is_success().then(|| Guess {
@@ -702,7 +719,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     let mut y_prev: Option<(Vec<f64>, Vec<f64>)> = None;
     let mut iterations = earlier_iterations;
     let max_rounds = if formulation == Formulation::Safe {
-        5
+        safe_rounds.max(1)
     } else {
         1
     };

@@ -324,3 +324,40 @@ fn mesh_sequence_warm_starts_fine_joint_plans_only() {
         "minimum time from the spline guess: one solve, no stage"
     );
 }
+
+/// In the safe formulation the intermediate plan of the mesh sequence is one solve (its
+/// coarse stage and first round): the staged joint plan's iterations are the 50-point
+/// plan's without its later safe rounds, plus the staged plan's own rounds.
+#[test]
+fn mesh_sequence_intermediate_plan_runs_no_safe_rounds() {
+    let sc = Scenario::paper();
+    let at = |nodes| {
+        plan(
+            &sc,
+            &PlanOptions {
+                objective: Some("joint".into()),
+                guess: Some(GuessChoice::Spline),
+                formulation: Some(Formulation::Safe),
+                nodes: Some(nodes),
+                ..Default::default()
+            },
+        )
+        .expect("plan")
+    };
+    let mid = at(50);
+    assert!(
+        mid.rounds.len() >= 2,
+        "the 50-point plan re-inflates at least once ({} rounds)",
+        mid.rounds.len()
+    );
+    let later: usize = mid.rounds[1..].iter().map(|r| r.iterations).sum();
+    let staged = at(200);
+    assert!(staged.status.is_success(), "status {}", staged.status);
+    assert!(
+        staged.min_clearance_path_m >= sc.planner.margin_m - 1e-6,
+        "clearance {}",
+        staged.min_clearance_path_m
+    );
+    let own: usize = staged.rounds.iter().map(|r| r.iterations).sum();
+    assert_eq!(staged.iterations, mid.iterations - later + own);
+}
