@@ -690,21 +690,22 @@ def main(argv=None) -> int:
                     # for minimum time from the linear guess
                     wants_coarse = w[1] > 0.0 or guess == "linear"
                     if wants_coarse and not a.no_ours and not a.no_coarse_rows and guess in ("linear", "spline"):
-                        coarse_n = sc.planner["coarse_nodes"] or 10
-                        coarse = coarse_n
-                        # with an energy term on >= 4x intermediate_nodes the planner starts from
-                        # its plan on intermediate_nodes points instead (the mesh sequence)
+                        coarse = sc.planner["coarse_nodes"] or 10
+                        # the earlier stage the row names: with an energy term on >= 4x
+                        # intermediate_nodes the planner starts from its plan on that many points
+                        # instead of the coarse solve (the mesh sequence)
                         inter = sc.planner["intermediate_nodes"]
+                        stage = coarse
                         if w[1] > 0.0 and inter >= 3 and N >= 4 * inter:
-                            coarse = f"{inter} (mesh sequence)"
+                            stage = f"{inter} (mesh sequence)"
                         oc = [
                             run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
-                                     tmp / f"coarse-{tag}-{r}", coarse=coarse_n)
+                                     tmp / f"coarse-{tag}-{r}", coarse=coarse)
                             for r in range(a.repeats)
                         ]
                         coarse_rows.append(dict(objective=objective, guess=glabel, N=N, K=K,
-                                                coarse=coarse, ours=oc, ipopt=ip))
-                        print(f"  ours with the coarse stage ({coarse} nodes): "
+                                                coarse=stage, ours=oc, ipopt=ip))
+                        print(f"  ours with the earlier stage ({stage} nodes): "
                               f"{median([r.wall_s for r in oc]):.3f} s {oc[0].iters} it tf {oc[0].tf:.4f} "
                               f"J {oc[0].J:.4f} {oc[0].status}", flush=True)
     if a.keep_tmp:

@@ -32,5 +32,6 @@ pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
 pub use scenario::{
     Bounds, Formulation, GuessKind, Hull, Objective, PlannerSpec, Scenario, SimSpec, TrackerSpec,
+    auto_segments, is_stage_nodes,
 };
 pub use trajectory::Trajectory;

@@ -220,14 +220,27 @@ impl PlannerSpec {
     /// (16 × 5 for 80, 40 × 5 for 200).
     pub fn segments_for(&self, nodes: usize) -> usize {
         if self.segments > 0 {
-            return self.segments;
+            self.segments
+        } else {
+            auto_segments(nodes)
         }
-        let points = auto_segment_points(nodes);
-        (1..=nodes / points)
-            .rev()
-            .find(|&k| nodes.is_multiple_of(k))
-            .unwrap_or(1)
     }
+}
+
+/// The automatic mesh's segment count for `nodes` LG points: the largest divisor K of
+/// `nodes` with `nodes / K >=` [`auto_segment_points`] (1 when there is none).
+pub fn auto_segments(nodes: usize) -> usize {
+    let points = auto_segment_points(nodes);
+    (1..=nodes / points)
+        .rev()
+        .find(|&k| nodes.is_multiple_of(k))
+        .unwrap_or(1)
+}
+
+/// Whether `n` is a valid LG-point count of an earlier planning stage
+/// (`planner.coarse_nodes`, `planner.intermediate_nodes`): 0 (off) or 3..=400.
+pub fn is_stage_nodes(n: usize) -> bool {
+    n == 0 || (3..=400).contains(&n)
 }
 
 impl Default for PlannerSpec {
@@ -702,20 +715,16 @@ impl Scenario {
                 format!("must be >= 0, got {}", p.drag_eps),
             ));
         }
-        if p.coarse_nodes != 0 && !(3..=400).contains(&p.coarse_nodes) {
-            return Err(bad(
-                "planner.coarse_nodes",
-                format!("must be 0 (off) or in 3..=400, got {}", p.coarse_nodes),
-            ));
-        }
-        if p.intermediate_nodes != 0 && !(3..=400).contains(&p.intermediate_nodes) {
-            return Err(bad(
-                "planner.intermediate_nodes",
-                format!(
-                    "must be 0 (off) or in 3..=400, got {}",
-                    p.intermediate_nodes
-                ),
-            ));
+        for (field, n) in [
+            ("planner.coarse_nodes", p.coarse_nodes),
+            ("planner.intermediate_nodes", p.intermediate_nodes),
+        ] {
+            if !is_stage_nodes(n) {
+                return Err(bad(
+                    field,
+                    format!("must be 0 (off) or in 3..=400, got {n}"),
+                ));
+            }
         }
         finite("planner.guess_speed_mps", &[p.guess_speed_mps])?;
         if p.guess_speed_mps <= 0.0 {

@@ -26,7 +26,8 @@ fn env<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String> {
 
 /// Options from the arguments and the SQP overrides from the environment: SCEN (scenario
 /// file), COARSE, INTER (intermediate_nodes), SHMIN (shift_min), MAXIT, RHO, RHOMAX, ERAD,
-/// QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1), FILTER (0|1), THGROW (the filter's bound on the growth of the violation; `inf` = off),
+/// QPTOL, REFN, REFTOL, LDL (qdldl|faer), EQUIL (0|1), FILTER (0|1), THGROW (the filter's
+/// bound on the growth of the violation; `inf` = off),
 /// THFLOOR (the violation, times max(1, θ₀), below which that bound does not apply),
 /// ASMAX (active-set passes per QP, 0 = off), ASFAIL (the same after a failed
 /// shortcut streak), RETRY0 (0|1: try the exact Hessian first in every iteration), RETRYLAST

@@ -669,13 +669,9 @@ fn plan_rounds(
         && nodes >= 4 * intermediate
         && !matches!(choice, GuessChoice::File(_));
     let staged_guess = if staged {
-        let auto = model::PlannerSpec {
-            segments: 0,
-            ..sc.planner
-        };
         let o = PlanOptions {
             nodes: Some(intermediate),
-            segments: Some(auto.segments_for(intermediate)),
+            segments: Some(model::auto_segments(intermediate)),
             intermediate_nodes: Some(0),
             ..opts.clone()
         };

@@ -113,21 +113,17 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             out.display()
         )));
     }
-    if let Some(c) = a.coarse_nodes
-        && c != 0
-        && !(3..=400).contains(&c)
-    {
-        return Err(auv::error::invalid_input(format!(
-            "--coarse-nodes {c}: must be 0 (off) or in 3..=400"
-        )));
-    }
-    if let Some(c) = a.intermediate_nodes
-        && c != 0
-        && !(3..=400).contains(&c)
-    {
-        return Err(auv::error::invalid_input(format!(
-            "--intermediate-nodes {c}: must be 0 (off) or in 3..=400"
-        )));
+    for (flag, n) in [
+        ("--coarse-nodes", a.coarse_nodes),
+        ("--intermediate-nodes", a.intermediate_nodes),
+    ] {
+        if let Some(c) = n
+            && !model::is_stage_nodes(c)
+        {
+            return Err(auv::error::invalid_input(format!(
+                "{flag} {c}: must be 0 (off) or in 3..=400"
+            )));
+        }
     }
     let opts = PlanOptions {
         objective: Some(objective),
