@@ -18,6 +18,7 @@
 pub mod angle;
 pub mod dynamics;
 pub mod error;
+pub mod golden;
 pub mod obstacle;
 pub mod params;
 pub mod plant;
@@ -27,6 +28,7 @@ pub mod trajectory;
 pub use angle::wrap_angle;
 pub use dynamics::{AuvModel, BodyAccel, Control, DragForm, NU, NX, State};
 pub use error::ScenarioError;
+pub use golden::{GoldenBracket, GoldenStop, golden_section};
 pub use obstacle::Ellipse;
 pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};

@@ -402,26 +402,9 @@ fn refined_minimum(ts: &[f64], d: &[f64], dist: &mut dyn FnMut(f64) -> f64) -> f
             f64::INFINITY
         };
         if d[k] <= left && d[k] <= right && d[k] < best + 0.5 {
-            let (mut a, mut b) = (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
-            let g = 0.5 * (5f64.sqrt() - 1.0);
-            let (mut c, mut dd) = (b - g * (b - a), a + g * (b - a));
-            let (mut fc, mut fd) = (dist(c), dist(dd));
-            for _ in 0..40 {
-                if fc < fd {
-                    b = dd;
-                    dd = c;
-                    fd = fc;
-                    c = b - g * (b - a);
-                    fc = dist(c);
-                } else {
-                    a = c;
-                    c = dd;
-                    fc = fd;
-                    dd = a + g * (b - a);
-                    fd = dist(dd);
-                }
-            }
-            best = best.min(fc).min(fd);
+            let (a, b) = (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
+            let r = model::golden_section(a, b, model::GoldenStop::Steps(40), false, &mut *dist);
+            best = best.min(r.f1).min(r.f2);
         }
     }
     best

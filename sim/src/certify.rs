@@ -388,27 +388,8 @@ fn min_clearance(ev: &mut Evaluator<'_>, settings: &CertifySettings) -> (f64, us
 
 /// (τ, f(τ)) at the minimum of f on [lo, hi] by golden-section search (ends included).
 fn golden_min(lo: f64, hi: f64, mut f: impl FnMut(f64) -> f64) -> (f64, f64) {
-    let g = 0.5 * (5.0_f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo, hi);
-    let mut x1 = b - g * (b - a);
-    let mut x2 = a + g * (b - a);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    while b - a > 1e-12 {
-        if f1 <= f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - g * (b - a);
-            f1 = f(x1);
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + g * (b - a);
-            f2 = f(x2);
-        }
-    }
-    let mut best = if f1 <= f2 { (x1, f1) } else { (x2, f2) };
+    let mut best =
+        model::golden_section(lo, hi, model::GoldenStop::Width(1e-12), true, &mut f).best();
     for t in [lo, hi] {
         let v = f(t);
         if v < best.1 {

@@ -217,30 +217,12 @@ fn root_newton(r0: f64, z0: f64, z1: f64, g: f64) -> f64 {
 
 /// Minimum of a convex function on `[lo, hi]` by golden-section search (to rounding).
 fn golden_min(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let g = 0.5 * (5.0_f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo, hi);
-    let mut x1 = b - g * (b - a);
-    let mut x2 = a + g * (b - a);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..90 {
-        if f1 <= f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - g * (b - a);
-            f1 = f(x1);
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + g * (b - a);
-            f2 = f(x2);
-        }
-        if b - a <= 1e-15 * (1.0 + lo.abs().max(hi.abs())) {
-            break;
-        }
-    }
-    f1.min(f2).min(f(lo)).min(f(hi))
+    let stop = model::GoldenStop::RelativeWidth {
+        max_steps: 90,
+        rel: 1e-15,
+    };
+    let r = model::golden_section(lo, hi, stop, true, &f);
+    r.f1.min(r.f2).min(f(lo)).min(f(hi))
 }
 
 /// The convex polygon that stands in for a non-circular ellipse in the rapier world.
