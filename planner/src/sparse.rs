@@ -22,14 +22,28 @@ impl CscPattern {
     /// # Panics
     /// If an entry lies outside m × n (an internal invariant of the callers).
     pub fn new(m: usize, n: usize, entries: &[(usize, usize)]) -> Self {
-        let mut order: Vec<usize> = (0..entries.len()).collect();
+        // counting sort by column, then each column's (short) run by row: O(nnz) instead
+        // of a sort of all entries (measured: the sort was 5 % of a joint plan at N = 50)
+        let mut start = vec![0usize; n + 1];
         for &(r, c) in entries {
             assert!(
                 r < m && c < n,
                 "invariant: entry ({r}, {c}) outside {m} x {n}"
             );
+            start[c + 1] += 1;
         }
-        order.sort_unstable_by_key(|&k| (entries[k].1, entries[k].0));
+        for j in 0..n {
+            start[j + 1] += start[j];
+        }
+        let mut order = vec![0usize; entries.len()];
+        let mut next = start.clone();
+        for (k, &(_, c)) in entries.iter().enumerate() {
+            order[next[c]] = k;
+            next[c] += 1;
+        }
+        for j in 0..n {
+            order[start[j]..start[j + 1]].sort_unstable_by_key(|&k| entries[k].0);
+        }
         let mut colptr = vec![0usize; n + 1];
         let mut rowval = Vec::with_capacity(entries.len());
         let mut slot = vec![0usize; entries.len()];
@@ -108,6 +122,58 @@ impl CscPattern {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The pattern of a plain sort of all entries by (column, row), duplicates merged.
+    fn by_full_sort(m: usize, n: usize, entries: &[(usize, usize)]) -> CscPattern {
+        let mut order: Vec<usize> = (0..entries.len()).collect();
+        order.sort_by_key(|&k| (entries[k].1, entries[k].0));
+        let mut colptr = vec![0usize; n + 1];
+        let mut rowval = Vec::new();
+        let mut slot = vec![0usize; entries.len()];
+        let mut last = None;
+        for &k in &order {
+            if last != Some(entries[k]) {
+                rowval.push(entries[k].0);
+                colptr[entries[k].1 + 1] += 1;
+                last = Some(entries[k]);
+            }
+            slot[k] = rowval.len() - 1;
+        }
+        for j in 0..n {
+            colptr[j + 1] += colptr[j];
+        }
+        CscPattern {
+            m,
+            n,
+            colptr,
+            rowval,
+            slot,
+        }
+    }
+
+    #[test]
+    fn column_bucketing_gives_the_sorted_pattern() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = |k: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % k as u64) as usize
+        };
+        for (m, n, len) in [(1, 1, 3), (7, 5, 40), (30, 50, 400), (200, 3, 900)] {
+            // many duplicates and empty columns
+            let entries: Vec<(usize, usize)> = (0..len).map(|_| (next(m), next(n))).collect();
+            let p = CscPattern::new(m, n, &entries);
+            let q = by_full_sort(m, n, &entries);
+            assert_eq!(p.colptr, q.colptr);
+            assert_eq!(p.rowval, q.rowval);
+            assert_eq!(p.slot, q.slot);
+            assert!(p.nnz() < len, "the test must have duplicates");
+        }
+        let empty = CscPattern::new(3, 4, &[]);
+        assert_eq!(empty.nnz(), 0);
+        assert_eq!(empty.colptr, vec![0; 5]);
+    }
 
     #[test]
     #[allow(clippy::float_cmp)] // small integers: the products are exact in f64
