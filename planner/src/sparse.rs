@@ -123,34 +123,6 @@ impl CscPattern {
 mod tests {
     use super::*;
 
-    /// The pattern of a plain sort of all entries by (column, row), duplicates merged.
-    fn by_full_sort(m: usize, n: usize, entries: &[(usize, usize)]) -> CscPattern {
-        let mut order: Vec<usize> = (0..entries.len()).collect();
-        order.sort_by_key(|&k| (entries[k].1, entries[k].0));
-        let mut colptr = vec![0usize; n + 1];
-        let mut rowval = Vec::new();
-        let mut slot = vec![0usize; entries.len()];
-        let mut last = None;
-        for &k in &order {
-            if last != Some(entries[k]) {
-                rowval.push(entries[k].0);
-                colptr[entries[k].1 + 1] += 1;
-                last = Some(entries[k]);
-            }
-            slot[k] = rowval.len() - 1;
-        }
-        for j in 0..n {
-            colptr[j + 1] += colptr[j];
-        }
-        CscPattern {
-            m,
-            n,
-            colptr,
-            rowval,
-            slot,
-        }
-    }
-
     #[test]
     fn column_bucketing_gives_the_sorted_pattern() {
         let mut state = 0x2545_f491_4f6c_dd1d_u64;
@@ -164,10 +136,19 @@ mod tests {
             // many duplicates and empty columns
             let entries: Vec<(usize, usize)> = (0..len).map(|_| (next(m), next(n))).collect();
             let p = CscPattern::new(m, n, &entries);
-            let q = by_full_sort(m, n, &entries);
-            assert_eq!(p.colptr, q.colptr);
-            assert_eq!(p.rowval, q.rowval);
-            assert_eq!(p.slot, q.slot);
+            // the expected pattern: the distinct entries in (column, row) order
+            let distinct: std::collections::BTreeSet<(usize, usize)> =
+                entries.iter().map(|&(r, c)| (c, r)).collect();
+            let rank: std::collections::HashMap<(usize, usize), usize> =
+                distinct.iter().enumerate().map(|(i, &e)| (e, i)).collect();
+            let rows: Vec<usize> = distinct.iter().map(|&(_, r)| r).collect();
+            let colptr: Vec<usize> = (0..=n)
+                .map(|j| distinct.iter().filter(|&&(c, _)| c < j).count())
+                .collect();
+            let slot: Vec<usize> = entries.iter().map(|&(r, c)| rank[&(c, r)]).collect();
+            assert_eq!(p.rowval, rows);
+            assert_eq!(p.colptr, colptr);
+            assert_eq!(p.slot, slot);
             assert!(p.nnz() < len, "the test must have duplicates");
         }
         let empty = CscPattern::new(3, 4, &[]);
