@@ -33,7 +33,7 @@ pub use obstacle::Ellipse;
 pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
 pub use scenario::{
-    Bounds, Formulation, GuessKind, Hull, Objective, PlannerSpec, Scenario, SimSpec, TrackerSpec,
-    auto_segments, is_stage_nodes,
+    Bounds, Formulation, GuessKind, Hull, Objective, PlannerSpec, STAGE_NODES_RULE, Scenario,
+    SimSpec, TrackerSpec, auto_segments, is_stage_nodes,
 };
 pub use trajectory::Trajectory;

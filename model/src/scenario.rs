@@ -243,6 +243,9 @@ pub fn is_stage_nodes(n: usize) -> bool {
     n == 0 || (3..=400).contains(&n)
 }
 
+/// The rule of [`is_stage_nodes`] as error messages state it.
+pub const STAGE_NODES_RULE: &str = "must be 0 (off) or in 3..=400";
+
 impl Default for PlannerSpec {
     fn default() -> Self {
         Self {
@@ -720,10 +723,7 @@ impl Scenario {
             ("planner.intermediate_nodes", p.intermediate_nodes),
         ] {
             if !is_stage_nodes(n) {
-                return Err(bad(
-                    field,
-                    format!("must be 0 (off) or in 3..=400, got {n}"),
-                ));
+                return Err(bad(field, format!("{STAGE_NODES_RULE}, got {n}")));
             }
         }
         finite("planner.guess_speed_mps", &[p.guess_speed_mps])?;

@@ -121,7 +121,8 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             && !model::is_stage_nodes(c)
         {
             return Err(auv::error::invalid_input(format!(
-                "{flag} {c}: must be 0 (off) or in 3..=400"
+                "{flag} {c}: {}",
+                model::STAGE_NODES_RULE
             )));
         }
     }
