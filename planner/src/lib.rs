@@ -28,5 +28,6 @@ pub mod sqp;
 
 pub use error::PlannerError;
 pub use plan::{
-    GuessChoice, Plan, PlanOptions, PlanSetup, SafeRound, initial_node_values, plan, plan_setup,
+    GuessChoice, Plan, PlanOptions, PlanSetup, SafeRound, WarmStart, initial_node_values, plan,
+    plan_setup,
 };

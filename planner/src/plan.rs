@@ -84,6 +84,44 @@ pub struct SafeRound {
     pub min_clearance_path_m: f64,
 }
 
+/// What the plan's final solve started from: the initial guess itself, or the solution of an
+/// earlier, cheaper stage on fewer LG points (see [`plan()`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum WarmStart {
+    /// The initial guess (no earlier stage, or every earlier stage failed).
+    None,
+    /// The solution of the coarse single-segment solve on `nodes` LG points.
+    Coarse {
+        /// LG points of the coarse solve.
+        nodes: usize,
+    },
+    /// The plan on `nodes` LG points (the mesh sequence).
+    MeshSequence {
+        /// LG points of the intermediate plan.
+        nodes: usize,
+    },
+}
+
+impl WarmStart {
+    /// The name written into reports: `none`, `coarse` or `mesh_sequence`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            WarmStart::None => "none",
+            WarmStart::Coarse { .. } => "coarse",
+            WarmStart::MeshSequence { .. } => "mesh_sequence",
+        }
+    }
+
+    /// LG points of the earlier stage, if there was one.
+    pub fn nodes(self) -> Option<usize> {
+        match self {
+            WarmStart::None => None,
+            WarmStart::Coarse { nodes } | WarmStart::MeshSequence { nodes } => Some(nodes),
+        }
+    }
+}
+
 /// A planning result. Only `status.is_success()` results are plans.
 #[derive(Debug, Clone)]
 pub struct Plan {
@@ -101,10 +139,16 @@ pub struct Plan {
     pub nodes: usize,
     /// Segments.
     pub segments: usize,
+    /// What the final solve started from.
+    pub warm_start: WarmStart,
     /// Final status (of the last solve).
     pub status: SqpStatus,
-    /// SQP iterations, summed over all rounds.
+    /// SQP iterations, summed over every solve of the plan: the earlier stages (failed ones
+    /// included) and all rounds.
     pub iterations: usize,
+    /// The part of `iterations` spent before the final solve's first round: the coarse solve
+    /// or the intermediate plan, failed ones included.
+    pub warm_start_iterations: usize,
     /// Wall time of the whole plan (guess, all solves, checks), s.
     pub solve_time_s: f64,
     /// Final time, s.
@@ -260,8 +304,8 @@ fn node_values_from_guess(t: &GpmTranscription<AuvDynamics>, g: &Guess) -> NodeV
     }
 }
 
-/// Solves the problem on `nodes` LG points in one segment from `g`; on success returns the
-/// solution sampled as a guess (same label) and the SQP iterations it took.
+/// Solves the problem on `nodes` LG points in one segment from `g`: the solution sampled as a
+/// guess (same label) on success, None on failure, and the SQP iterations it took either way.
 fn coarse_guess(
     sc: &Scenario,
     w: (f64, f64),
@@ -270,7 +314,7 @@ fn coarse_guess(
     nodes: usize,
     g: &Guess,
     settings: &SqpSettings,
-) -> Result<Option<(Guess, usize)>, PlannerError> {
+) -> Result<(Option<Guess>, usize), PlannerError> {
     let tr = GpmTranscription::new(
         ocp(sc, w, obstacles, formulation),
         1,
@@ -280,24 +324,25 @@ fn coarse_guess(
     )?;
     let z0 = tr.pack(&node_values_from_guess(&tr, g))?;
     let res = sqp::solve(&tr, &z0, settings)?;
+    let iterations = res.stats.n_iter;
     if !res.status.is_success() {
-        return Ok(None);
+        return Ok((None, iterations));
     }
     let values = tr.unpack(&res.z);
     let sol = ContinuousSolution::new(tr.basis(), &values)
         .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
     let traj = sol.sample(20 * nodes + 1);
     if traj.check().is_err() {
-        return Ok(None);
+        return Ok((None, iterations));
     }
-    Ok(Some((
-        Guess {
+    Ok((
+        Some(Guess {
             trajectory: traj,
             tf_s: values.tf_s,
             label: g.label.clone(),
-        },
-        res.stats.n_iter,
-    )))
+        }),
+        iterations,
+    ))
 }
 
 fn guess_energy(g: &Guess) -> f64 {
@@ -651,6 +696,7 @@ fn plan_rounds(
         && intermediate >= 3
         && nodes >= 4 * intermediate
         && !matches!(choice, GuessChoice::File(_));
+    let mut warm_start = WarmStart::None;
     let staged_guess = if staged {
         let o = PlanOptions {
             nodes: Some(intermediate),
@@ -673,6 +719,9 @@ fn plan_rounds(
         None
     };
     let g = if let Some(sg) = staged_guess {
+        warm_start = WarmStart::MeshSequence {
+            nodes: intermediate,
+        };
         sg
     } else if coarse >= 3
         && coarse < nodes
@@ -680,9 +729,12 @@ fn plan_rounds(
         && !matches!(choice, GuessChoice::File(_))
     {
         let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
-        match coarse_guess(sc, w, obstacles, formulation, coarse, &g, &settings)? {
-            Some((cg, it)) => {
-                earlier_iterations += it;
+        let (cg, it) = coarse_guess(sc, w, obstacles, formulation, coarse, &g, &settings)?;
+        // a failed coarse solve's iterations count too: the plan spent them
+        earlier_iterations += it;
+        match cg {
+            Some(cg) => {
+                warm_start = WarmStart::Coarse { nodes: coarse };
                 cg
             }
             None => g,
@@ -759,8 +811,10 @@ fn plan_rounds(
                 formulation,
                 nodes,
                 segments,
+                warm_start,
                 status: res.status,
                 iterations,
+                warm_start_iterations: earlier_iterations,
                 solve_time_s: t_start.elapsed().as_secs_f64(),
                 tf_s: values.tf_s,
                 cost,

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use model::{Formulation, Scenario};
-use planner::{GuessChoice, PlanOptions, plan};
+use planner::{GuessChoice, PlanOptions, WarmStart, plan};
 
 fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -306,10 +306,18 @@ fn mesh_sequence_warm_starts_fine_joint_plans_only() {
         mid.iterations + staged.stats.n_iter,
         "the staged plan's iterations: the 50-point plan's and its own"
     );
+    assert_eq!(staged.warm_start, WarmStart::MeshSequence { nodes: 50 });
+    assert_eq!(staged.warm_start_iterations, mid.iterations);
     assert!(
         direct.iterations > direct.stats.n_iter,
         "without the stage the coarse solve runs instead"
     );
+    assert_eq!(direct.warm_start, WarmStart::Coarse { nodes: 10 });
+    assert_eq!(
+        direct.iterations,
+        direct.warm_start_iterations + direct.stats.n_iter
+    );
+    assert_eq!(mid.warm_start, WarmStart::Coarse { nodes: 10 });
     let rel = (staged.cost - direct.cost).abs() / direct.cost;
     assert!(
         rel <= 1e-3,
@@ -323,6 +331,8 @@ fn mesh_sequence_warm_starts_fine_joint_plans_only() {
         min_time.iterations, min_time.stats.n_iter,
         "minimum time from the spline guess: one solve, no stage"
     );
+    assert_eq!(min_time.warm_start, WarmStart::None);
+    assert_eq!(min_time.warm_start_iterations, 0);
 }
 
 /// In the safe formulation the intermediate plan of the mesh sequence is one solve (its
@@ -360,4 +370,5 @@ fn mesh_sequence_intermediate_plan_runs_no_safe_rounds() {
     );
     let own: usize = staged.rounds.iter().map(|r| r.iterations).sum();
     assert_eq!(staged.iterations, mid.iterations - later + own);
+    assert_eq!(staged.warm_start_iterations, mid.iterations - later);
 }
