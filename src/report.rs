@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use std::io;
 
 use model::Trajectory;
-use planner::Plan;
+use planner::{Plan, WarmStart};
 use tracker::{SUMMARY_COLUMNS, TrackMetrics};
 
 use crate::pipeline::Certification;
@@ -18,12 +18,15 @@ use crate::pipeline::Certification;
 pub const TRAJECTORY_HEADER: &str = "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,tv_n,tr_nm";
 
 /// Columns of a plan's row in `summary.csv`, in order.
-pub const PLAN_COLUMNS: [&str; 15] = [
+pub const PLAN_COLUMNS: [&str; 18] = [
     "scenario",
     "objective",
     "guess",
     "formulation",
     "nodes",
+    "segments",
+    "warm_start",
+    "warm_start_nodes",
     "status",
     "iterations",
     "solve_time_s",
@@ -65,6 +68,11 @@ pub fn plan_values(plan: &Plan) -> Vec<String> {
         plan.guess.clone(),
         plan.formulation.as_str().to_string(),
         plan.nodes.to_string(),
+        plan.segments.to_string(),
+        plan.warm_start.as_str().to_string(),
+        plan.warm_start
+            .nodes()
+            .map_or(String::new(), |n| n.to_string()),
         plan.status.as_str().to_string(),
         plan.iterations.to_string(),
         cell(plan.solve_time_s),
@@ -220,9 +228,26 @@ pub fn plan_text(plan: &Plan) -> String {
     } else {
         " (point vehicle)".into()
     };
-    let rows: [(&str, String); 10] = [
+    let warm_start = match plan.warm_start {
+        WarmStart::None => "none (from the initial guess)".to_string(),
+        WarmStart::Coarse { nodes } => format!(
+            "the coarse solve on {nodes} LG points ({} of the iterations)",
+            plan.warm_start_iterations
+        ),
+        WarmStart::MeshSequence { nodes } => format!(
+            "the plan on {nodes} LG points, mesh sequence ({} of the iterations)",
+            plan.warm_start_iterations
+        ),
+        other => format!(
+            "{} ({} of the iterations)",
+            other.as_str(),
+            plan.warm_start_iterations
+        ),
+    };
+    let rows: [(&str, String); 11] = [
         ("status", plan.status.as_str().to_string()),
         ("iterations", plan.iterations.to_string()),
+        ("warm start", warm_start),
         ("solve time", format!("{:.3} s", plan.solve_time_s)),
         ("tf", format!("{:.4} s", plan.tf_s)),
         ("J", format!("{:.6}", plan.cost)),
@@ -314,6 +339,6 @@ mod tests {
             run_columns().len(),
             PLAN_COLUMNS.len() + SUMMARY_COLUMNS.len()
         );
-        assert_eq!(run_columns()[15], "tracker");
+        assert_eq!(run_columns()[PLAN_COLUMNS.len()], "tracker");
     }
 }

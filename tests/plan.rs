@@ -55,6 +55,7 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
     for label in [
         "status:",
         "iterations:",
+        "warm start:",
         "solve time:",
         "tf:",
         "J:",
@@ -82,6 +83,11 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
         ("guess", "spline"),
         ("formulation", "paper"),
         ("nodes", "10"),
+        // the automatic mesh: one segment below 20 points
+        ("segments", "1"),
+        // minimum time from the spline guess: no earlier stage
+        ("warm_start", "none"),
+        ("warm_start_nodes", ""),
     ] {
         assert_eq!(row[column], want, "{column}");
     }
@@ -162,6 +168,77 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
         "warm start took more iterations than the cold one: {warm:?} vs {row:?}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `warm_start` names the stage the final solve started from, and `iterations` counts it:
+/// the coarse solve for minimum time from the linear guess (none with `--coarse-nodes 0`),
+/// the mesh sequence's plan for the joint objective on 4x `--intermediate-nodes` points.
+#[test]
+fn summary_names_the_warm_start_of_the_final_solve() {
+    let dir = scratch_dir("plan-warm-start");
+    let cases: [(&str, &[&str], &str, &str); 3] = [
+        ("min-time", &["--guess", "linear"], "coarse", "10"),
+        (
+            "min-time",
+            &["--guess", "linear", "--coarse-nodes", "0"],
+            "none",
+            "",
+        ),
+        (
+            "joint",
+            &["--guess", "spline", "--intermediate-nodes", "5"],
+            "mesh_sequence",
+            "5",
+        ),
+    ];
+    for (k, (objective, extra, stage, stage_nodes)) in cases.iter().enumerate() {
+        let out = dir.join(format!("case{k}"));
+        let mut args = vec![
+            "plan",
+            "scenarios/paper.toml",
+            "--objective",
+            objective,
+            "--nodes",
+            "20",
+            "--formulation",
+            "paper",
+            "--out",
+        ];
+        let o = path_str(&out);
+        args.push(&o);
+        args.extend(extra.iter());
+        let (code, stdout, stderr) = outcome(&auv(&args));
+        assert_no_panic(&stdout, &stderr);
+        assert_eq!(code, Some(0), "auv {args:?}: {stdout}{stderr}");
+        let (_, rows) = read_csv(&out.join("summary.csv"));
+        let row = &rows[0];
+        assert_eq!(
+            row["segments"], "2",
+            "auv {args:?}: 20 points in segments of 10"
+        );
+        assert_eq!(row["warm_start"], *stage, "auv {args:?}");
+        assert_eq!(row["warm_start_nodes"], *stage_nodes, "auv {args:?}");
+        // the printed line gives the earlier stage's share of the iterations
+        let line = stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with("warm start:"))
+            .unwrap_or_else(|| panic!("no warm start line: {stdout}"));
+        let total = num(row, "iterations");
+        if *stage == "none" {
+            assert!(line.contains("none"), "{line}");
+        } else {
+            let earlier: f64 = line
+                .split('(')
+                .nth(1)
+                .and_then(|t| t.split_whitespace().next())
+                .and_then(|t| t.parse().ok())
+                .unwrap_or_else(|| panic!("no iteration count in {line:?}"));
+            assert!(
+                earlier >= 1.0 && earlier < total,
+                "{line}: {earlier} of {total} iterations"
+            );
+        }
+    }
 }
 
 #[test]

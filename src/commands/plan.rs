@@ -21,9 +21,14 @@ use crate::exit::{self, Status};
         the output directory:\n\n  \
         plan.csv        node values (start, every Legendre-Gauss point, goal)\n  \
         plan_dense.csv  the continuous solution sampled at 1000 equally spaced times\n  \
-        summary.csv     one row: scenario,objective,guess,formulation,nodes,status,\n                  \
-        iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,\n                  \
-        min_clearance_nodes_m,min_clearance_path_m,max_violation\n\n\
+        summary.csv     one row: scenario,objective,guess,formulation,nodes,segments,\n                  \
+        warm_start,warm_start_nodes,status,iterations,solve_time_s,\n                  \
+        tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\n                  \
+        min_clearance_path_m,max_violation\n\n\
+        warm_start names what the final solve started from: none (the initial guess), \
+        coarse (the coarse single-segment solve on warm_start_nodes LG points) or \
+        mesh_sequence (the plan on warm_start_nodes points); iterations count every solve, \
+        the earlier stage's included.\n\n\
         The trajectory files have the columns t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,\
         tv_n,tr_nm. A plan that did not converge is still written, with its status \
         (max_iterations, max_time, infeasible, qp_failed, numerical_error) in summary.csv, \
@@ -31,8 +36,9 @@ use crate::exit::{self, Status};
         hull circumradius (formulation safe) or of the point vehicle (formulation paper).\n\n\
         With --guess-out FILE.csv nothing is solved: the command writes the initial guess at \
         the transcription's nodes (same columns and rows as plan.csv), the point the solve \
-        starts from when the coarse warm-start stage is off (--coarse-nodes 0, a min-time \
-        objective, or a guess file), and exits with 0.",
+        starts from when no earlier stage runs (warm_start none: --coarse-nodes 0 and \
+        --intermediate-nodes 0, a min-time objective from the spline guess, or a guess \
+        file), and exits with 0.",
     after_help = "Exit status: 0 the plan converged (status converged or acceptable), 3 it did \
         not (files written anyway), 2 invalid input (scenario file, option, guess file), \
         1 internal failure.\n\n\
@@ -66,9 +72,10 @@ pub struct Args {
     #[arg(long, value_name = "K")]
     pub segments: Option<usize>,
 
-    /// LG points of the coarse single-segment warm-start solve (used only for objectives
-    /// with an energy term and a linear or spline guess): 0 = off, else 3..=400
-    /// [default: the scenario's `planner.coarse_nodes`].
+    /// LG points of the coarse single-segment warm-start solve (used for objectives with an
+    /// energy term and for minimum time from the linear guess, not for a guess file; with an
+    /// energy term the mesh sequence's plan replaces it where that runs): 0 = off, else
+    /// 3..=400 [default: the scenario's `planner.coarse_nodes`].
     #[arg(long, value_name = "N")]
     pub coarse_nodes: Option<usize>,
 
@@ -84,7 +91,8 @@ pub struct Args {
 
     /// Write the initial guess at the transcription's nodes to this CSV (columns and rows
     /// as plan.csv: start, every LG point, goal) instead of planning: the point the solve
-    /// starts from when the coarse stage is off. Readable back with --guess.
+    /// starts from when no earlier stage runs (coarse solve, mesh sequence). Readable back
+    /// with --guess.
     #[arg(long, value_name = "FILE.csv")]
     pub guess_out: Option<PathBuf>,
 
