@@ -10,8 +10,10 @@ For every (objective, guess, N, K) it
   2. builds the planner's transcription of the scenario (planner/src/gpm/transcription.rs)
      in CasADi: the same variables, the same scaling, the same constraints, the same cost,
      and solves it with IPOPT (exact Hessian, MUMPS, tol 1e-8) from that point,
-  3. runs `auv plan SCEN --guess FILE ...` from the very same point,
-repeats both R times and writes a markdown table of medians.
+  3. runs `auv plan SCEN --guess FILE ...` from the very same point (first: with K = 0 its
+     summary.csv gives the planner's automatic segment count, which step 2 uses),
+repeats both R times and writes a markdown table of medians; and where the planner's default
+path from the named guess runs an earlier stage (summary.csv's warm_start), that path too.
 
 The NLP (K segments of n = N/K LG points, α = 1/K, state scale s_x = max|bound|):
   z = per segment [X_i/s_x, U_i/s_u]_{i=1..n}, then E_k/s_x (k < K-1), then tf/tf_ref
@@ -68,8 +70,7 @@ VEHICLE_DEFAULTS = dict(
     Nr=-50.0, Xuu=-100.0, Yvv=-200.0, Nrr=-100.0,
 )
 PLANNER_DEFAULTS = dict(
-    formulation="safe", margin_m=0.05, segments=0, coarse_nodes=10, intermediate_nodes=50,
-    max_iter=300,
+    formulation="safe", margin_m=0.05, max_iter=300,
     time_limit_s=60.0, tol=1e-7, tf_bounds_s=[1.0, 10000.0], drag_eps=0.0,
     guess_speed_mps=0.5,
 )
@@ -91,16 +92,6 @@ class Scenario:
     hull: dict
     objectives: dict
     obstacles: list  # (cx, cy, a, b)
-
-    def segments_for(self, nodes: int) -> int:
-        """PlannerSpec::segments_for (FINE_MESH_NODES = 80)."""
-        if self.planner["segments"] > 0:
-            return self.planner["segments"]
-        points = 5 if nodes >= 80 else 10
-        for k in range(nodes // points, 0, -1):
-            if nodes % k == 0:
-                return k
-        return 1
 
 
 def load_scenario(path: Path) -> Scenario:
@@ -555,15 +546,17 @@ class OurRun:
     J: float
     status: str
     plan_csv: Path
+    # the mesh and the earlier stage as the planner chose them (summary.csv)
+    segments: int
+    warm_start: str
+    warm_start_nodes: str
 
 
-def run_ours(auv, scen, objective, guess, nodes, segments, formulation, out: Path, coarse=None):
+def run_ours(auv, scen, objective, guess, nodes, segments, formulation, out: Path):
     cmd = [
         "plan", str(scen), "--objective", objective, "--guess", str(guess), "--nodes",
         str(nodes), "--segments", str(segments), "--formulation", formulation, "--out", str(out),
     ]
-    if coarse is not None:
-        cmd += ["--coarse-nodes", str(coarse)]
     p = run_auv(auv, cmd)
     if p.returncode not in (0, 3):
         sys.exit(f"auv {' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}{p.stderr}")
@@ -576,6 +569,9 @@ def run_ours(auv, scen, objective, guess, nodes, segments, formulation, out: Pat
         J=float(row["cost"]),
         status=row["status"],
         plan_csv=out / "plan.csv",
+        segments=int(row["segments"]),
+        warm_start=row["warm_start"],
+        warm_start_nodes=row["warm_start_nodes"],
     )
 
 
@@ -637,8 +633,8 @@ def main(argv=None) -> int:
     ap.add_argument("--keep-tmp", action="store_true", help="keep the guess files and our plans")
     ap.add_argument("--no-ours", action="store_true", help="IPOPT only")
     ap.add_argument("--no-coarse-rows", action="store_true",
-                    help="skip our default path with the coarse warm start (objectives with w2 > 0, "
-                         "and minimum time from the linear guess)")
+                    help="skip the rows of our default path from the named guess where the planner "
+                         "runs an earlier stage (a coarse solve or the mesh sequence's plan)")
     ap.add_argument("--check", action="store_true",
                     help="also evaluate our final plan in this NLP and restart IPOPT from it")
     a = ap.parse_args(argv)
@@ -661,24 +657,31 @@ def main(argv=None) -> int:
             gpath = guess if guess in ("linear", "spline") else str(Path(guess).resolve())
             for N in nodes_list:
                 for K0 in seg_list:
-                    K = K0 if K0 > 0 else sc.segments_for(N)
+                    if K0 == 0 and a.no_ours:
+                        # K = 0 is the planner's automatic mesh, which the script reads from our
+                        # run's summary.csv rather than restating the rule
+                        sys.exit("--no-ours needs explicit segment counts (--segments K, K > 0)")
+                    ktag = f"K{K0}" if K0 > 0 else "Kauto"
+                    tag = f"{objective}-{glabel}-N{N}-{ktag}"
+                    gfile = tmp / f"guess-{tag}.csv"
+                    guess_out(a.auv, scen, objective, gpath, N, K0, a.formulation, gfile)
+                    ours = []
+                    if not a.no_ours:
+                        ours = [
+                            run_ours(a.auv, scen, objective, gfile, N, K0, a.formulation, tmp / f"ours-{tag}-{r}")
+                            for r in range(a.repeats)
+                        ]
+                    K = ours[0].segments if ours else K0
+                    if any(r.segments != K for r in ours):
+                        sys.exit(f"{tag}: our runs used different segment counts")
                     if N % K or N // K < 2:
                         sys.exit(f"{N} nodes cannot be split into {K} segments")
-                    tag = f"{objective}-{glabel}-N{N}-K{K}"
-                    gfile = tmp / f"guess-{tag}.csv"
-                    guess_out(a.auv, scen, objective, gpath, N, K, a.formulation, gfile)
                     g = read_guess(gfile)
                     cost_ref = max(w[0] * g.tf + w[1] * guess_energy(g), 1e-3)
                     gpm = Gpm(sc, w, K, N // K, obstacles, a.obstacle_form, g.tf, cost_ref,
                               scaled=a.scaling == "planner")
                     z0 = gpm.pack(g)
                     ip = [solve_ipopt(gpm, z0, a.tol, a.max_iter) for _ in range(a.repeats)]
-                    ours = []
-                    if not a.no_ours:
-                        ours = [
-                            run_ours(a.auv, scen, objective, gfile, N, K, a.formulation, tmp / f"ours-{tag}-{r}")
-                            for r in range(a.repeats)
-                        ]
                     row = dict(objective=objective, guess=glabel, N=N, K=K, ipopt=ip, ours=ours,
                                tf0=g.tf)
                     rows.append(row)
@@ -686,28 +689,28 @@ def main(argv=None) -> int:
                     if a.check and ours:
                         checks.append(check_row(gpm, ours[-1], a, tag))
                         print("  check:", checks[-1], flush=True)
-                    # the planner's rule: the coarse stage for objectives with an energy term and
-                    # for minimum time from the linear guess
-                    wants_coarse = w[1] > 0.0 or guess == "linear"
-                    if wants_coarse and not a.no_ours and not a.no_coarse_rows and guess in ("linear", "spline"):
-                        coarse = sc.planner["coarse_nodes"] or 10
-                        # the earlier stage the row names: with an energy term on >= 4x
-                        # intermediate_nodes the planner starts from its plan on that many points
-                        # instead of the coarse solve (the mesh sequence)
-                        inter = sc.planner["intermediate_nodes"]
-                        stage = coarse
-                        if w[1] > 0.0 and inter >= 3 and N >= 4 * inter:
-                            stage = f"{inter} (mesh sequence)"
-                        oc = [
-                            run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
-                                     tmp / f"coarse-{tag}-{r}", coarse=coarse)
-                            for r in range(a.repeats)
-                        ]
-                        coarse_rows.append(dict(objective=objective, guess=glabel, N=N, K=K,
-                                                coarse=stage, ours=oc, ipopt=ip))
-                        print(f"  ours with the earlier stage ({stage} nodes): "
-                              f"{median([r.wall_s for r in oc]):.3f} s {oc[0].iters} it tf {oc[0].tf:.4f} "
-                              f"J {oc[0].J:.4f} {oc[0].status}", flush=True)
+                    # our default path from the named guess: a row when the planner ran an
+                    # earlier stage there (summary.csv's warm_start: the coarse solve or the
+                    # mesh sequence's plan), which the exported guess's run above skips
+                    if a.no_ours or a.no_coarse_rows or guess not in ("linear", "spline"):
+                        continue
+                    first = run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
+                                     tmp / f"default-{tag}-0")
+                    if first.warm_start == "none":
+                        continue
+                    oc = [first] + [
+                        run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
+                                 tmp / f"default-{tag}-{r}")
+                        for r in range(1, a.repeats)
+                    ]
+                    stage = first.warm_start_nodes
+                    if first.warm_start == "mesh_sequence":
+                        stage = f"{stage} (mesh sequence)"
+                    coarse_rows.append(dict(objective=objective, guess=glabel, N=N, K=K,
+                                            coarse=stage, ours=oc, ipopt=ip))
+                    print(f"  ours with the earlier stage ({stage} nodes): "
+                          f"{median([r.wall_s for r in oc]):.3f} s {oc[0].iters} it tf {oc[0].tf:.4f} "
+                          f"J {oc[0].J:.4f} {oc[0].status}", flush=True)
     if a.keep_tmp:
         print(f"kept {tmp}")
     else:
@@ -859,12 +862,11 @@ def report(name, a, rows, coarse_rows, checks, cmd, clearance) -> str:
     if coarse_rows:
         out += [
             "",
-            "Our default path for objectives with an energy term and for minimum time from the "
-            "linear guess: the coarse warm-start solve on the nodes shown first (`--guess "
-            "linear|spline`, the scenario's `planner.coarse_nodes`), or with an energy term on "
-            "at least 4 x `planner.intermediate_nodes` points the plan on that many points (the "
-            "mesh sequence), then the fine solve; time and iterations include the earlier "
-            "stage. IPOPT columns repeated from the row above (no earlier stage) for the ratio.",
+            "Our default path from the named guess (`--guess linear|spline`) where the planner "
+            "runs an earlier stage first (its summary.csv's `warm_start`): the coarse solve on "
+            "the nodes shown, or the mesh sequence's plan on that many points; then the fine "
+            "solve. Time and iterations include the earlier stage. IPOPT columns repeated from "
+            "the row above (no earlier stage) for the ratio.",
             "",
             "| scenario | objective | guess | N | K | earlier stage (nodes) | our time (s) | our it | our tf (s) | our J | our status | IPOPT time (s) | ratio |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
