@@ -648,6 +648,7 @@ def main(argv=None) -> int:
     nodes_list = [int(s) for s in a.nodes.split(",") if s]
     seg_list = [int(s) for s in a.segments.split(",") if s]
     obstacles, clearance = formulation_obstacles(sc, a.formulation)
+    load_start = load_average()
     tmp = Path(tempfile.mkdtemp(prefix="ipopt-compare-"))
     rows, coarse_rows, checks = [], [], []
     for objective in objectives:
@@ -716,7 +717,7 @@ def main(argv=None) -> int:
     else:
         shutil.rmtree(tmp, ignore_errors=True)
     cmd = "OPENBLAS_NUM_THREADS=1 python3 " + " ".join(shlex.quote(x) for x in [sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
-    text = report(sc.name, a, rows, coarse_rows, checks, cmd, clearance)
+    text = report(sc.name, a, rows, coarse_rows, checks, cmd, clearance, load_start)
     a.out.parent.mkdir(parents=True, exist_ok=True)
     if a.append and a.out.exists():
         text = a.out.read_text() + "\n---\n\n" + text
@@ -813,13 +814,22 @@ def fmt_set(xs, f):
     return " / ".join(f(x) for x in u)
 
 
-def report(name, a, rows, coarse_rows, checks, cmd, clearance) -> str:
+def load_average() -> str:
+    """The 1, 5 and 15 minute load averages, or '?' where the OS has none."""
+    try:
+        return " / ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:
+        return "?"
+
+
+def report(name, a, rows, coarse_rows, checks, cmd, clearance, load_start) -> str:
     now = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
     out = [
         f"# IPOPT vs the planner's SQP on the same GPM NLP ({name})",
         "",
         f"- date: {now}",
-        f"- machine: {machine()} (shared with other jobs: wall times are under load)",
+        f"- machine: {machine()}; load average (1 / 5 / 15 min) {load_start} at the start, "
+        f"{load_average()} at the end (the run itself keeps one core busy)",
         f"- commit: {git_commit()}; CasADi {ca.__version__}, IPOPT via CasADi (MUMPS, exact Hessian), "
         f"tol {a.tol:g}, obstacle form `{a.obstacle_form}`, scaling `{a.scaling}`, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}",
         f"- formulation: {a.formulation}" + (f" (obstacles inflated by {clearance:.4f} m, one solve; "

@@ -229,7 +229,14 @@ pub fn plan_text(plan: &Plan) -> String {
         " (point vehicle)".into()
     };
     let warm_start = match plan.warm_start {
-        WarmStart::None => "none (from the initial guess)".to_string(),
+        WarmStart::None if plan.warm_start_iterations == 0 => {
+            "none (from the initial guess)".to_string()
+        }
+        WarmStart::None => format!(
+            "none: the earlier stage failed ({} of the iterations), the solve started from the \
+             initial guess",
+            plan.warm_start_iterations
+        ),
         WarmStart::Coarse { nodes } => format!(
             "the coarse solve on {nodes} LG points ({} of the iterations)",
             plan.warm_start_iterations

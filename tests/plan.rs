@@ -170,7 +170,7 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `warm_start` names the stage the final solve started from, and `iterations` counts it:
+/// `warm_start` names the stage the solve on the plan's mesh started from, and `iterations` counts it:
 /// the coarse solve for minimum time from the linear guess (none with `--coarse-nodes 0`),
 /// the mesh sequence's plan for the joint objective on 4x `--intermediate-nodes` points.
 #[test]

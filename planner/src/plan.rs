@@ -84,8 +84,9 @@ pub struct SafeRound {
     pub min_clearance_path_m: f64,
 }
 
-/// What the plan's final solve started from: the initial guess itself, or the solution of an
-/// earlier, cheaper stage on fewer LG points (see [`plan()`]).
+/// What the plan's solve on its own mesh started from (its first round; in the safe
+/// formulation later rounds start from the round before): the initial guess itself, or the
+/// solution of an earlier, cheaper stage on fewer LG points (see [`plan()`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum WarmStart {
@@ -139,15 +140,16 @@ pub struct Plan {
     pub nodes: usize,
     /// Segments.
     pub segments: usize,
-    /// What the final solve started from.
+    /// What the solve on the plan's mesh started from (its first round).
     pub warm_start: WarmStart,
     /// Final status (of the last solve).
     pub status: SqpStatus,
     /// SQP iterations, summed over every solve of the plan: the earlier stages (failed ones
     /// included) and all rounds.
     pub iterations: usize,
-    /// The part of `iterations` spent before the final solve's first round: the coarse solve
-    /// or the intermediate plan, failed ones included.
+    /// The part of `iterations` spent before the first round on the plan's mesh: the coarse
+    /// solve or the intermediate plan, failed ones included (so it can be positive with
+    /// `warm_start` [`WarmStart::None`]).
     pub warm_start_iterations: usize,
     /// Wall time of the whole plan (guess, all solves, checks), s.
     pub solve_time_s: f64,

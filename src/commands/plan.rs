@@ -25,7 +25,7 @@ use crate::exit::{self, Status};
         warm_start,warm_start_nodes,status,iterations,solve_time_s,\n                  \
         tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\n                  \
         min_clearance_path_m,max_violation\n\n\
-        warm_start names what the final solve started from: none (the initial guess), \
+        warm_start names what the solve on the plan's own mesh started from: none (the initial guess), \
         coarse (the coarse single-segment solve on warm_start_nodes LG points) or \
         mesh_sequence (the plan on warm_start_nodes points); iterations count every solve, \
         the earlier stage's included.\n\n\
