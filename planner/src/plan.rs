@@ -603,10 +603,10 @@ pub fn plan_setup(sc: &Scenario, opts: &PlanOptions) -> Result<PlanSetup, Planne
 /// t = tf the goal, in the row layout of [`Plan::node_trajectory`] (the thrust of the
 /// nearest LG point at the two ends).
 ///
-/// This is the point the fine solve of [`plan()`] starts from when the coarse warm-start
-/// stage is off (`coarse_nodes` 0, a min-time objective from the spline guess, or a guess
-/// file); with the coarse
-/// stage on, the fine solve starts from the coarse solution instead, which this function
+/// This is the point the fine solve of [`plan()`] starts from when no earlier stage runs
+/// ([`Plan::warm_start`] [`WarmStart::None`]: `coarse_nodes` and `intermediate_nodes` 0, a
+/// min-time objective from the spline guess, or a guess file); otherwise the fine solve
+/// starts from the coarse solution or the intermediate plan instead, which this function
 /// does not compute. Read back as a guess file (same mesh), it reproduces the same LG-point
 /// values; for K > 1 segments the inner segment start states, which the rows do not hold,
 /// are then interpolated linearly between the neighbouring rows.
