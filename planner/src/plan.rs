@@ -698,7 +698,6 @@ fn plan_rounds(
         && intermediate >= 3
         && nodes >= 4 * intermediate
         && !matches!(choice, GuessChoice::File(_));
-    let mut warm_start = WarmStart::None;
     let staged_guess = if staged {
         let o = PlanOptions {
             nodes: Some(intermediate),
@@ -720,11 +719,13 @@ fn plan_rounds(
     } else {
         None
     };
-    let g = if let Some(sg) = staged_guess {
-        warm_start = WarmStart::MeshSequence {
-            nodes: intermediate,
-        };
-        sg
+    let (g, warm_start) = if let Some(sg) = staged_guess {
+        (
+            sg,
+            WarmStart::MeshSequence {
+                nodes: intermediate,
+            },
+        )
     } else if coarse >= 3
         && coarse < nodes
         && coarse_wanted
@@ -735,14 +736,11 @@ fn plan_rounds(
         // a failed coarse solve's iterations count too: the plan spent them
         earlier_iterations += it;
         match cg {
-            Some(cg) => {
-                warm_start = WarmStart::Coarse { nodes: coarse };
-                cg
-            }
-            None => g,
+            Some(cg) => (cg, WarmStart::Coarse { nodes: coarse }),
+            None => (g, WarmStart::None),
         }
     } else {
-        g
+        (g, WarmStart::None)
     };
     let tf_ref = g.tf_s;
     let cost_scale = cost_ref(w, &g);

@@ -25,10 +25,10 @@ use crate::exit::{self, Status};
         warm_start,warm_start_nodes,status,iterations,solve_time_s,\n                  \
         tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\n                  \
         min_clearance_path_m,max_violation\n\n\
-        warm_start names what the solve on the plan's own mesh started from: none (the initial guess), \
-        coarse (the coarse single-segment solve on warm_start_nodes LG points) or \
-        mesh_sequence (the plan on warm_start_nodes points); iterations count every solve, \
-        the earlier stage's included.\n\n\
+        warm_start names what the solve on the plan's own mesh started from: none (the \
+        initial guess), coarse (the coarse single-segment solve on warm_start_nodes LG \
+        points) or mesh_sequence (the plan on warm_start_nodes points); iterations count \
+        every solve, the earlier stage's included.\n\n\
         The trajectory files have the columns t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,\
         tv_n,tr_nm. A plan that did not converge is still written, with its status \
         (max_iterations, max_time, infeasible, qp_failed, numerical_error) in summary.csv, \
