@@ -24,6 +24,11 @@
 //!                earlier safe-formulation rounds, transcription, clearance check
 //! ```
 //!
+//! After each sweep's table, its growth table: per objective and guess, the exponent p of a
+//! least-squares fit of the median time ≈ c·sizeᵖ (size N or the obstacle count), over every
+//! size and between the two largest, and of the last SQP solve's time per iteration
+//! ([`Growth`]); p = 1 is linear growth.
+//!
 //! The first five parts and the QP counters are those of the last SQP solve
 //! ([`planner::Plan::stats`]). Any run that does not succeed (status other than `converged`
 //! or `acceptable`, or a planner error) shows in the status column and fails the run (see
@@ -755,7 +760,147 @@ fn table_row(row: &Row) -> String {
     format!("| {} | {} |\n", cells.join(" | "), split.join(" | "))
 }
 
-/// The markdown tables of `rows` (one per sweep present), without the header.
+/// The exponent p of the power law y ≈ c·xᵖ fitted by least squares to log y against log x
+/// (p = 1: linear growth). None with fewer than two distinct x or any point not positive
+/// and finite.
+pub fn power_law_exponent(points: &[(f64, f64)]) -> Option<f64> {
+    if points
+        .iter()
+        .any(|&(x, y)| !(x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0))
+    {
+        return None;
+    }
+    let n = points.len() as f64;
+    let logs: Vec<(f64, f64)> = points.iter().map(|&(x, y)| (x.ln(), y.ln())).collect();
+    let mean_x = logs.iter().map(|p| p.0).sum::<f64>() / n;
+    let mean_y = logs.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxx: f64 = logs.iter().map(|p| (p.0 - mean_x).powi(2)).sum();
+    let sxy: f64 = logs.iter().map(|p| (p.0 - mean_x) * (p.1 - mean_y)).sum();
+    // x values that differ by less than rounding are one point
+    (sxx > 1e-12).then(|| sxy / sxx)
+}
+
+/// How the median time of a sweep grows with its size: one series per objective and guess,
+/// over the rows whose every run succeeded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Growth {
+    /// Objective name.
+    pub objective: String,
+    /// Initial guess.
+    pub guess: GuessKind,
+    /// (size, median time s, time per SQP iteration of the last SQP solve s) of each row in
+    /// the fit, in sweep order; the size is N (node sweep) or the obstacle count. The last
+    /// solve is the one on the plan's own mesh, so its iterations are comparable across
+    /// sizes where the plan's total also counts a coarse stage's cheaper ones.
+    pub points: Vec<(usize, f64, f64)>,
+    /// Rows of the series left out because a run did not succeed.
+    pub left_out: usize,
+}
+
+impl Growth {
+    /// The series of one sweep's rows.
+    pub fn of(rows: &[&Row], sweep: Sweep) -> Vec<Growth> {
+        let mut out: Vec<Growth> = Vec::new();
+        for r in rows {
+            let c = &r.case;
+            let idx = match out
+                .iter()
+                .position(|g| g.objective == c.objective && g.guess == c.guess)
+            {
+                Some(i) => i,
+                None => {
+                    out.push(Growth {
+                        objective: c.objective.clone(),
+                        guess: c.guess,
+                        points: Vec::new(),
+                        left_out: 0,
+                    });
+                    out.len() - 1
+                }
+            };
+            let size = match sweep {
+                Sweep::Nodes => c.nodes,
+                Sweep::Obstacles => c.scenario.obstacles.len(),
+            };
+            match (r.failed(), r.times_s(), r.representative()) {
+                (0, Some((median, _, _)), Some(m)) if m.stats.n_iter > 0 => {
+                    let per_iteration = m.stats.total_time_s / m.stats.n_iter as f64;
+                    out[idx].points.push((size, median, per_iteration));
+                }
+                _ => out[idx].left_out += 1,
+            }
+        }
+        out
+    }
+
+    /// Exponent of the median time over every point.
+    pub fn exponent(&self) -> Option<f64> {
+        let pts: Vec<(f64, f64)> = self.points.iter().map(|p| (p.0 as f64, p.1)).collect();
+        power_law_exponent(&pts)
+    }
+
+    /// Exponent of the median time between the two largest sizes.
+    pub fn last_exponent(&self) -> Option<f64> {
+        let mut pts: Vec<(f64, f64)> = self.points.iter().map(|p| (p.0 as f64, p.1)).collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        power_law_exponent(pts.get(pts.len().checked_sub(2)?..)?)
+    }
+
+    /// Exponent of the last SQP solve's time per iteration over every point.
+    pub fn per_iteration_exponent(&self) -> Option<f64> {
+        let pts: Vec<(f64, f64)> = self.points.iter().map(|p| (p.0 as f64, p.2)).collect();
+        power_law_exponent(&pts)
+    }
+}
+
+/// The growth table of one sweep (empty when no series has two sizes).
+fn growth_table(rows: &[&Row], sweep: Sweep) -> String {
+    let series = Growth::of(rows, sweep);
+    if series.iter().all(|g| g.exponent().is_none()) {
+        return String::new();
+    }
+    let size = match sweep {
+        Sweep::Nodes => "N",
+        Sweep::Obstacles => "obstacles",
+    };
+    let fmt = |p: Option<f64>| p.map(|p| format!("{p:.2}")).unwrap_or_else(|| "–".into());
+    let mut s = format!(
+        "Growth with {size} (exponent p of a least-squares fit of median time ≈ c·{size}ᵖ on \
+         log-log axes; p = 1 is linear; rows with a failed run left out):\n\n\
+         | objective | guess | {size} (rows in the fit) | median time (s) | p | p between the \
+         two largest | p of the last solve's time per SQP iteration |\n|---|---|---|---|---:|---:|---:|\n"
+    );
+    for g in &series {
+        let (first, last) = (g.points.first(), g.points.last());
+        let range = match (first, last) {
+            (Some(a), Some(b)) => format!("{} … {} ({})", a.0, b.0, g.points.len()),
+            _ => "none".into(),
+        };
+        let range = if g.left_out > 0 {
+            format!("{range}, {} left out", g.left_out)
+        } else {
+            range
+        };
+        let times = match (first, last) {
+            (Some(a), Some(b)) => format!("{:.3} → {:.3}", a.1, b.1),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {range} | {times} | {} | {} | {} |",
+            g.objective,
+            g.guess.as_str(),
+            fmt(g.exponent()),
+            fmt(g.last_exponent()),
+            fmt(g.per_iteration_exponent())
+        );
+    }
+    s.push('\n');
+    s
+}
+
+/// The markdown tables of `rows` (one per sweep present, each with its growth table),
+/// without the header.
 pub fn tables(rows: &[Row], settings: &BenchSettings) -> String {
     let mut s = String::new();
     for sweep in [Sweep::Nodes, Sweep::Obstacles] {
@@ -780,10 +925,11 @@ pub fn tables(rows: &[Row], settings: &BenchSettings) -> String {
             }
         }
         s.push_str(TABLE_HEAD);
-        for r in part {
+        for r in &part {
             s.push_str(&table_row(r));
         }
         s.push('\n');
+        s.push_str(&growth_table(&part, sweep));
     }
     s
 }
@@ -963,6 +1109,74 @@ mod tests {
         assert_eq!(csv_values(&none).len(), CSV_COLUMNS.len());
         assert_eq!(table_row(&none).matches('|').count(), 27);
         assert!(none.representative().is_none());
+    }
+
+    #[test]
+    fn power_law_exponents_are_exact_on_power_laws() {
+        let pts: Vec<(f64, f64)> = [10.0, 20.0, 50.0, 200.0]
+            .iter()
+            .map(|&x: &f64| (x, 3.0 * x.powf(1.5)))
+            .collect();
+        let p = power_law_exponent(&pts).expect("a fit");
+        assert!((p - 1.5).abs() < 1e-12, "{p}");
+        // off a power law: the least-squares slope (1.0789, numpy's polyfit), not the end
+        // points' (1.0877)
+        let pts = [(1.0, 1.0), (2.0, 2.0), (4.0, 4.0), (8.0, 9.6)];
+        let p = power_law_exponent(&pts).expect("a fit");
+        assert!((p - 1.07891).abs() < 1e-4, "{p}");
+        assert!(power_law_exponent(&[(10.0, 1.0)]).is_none());
+        assert!(power_law_exponent(&[(10.0, 1.0), (10.0, 2.0)]).is_none());
+        assert!(power_law_exponent(&[(10.0, 1.0), (20.0, 0.0)]).is_none());
+        assert!(power_law_exponent(&[(10.0, 1.0), (20.0, f64::NAN)]).is_none());
+    }
+
+    #[test]
+    fn growth_fits_each_series_and_leaves_failed_rows_out() {
+        let settings = BenchSettings {
+            nodes: vec![10, 20, 40, 80],
+            obstacle_counts: Vec::new(),
+            objectives: vec!["min-time".into()],
+            guesses: vec![GuessKind::Linear, GuessKind::Spline],
+            ..Default::default()
+        };
+        let cs = cases(&Scenario::paper(), &settings).expect("cases");
+        // linear guess: t = 1e-4 N²; spline: t = 1e-3 N, its N = 80 row failed
+        let rows: Vec<Row> = cs
+            .iter()
+            .map(|c| {
+                let n = c.nodes as f64;
+                let (t, ok) = match c.guess {
+                    GuessKind::Linear => (1e-4 * n * n, true),
+                    _ => (1e-3 * n, c.nodes != 80),
+                };
+                let status = if ok { "converged" } else { "max_iterations" };
+                Row {
+                    case: c.clone(),
+                    outcomes: vec![measured(status, ok, t)],
+                }
+            })
+            .collect();
+        let refs: Vec<&Row> = rows.iter().collect();
+        let g = Growth::of(&refs, Sweep::Nodes);
+        assert_eq!(g.len(), 2);
+        let (lin, spl) = (&g[0], &g[1]);
+        assert_eq!(lin.guess, GuessKind::Linear);
+        assert_eq!(lin.points.len(), 4);
+        assert!((lin.exponent().expect("p") - 2.0).abs() < 1e-9);
+        assert!((lin.last_exponent().expect("p") - 2.0).abs() < 1e-9);
+        // the helper's last solve takes 0.9 t in 10 iterations
+        assert!((lin.per_iteration_exponent().expect("p") - 2.0).abs() < 1e-9);
+        assert_eq!((spl.points.len(), spl.left_out), (3, 1));
+        assert!((spl.exponent().expect("p") - 1.0).abs() < 1e-9);
+        let table = growth_table(&refs, Sweep::Nodes);
+        assert!(
+            table.contains("| min-time | linear | 10 … 80 (4) |"),
+            "{table}"
+        );
+        assert!(table.contains("10 … 40 (3), 1 left out"), "{table}");
+        assert!(table.contains("| 2.00 | 2.00 | 2.00 |"), "{table}");
+        // a single size: no fit, no table
+        assert!(growth_table(&refs[..2], Sweep::Nodes).is_empty());
     }
 
     #[test]

@@ -133,6 +133,8 @@ fn bench_writes_markdown_and_csv_tables() {
     ] {
         assert!(md.contains(needle), "bench.md lacks {needle:?}:\n{md}");
     }
+    // one size per sweep: nothing to fit a growth to
+    assert!(!md.contains("Growth with"), "{md}");
     let table_rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| 4 | 10 |")).collect();
     assert_eq!(table_rows.len(), 2, "{md}");
     for r in table_rows {
@@ -235,5 +237,32 @@ fn bench_runs_only_the_sweeps_asked_for() {
         assert_eq!(rows[0]["sweep"], sweep);
         assert_eq!(rows[0]["scenario"], scenario);
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bench_fits_the_growth_of_the_time_over_the_sweep() {
+    let dir = scratch_dir("bench-growth");
+    let out = dir.join("out");
+    // `--obstacles 8` adds to the 4 of `tiny_bench`
+    let (code, stdout, stderr) = tiny_bench(&out, &["--sweeps", "obstacles", "--obstacles", "8"]);
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    let (_, rows) = read_csv(&out.join("bench.csv"));
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    let t: Vec<f64> = rows.iter().map(|r| num(r, "solve_time_median_s")).collect();
+    // two points: the exponent is the slope between them
+    let p = (t[1] / t[0]).ln() / 2.0_f64.ln();
+    let md = std::fs::read_to_string(out.join("bench.md")).expect("bench.md");
+    assert!(md.contains("Growth with obstacles (exponent p"), "{md}");
+    assert!(!md.contains("Growth with N"), "{md}");
+    let line = md
+        .lines()
+        .find(|l| l.starts_with("| joint | spline | 4 … 8 (2) |"))
+        .unwrap_or_else(|| panic!("no growth row:\n{md}"));
+    let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+    // | objective | guess | sizes | times | p | p of the two largest | p per iteration |
+    let fitted: f64 = cells[5].parse().unwrap_or_else(|_| panic!("{line}"));
+    assert!((fitted - p).abs() <= 0.0051, "{line}: p = {p}");
+    assert_eq!(cells[5], cells[6], "{line}");
     let _ = std::fs::remove_dir_all(&dir);
 }
