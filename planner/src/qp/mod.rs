@@ -31,16 +31,18 @@ use clarabel::solver::{
 use crate::sparse::CscPattern;
 
 mod active_set;
+mod supernodal;
 use active_set::{ActiveSetKkt, Tolerances};
 
 /// Positive-definiteness test of a symmetric matrix with a fixed pattern (upper triangle), by
-/// an unregularized sparse LDLᵀ factorization (Clarabel's QDLDL with AMD ordering): the matrix
-/// is positive definite exactly when every pivot of D is positive. The symbolic analysis is done
-/// once; each test is a numeric refactorization.
+/// a sparse Cholesky factorization ([`supernodal::SupernodalCholesky`]: QDLDL's AMD ordering
+/// and factor pattern, dense panels for the supernodes): the matrix is positive definite
+/// exactly when every pivot is positive. The symbolic analysis is done once; each test is a
+/// numeric refactorization, which stops at the first pivot that is not positive.
 pub struct PdTest {
     pattern: CscPattern,
-    fact: Option<clarabel::qdldl::QDLDLFactorisation<f64>>,
-    all: Vec<usize>,
+    /// None before the first test; Some(None) when the pattern could not be analysed.
+    fact: Option<Option<supernodal::SupernodalCholesky>>,
 }
 
 impl std::fmt::Debug for PdTest {
@@ -55,51 +57,23 @@ impl std::fmt::Debug for PdTest {
 impl PdTest {
     /// A test for matrices with the (square, upper-triangular) pattern `pattern`.
     pub fn new(pattern: CscPattern) -> Self {
-        let all = (0..pattern.nnz()).collect();
         Self {
             pattern,
             fact: None,
-            all,
         }
     }
 
     /// True when the matrix with stored values `nz` is (numerically) positive definite: the
     /// factorization succeeds and every pivot is positive and finite.
     pub fn is_positive_definite(&mut self, nz: &[f64]) -> bool {
-        use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
         if nz.len() != self.pattern.nnz() || nz.iter().any(|v| !v.is_finite()) {
             return false;
         }
-        let n = self.pattern.n;
-        let ok = match self.fact.as_mut() {
-            Some(f) => {
-                f.update_values(&self.all, nz);
-                f.refactor().is_ok()
-            }
-            None => {
-                let m = CscMatrix::new(
-                    n,
-                    n,
-                    self.pattern.colptr.clone(),
-                    self.pattern.rowval.clone(),
-                    nz.to_vec(),
-                );
-                let settings = QDLDLSettings {
-                    regularize_enable: false,
-                    ..QDLDLSettings::default()
-                };
-                match QDLDLFactorisation::new(&m, Some(settings)) {
-                    Ok(f) => {
-                        self.fact = Some(f);
-                        true
-                    }
-                    Err(_) => false,
-                }
-            }
-        };
-        ok && self.fact.as_ref().is_some_and(|f| {
-            f.positive_inertia() == n && f.D.iter().all(|d| d.is_finite() && *d > 0.0)
-        })
+        let pattern = &self.pattern;
+        self.fact
+            .get_or_insert_with(|| supernodal::SupernodalCholesky::new(pattern))
+            .as_mut()
+            .is_some_and(|f| f.factor(nz))
     }
 }
 
