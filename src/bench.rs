@@ -1012,7 +1012,8 @@ iterations** (Clarabel interior-point iterations), **active-set factorizations**
 factorizations of the shortcut, successful or not), **active-set updates** (passes of the \
 shortcut solved by a low-rank update of its last factorization instead of a new one), **PD \
 tests** (positive-definiteness tests of the QP's Hessian P in the shift search, one sparse \
-LDL factorization of P each, passed or not) and **ms / factorization** (QP solve time over \
+Cholesky factorization of P each, passed or not, a failed one stopped at its first \
+non-positive pivot) and **ms / factorization** (QP solve time over \
 QP IP iterations plus active-set factorizations: each is about one sparse LDL \
 factorization; the updates' time is in it too) are of the last SQP solve. The split is in \
 % of the plan's wall time and adds up to 100: **deriv** derivatives, Hessian \

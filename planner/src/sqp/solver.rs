@@ -7,9 +7,10 @@
 //!    IPOPT's acceptable test (looser tolerances for `acceptable_iter` iterations), and a stall
 //!    test (acceptable and the objective no longer moving: a feasibility polish, then stop).
 //! 2. P = ∇²L(z, y) + ρ Σ ∇cᵢ∇cᵢᵀ (equalities, active inequalities and bounds) + δ I, with the
-//!    smallest shift δ (IPOPT's inertia-correction rule, tested by a sparse LDLᵀ) that makes P
-//!    positive definite; ρ is raised ×10 (to `al_rho_max`) when near-feasible iterations keep
-//!    needing a large δ. If no δ works: the block-eigenvalue convexification of ∇²L. With
+//!    smallest shift δ (IPOPT's inertia-correction rule, tested by a sparse Cholesky
+//!    factorization) that makes P positive definite; ρ is raised ×10 (to `al_rho_max`) when
+//!    near-feasible iterations keep needing a large δ. If no δ works: the block-eigenvalue
+//!    convexification of ∇²L. With
 //!    `inertia_test`, each δ of the search is first tested by the active-set shortcut's KKT
 //!    matrix instead (P positive definite on the null space of the active rows), and its
 //!    verified solution is the step; the test of P takes over when the shortcut does not
