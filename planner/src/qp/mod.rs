@@ -35,7 +35,7 @@ mod supernodal;
 use active_set::{ActiveSetKkt, Tolerances};
 
 /// Positive-definiteness test of a symmetric matrix with a fixed pattern (upper triangle), by
-/// a sparse Cholesky factorization ([`supernodal::SupernodalCholesky`]: QDLDL's AMD ordering
+/// a sparse Cholesky factorization (the private `supernodal` module: QDLDL's AMD ordering
 /// and factor pattern, dense panels for the supernodes): the matrix is positive definite
 /// exactly when every pivot is positive. The symbolic analysis is done once; each test is a
 /// numeric refactorization, which stops at the first pivot that is not positive.
