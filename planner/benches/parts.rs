@@ -12,6 +12,13 @@
 //!   as in the SQP iterations (the active-set shortcut off).
 //! - `qp/first_sqp_qp_active_set/5x10`: the same QP solved by the active-set shortcut with
 //!   its own active set as the guess (the best case: one KKT factorization and the check).
+//! - `pd_test/{supernodal,qdldl}/{pass,fail}/KxN`: one positive-definiteness test of the
+//!   first SQP QP's P of the min-time problem at 50 (5 × 10) and 200 (40 × 5) LG points:
+//!   the planner's test ([`planner::qp::PdTest`], a supernodal Cholesky factorization) and
+//!   QDLDL's unregularized LDLᵀ refactorization that it replaced (all pivots positive); `pass`
+//!   with the shift the search found (P positive definite), `fail` with that shift taken off
+//!   the diagonal again (not positive definite: the planner's test stops at the first
+//!   non-positive pivot, QDLDL's factorization runs to the end).
 //! - `sqp/joint_spline/N20`: one whole SQP solve of the paper's joint objective at 20 LG
 //!   points (2 × 10) from the spline guess ([`planner::plan_setup`]: no coarse warm start).
 //!
@@ -135,6 +142,68 @@ fn qp(c: &mut Criterion) {
     g.finish();
 }
 
+fn pd_test(c: &mut Criterion) {
+    use clarabel::algebra::CscMatrix;
+    use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
+    let mut g = c.benchmark_group("pd_test");
+    for (nodes, segments) in [(50, 5), (200, 40)] {
+        let s = paper_setup("min-time", nodes, segments);
+        let qp = sqp::first_qp(&s.transcription, &s.z0, &s.settings).expect("QP");
+        assert!(qp.exact_hessian && qp.hessian_reg > 0.0, "a shifted P");
+        let (pattern, pass) = qp.p();
+        let n = pattern.n;
+        // the diagonal is the last stored entry of each column of the upper triangle
+        let mut fail = pass.to_vec();
+        for j in 0..n {
+            fail[pattern.colptr[j + 1] - 1] -= qp.hessian_reg;
+        }
+        let mut test = planner::qp::PdTest::new(pattern.clone());
+        assert!(test.is_positive_definite(pass));
+        assert!(
+            !test.is_positive_definite(&fail),
+            "N = {nodes}: P without its shift"
+        );
+        let mut ldl = QDLDLFactorisation::new(
+            &CscMatrix::new(
+                n,
+                n,
+                pattern.colptr.clone(),
+                pattern.rowval.clone(),
+                pass.to_vec(),
+            ),
+            Some(QDLDLSettings {
+                regularize_enable: false,
+                ..QDLDLSettings::default()
+            }),
+        )
+        .expect("QDLDL");
+        let all: Vec<usize> = (0..pattern.nnz()).collect();
+        let mut qdldl_pd = |nz: &[f64]| {
+            ldl.update_values(&all, nz);
+            ldl.refactor().is_ok()
+                && ldl.positive_inertia() == n
+                && ldl.D.iter().all(|d| d.is_finite() && *d > 0.0)
+        };
+        assert!(qdldl_pd(pass) && !qdldl_pd(&fail));
+        eprintln!(
+            "pd_test {segments}x{}: P {n} x {n}, {} stored entries, shift {:e}",
+            nodes / segments,
+            pattern.nnz(),
+            qp.hessian_reg
+        );
+        let mesh = format!("{segments}x{}", nodes / segments);
+        for (case, nz) in [("pass", pass), ("fail", &fail[..])] {
+            g.bench_function(format!("supernodal/{case}/{mesh}"), |b| {
+                b.iter(|| black_box(test.is_positive_definite(black_box(nz))));
+            });
+            g.bench_function(format!("qdldl/{case}/{mesh}"), |b| {
+                b.iter(|| black_box(qdldl_pd(black_box(nz))));
+            });
+        }
+    }
+    g.finish();
+}
+
 fn sqp_solve(c: &mut Criterion) {
     let s = paper_setup("joint", 20, 2);
     let res = sqp::solve(&s.transcription, &s.z0, &s.settings).expect("solve");
@@ -157,6 +226,6 @@ criterion_group! {
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    targets = basis, transcription, qp, sqp_solve
+    targets = basis, transcription, qp, pd_test, sqp_solve
 }
 criterion_main!(parts);

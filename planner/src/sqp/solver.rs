@@ -893,6 +893,12 @@ impl FirstQp {
         self.qp.m()
     }
 
+    /// The pattern of P (upper triangle) and its stored values, the shift included (for
+    /// timing the positive-definiteness test alone).
+    pub fn p(&self) -> (&crate::sparse::CscPattern, &[f64]) {
+        (self.qp.p_pattern(), &self.p_nz)
+    }
+
     /// Solves the QP (the first call builds the Clarabel solver, later calls update it in
     /// place, as the SQP iterations do).
     pub fn solve(&mut self) -> QpSolution {
