@@ -789,7 +789,7 @@ pub struct Growth {
     /// Initial guess.
     pub guess: GuessKind,
     /// (size, median time s, time per SQP iteration of the last SQP solve s) of each row in
-    /// the fit, in sweep order; the size is N (node sweep) or the obstacle count. The last
+    /// the fit, by increasing size; the size is N (node sweep) or the obstacle count. The last
     /// solve is the one on the plan's own mesh, so its iterations are comparable across
     /// sizes where the plan's total also counts a coarse stage's cheaper ones.
     pub points: Vec<(usize, f64, f64)>,
@@ -830,6 +830,9 @@ impl Growth {
                 _ => out[idx].left_out += 1,
             }
         }
+        for g in &mut out {
+            g.points.sort_by_key(|p| p.0);
+        }
         out
     }
 
@@ -841,9 +844,9 @@ impl Growth {
 
     /// Exponent of the median time between the two largest sizes.
     pub fn last_exponent(&self) -> Option<f64> {
-        let mut pts: Vec<(f64, f64)> = self.points.iter().map(|p| (p.0 as f64, p.1)).collect();
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        power_law_exponent(pts.get(pts.len().checked_sub(2)?..)?)
+        let last = self.points.get(self.points.len().checked_sub(2)?..)?;
+        let pts: Vec<(f64, f64)> = last.iter().map(|p| (p.0 as f64, p.1)).collect();
+        power_law_exponent(&pts)
     }
 
     /// Exponent of the last SQP solve's time per iteration over every point.
@@ -1134,19 +1137,22 @@ mod tests {
     #[test]
     fn growth_fits_each_series_and_leaves_failed_rows_out() {
         let settings = BenchSettings {
-            nodes: vec![10, 20, 40, 80],
+            // out of order: the series are sorted by size
+            nodes: vec![40, 10, 80, 20],
             obstacle_counts: Vec::new(),
             objectives: vec!["min-time".into()],
             guesses: vec![GuessKind::Linear, GuessKind::Spline],
             ..Default::default()
         };
         let cs = cases(&Scenario::paper(), &settings).expect("cases");
-        // linear guess: t = 1e-4 N²; spline: t = 1e-3 N, its N = 80 row failed
+        // linear guess: t = 1e-4 N² up to N = 40, then N³ (8x from 40 to 80; least squares
+        // over the four: p = 2.3, numpy's polyfit); spline: t = 1e-3 N, its N = 80 row failed
         let rows: Vec<Row> = cs
             .iter()
             .map(|c| {
                 let n = c.nodes as f64;
                 let (t, ok) = match c.guess {
+                    GuessKind::Linear if c.nodes == 80 => (1e-4 * 1600.0 * 8.0, true),
                     GuessKind::Linear => (1e-4 * n * n, true),
                     _ => (1e-3 * n, c.nodes != 80),
                 };
@@ -1163,10 +1169,14 @@ mod tests {
         let (lin, spl) = (&g[0], &g[1]);
         assert_eq!(lin.guess, GuessKind::Linear);
         assert_eq!(lin.points.len(), 4);
-        assert!((lin.exponent().expect("p") - 2.0).abs() < 1e-9);
-        assert!((lin.last_exponent().expect("p") - 2.0).abs() < 1e-9);
+        assert_eq!(
+            lin.points.iter().map(|p| p.0).collect::<Vec<_>>(),
+            [10, 20, 40, 80]
+        );
+        assert!((lin.exponent().expect("p") - 2.3).abs() < 1e-9);
+        assert!((lin.last_exponent().expect("p") - 3.0).abs() < 1e-9);
         // the helper's last solve takes 0.9 t in 10 iterations
-        assert!((lin.per_iteration_exponent().expect("p") - 2.0).abs() < 1e-9);
+        assert!((lin.per_iteration_exponent().expect("p") - 2.3).abs() < 1e-9);
         assert_eq!((spl.points.len(), spl.left_out), (3, 1));
         assert!((spl.exponent().expect("p") - 1.0).abs() < 1e-9);
         let table = growth_table(&refs, Sweep::Nodes);
@@ -1175,7 +1185,10 @@ mod tests {
             "{table}"
         );
         assert!(table.contains("10 … 40 (3), 1 left out"), "{table}");
-        assert!(table.contains("| 2.00 | 2.00 | 2.00 |"), "{table}");
+        assert!(
+            table.contains("| 0.010 → 1.280 | 2.30 | 3.00 | 2.30 |"),
+            "{table}"
+        );
         // a single size: no fit, no table
         assert!(growth_table(&refs[..2], Sweep::Nodes).is_empty());
     }
