@@ -16,10 +16,15 @@
 //!     dense Cholesky of panel_s: its top square is L_ss, the rows below L_ss⁻ᵀ applied
 //! ```
 //!
-//! Every inner loop runs over contiguous slices (a column of a panel), where QDLDL's
-//! up-looking factorization scatters each multiply-add through an index: measured on the
-//! paper scenario's P (`docs/BENCHMARKS.md`, lever table), about three quarters of the
-//! factor's multiply-adds lie in supernodes of eight or more columns.
+//! The dense products and the panel factorization run over contiguous slices (columns of
+//! panels); only the scatter of each update into its target panel goes through an index,
+//! where QDLDL's up-looking factorization scatters every multiply-add. On the paper
+//! scenario's P about three quarters of the factor's multiply-adds lie in supernodes of
+//! eight or more columns; measured (`docs/BENCHMARKS.md`, lever table and "Planner parts"):
+//! a passing test 1.19× (N = 50) and 1.42× (N = 200) faster than QDLDL's refactorization,
+//! a failing one stopped at its first non-positive pivot, whole solves 1-5 % fewer
+//! instructions on the same iterates. The same panels for the active-set shortcut's KKT
+//! matrix, whose supernodes are nearly all single columns, were slower than QDLDL there.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
@@ -94,9 +99,6 @@ impl SupernodalCholesky {
         }
         if n > 0 {
             first.push(n);
-        } else {
-            first.clear();
-            first.push(0);
         }
         let nodes = first.len() - 1;
         let mut column_node = vec![0; n];
