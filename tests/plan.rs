@@ -363,4 +363,17 @@ fn plan_help_documents_outputs_and_default_directory() {
     ] {
         assert!(out.contains(needle), "plan --help lacks {needle:?}:\n{out}");
     }
+    // the help lists summary.csv's columns as the command writes them (its text is kept by
+    // hand beside `PLAN_COLUMNS`); the list wraps after a comma
+    let mut joined = String::new();
+    let mut rest = out.as_str();
+    while let Some(i) = rest.find(",\n") {
+        joined.push_str(&rest[..=i]);
+        rest = rest[i + 2..].trim_start();
+    }
+    joined.push_str(rest);
+    assert!(
+        joined.contains(&format!("one row: {PLAN_SUMMARY_HEADER}\n")),
+        "plan --help lists other summary.csv columns than {PLAN_SUMMARY_HEADER}:\n{out}"
+    );
 }
