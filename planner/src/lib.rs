@@ -16,6 +16,7 @@
 
 #![deny(clippy::float_cmp)]
 
+pub mod clearance;
 pub mod error;
 pub mod gpm;
 pub mod guess;
@@ -28,6 +29,6 @@ pub mod sqp;
 
 pub use error::PlannerError;
 pub use plan::{
-    GuessChoice, Plan, PlanOptions, PlanSetup, SafeRound, WarmStart, initial_node_values, plan,
-    plan_setup,
+    GuessChoice, Plan, PlanOptions, PlanSetup, PlanStatus, SafeRound, WarmStart,
+    initial_node_values, plan, plan_setup,
 };

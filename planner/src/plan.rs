@@ -9,19 +9,28 @@
 //!
 //! Safe formulation: each obstacle is replaced by an ellipse that contains all points within
 //! c = circumradius + margin of it ([`model::Ellipse::inflated`]), enforced at the LG points.
-//! After the solve the continuous state polynomial is scanned (20 samples per LG interval,
-//! refined by golden-section search around each minimum); where it comes closer than c to
-//! an obstacle, that obstacle's inflation is increased by the deficit plus 2 cm and the
-//! problem is re-solved from the previous solution (at most 5 rounds).
+//! After each solve the clearance of the continuous state polynomial is proved
+//! ([`crate::clearance::scan`]: a Lipschitz branch and bound with a Chebyshev bound of the
+//! path's speed). Where the path comes closer than c to an obstacle, the next round adds the
+//! obstacle constraint at those points of the polynomial and on both sides of them
+//! ([`crate::gpm::PathPoint`], an exchange method for "clear at every t") and re-solves warm,
+//! at most [`SAFE_ROUNDS_MAX`] solves in all. A plan is `converged` or `acceptable` only when
+//! the proof shows the clearance (to [`SAFE_TOL_M`]); otherwise it ends
+//! [`PlanStatus::Unsafe`]. The coarse stage runs its own rounds, so its path does not
+//! squeeze through a gap too narrow for the hull. From the linear guess a plan that does not
+//! succeed within half the time limit is planned again from the spline guess.
+//!
+//! `planner.time_limit_s` bounds the whole plan (every stage, round and fallback).
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use model::{DragForm, Ellipse, Formulation, Scenario, Trajectory};
 
+use crate::clearance::{self, PathScan};
 use crate::error::PlannerError;
 use crate::gpm::{
-    AuvDynamics, ContinuousSolution, FinalTime, GpmTranscription, NodeValues, OcpProblem,
+    AuvDynamics, ContinuousSolution, FinalTime, GpmTranscription, NodeValues, OcpProblem, PathPoint,
 };
 use crate::guess::{self, Guess};
 use crate::nlp::Nlp;
@@ -74,8 +83,8 @@ pub struct PlanOptions {
 /// One solve of the safe-formulation loop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SafeRound {
-    /// Inflation (m) of each obstacle in this round.
-    pub inflation_m: Vec<f64>,
+    /// Obstacle constraints between the LG points in this round (the path points).
+    pub path_points: usize,
     /// Status of the solve.
     pub status: SqpStatus,
     /// SQP iterations.
@@ -123,6 +132,45 @@ impl WarmStart {
     }
 }
 
+/// How a plan ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlanStatus {
+    /// The status of the plan's last solve. In the safe formulation a successful one
+    /// (`converged`, `acceptable`) also means the continuous path's clearance was proved.
+    Solver(SqpStatus),
+    /// Safe formulation: the last solve succeeded, but after every round the continuous path
+    /// still comes closer to an obstacle than the safe clearance (not a plan).
+    Unsafe,
+}
+
+impl PlanStatus {
+    /// True for a usable plan: `converged` or `acceptable`, and in the safe formulation proved
+    /// clear.
+    pub fn is_success(self) -> bool {
+        match self {
+            PlanStatus::Solver(s) => s.is_success(),
+            PlanStatus::Unsafe => false,
+        }
+    }
+
+    /// The name in reports: the solver's ([`SqpStatus::as_str`]) or `unsafe`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlanStatus::Solver(s) => s.as_str(),
+            PlanStatus::Unsafe => "unsafe",
+        }
+    }
+}
+
+impl std::fmt::Display for PlanStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlanStatus::Solver(s) => s.fmt(f),
+            PlanStatus::Unsafe => f.write_str("unsafe"),
+        }
+    }
+}
+
 /// A planning result. Only `status.is_success()` results are plans.
 #[derive(Debug, Clone)]
 pub struct Plan {
@@ -142,8 +190,8 @@ pub struct Plan {
     pub segments: usize,
     /// What the solve on the plan's mesh started from (its first round).
     pub warm_start: WarmStart,
-    /// Final status (of the last solve).
-    pub status: SqpStatus,
+    /// Final status: the last solve's, or [`PlanStatus::Unsafe`].
+    pub status: PlanStatus,
     /// SQP iterations, summed over every solve of the plan: the earlier stages (failed ones
     /// included) and all rounds.
     pub iterations: usize,
@@ -165,8 +213,11 @@ pub struct Plan {
     pub vehicle_radius_m: f64,
     /// Minimum clearance at the LG points, m.
     pub min_clearance_nodes_m: f64,
-    /// Minimum clearance over the continuous state polynomial, m.
+    /// Minimum clearance over the continuous state polynomial, m (attained on the path).
     pub min_clearance_path_m: f64,
+    /// A proved lower bound of the clearance over the whole continuous path, m, at most
+    /// [`PROOF_TOL_M`] below `min_clearance_path_m` ([`crate::clearance`]).
+    pub min_clearance_path_lower_m: f64,
     /// Per obstacle: minimum clearance over the continuous path, m.
     pub clearance_per_obstacle_m: Vec<f64>,
     /// Largest constraint violation of the NLP (scaled: state defects divided by the
@@ -180,6 +231,10 @@ pub struct Plan {
     pub history: Vec<IterRecord>,
     /// The rounds of the safe loop (one round for the paper formulation).
     pub rounds: Vec<SafeRound>,
+    /// Safe formulation from the linear guess: the status that plan ended with when it did
+    /// not succeed and this plan comes from the spline guess instead (`guess` is then
+    /// `linear->spline`; `iterations` and `solve_time_s` include the first attempt).
+    pub fallback_from: Option<PlanStatus>,
 }
 
 impl Plan {
@@ -306,47 +361,6 @@ fn node_values_from_guess(t: &GpmTranscription<AuvDynamics>, g: &Guess) -> NodeV
     }
 }
 
-/// Solves the problem on `nodes` LG points in one segment from `g`: the solution sampled as a
-/// guess (same label) on success, None on failure, and the SQP iterations it took either way.
-fn coarse_guess(
-    sc: &Scenario,
-    w: (f64, f64),
-    obstacles: Vec<Ellipse>,
-    formulation: Formulation,
-    nodes: usize,
-    g: &Guess,
-    settings: &SqpSettings,
-) -> Result<(Option<Guess>, usize), PlannerError> {
-    let tr = GpmTranscription::new(
-        ocp(sc, w, obstacles, formulation),
-        1,
-        nodes,
-        g.tf_s,
-        cost_ref(w, g),
-    )?;
-    let z0 = tr.pack(&node_values_from_guess(&tr, g))?;
-    let res = sqp::solve(&tr, &z0, settings)?;
-    let iterations = res.stats.n_iter;
-    if !res.status.is_success() {
-        return Ok((None, iterations));
-    }
-    let values = tr.unpack(&res.z);
-    let sol = ContinuousSolution::new(tr.basis(), &values)
-        .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
-    let traj = sol.sample(20 * nodes + 1);
-    if traj.check().is_err() {
-        return Ok((None, iterations));
-    }
-    Ok((
-        Some(Guess {
-            trajectory: traj,
-            tf_s: values.tf_s,
-            label: g.label.clone(),
-        }),
-        iterations,
-    ))
-}
-
 fn guess_energy(g: &Guess) -> f64 {
     let tr = &g.trajectory;
     let mut e = 0.0;
@@ -357,104 +371,6 @@ fn guess_energy(g: &Guess) -> f64 {
         e += 0.5 * dt * (a + b);
     }
     e
-}
-
-/// Minimum signed distance from the continuous path to each obstacle (m), by dense sampling
-/// of the state polynomial refined with golden-section search; and the minimum at the nodes.
-pub fn path_clearance(
-    sol: &ContinuousSolution,
-    obstacles: &[Ellipse],
-    samples_per_interval: usize,
-) -> (Vec<f64>, Vec<f64>) {
-    let mut node_min = vec![f64::INFINITY; obstacles.len()];
-    for x in &sol.node_x {
-        for (o, e) in obstacles.iter().enumerate() {
-            node_min[o] = node_min[o].min(e.signed_distance(x[0], x[1]).0);
-        }
-    }
-    let ts = clearance_sample_times(sol, samples_per_interval);
-    let mut x = vec![0.0; 6];
-    // the samples' positions, shared by every obstacle
-    let pos: Vec<[f64; 2]> = ts
-        .iter()
-        .map(|&t| {
-            sol.state_at(t, &mut x);
-            [x[0], x[1]]
-        })
-        .collect();
-    let mut dist = |t: f64, e: &Ellipse| {
-        sol.state_at(t, &mut x);
-        e.signed_distance(x[0], x[1]).0
-    };
-    let mut path_min = vec![f64::INFINITY; obstacles.len()];
-    let mut lower = vec![0.0; ts.len()];
-    for (o, e) in obstacles.iter().enumerate() {
-        // |p − c| − max radius is a lower bound of the signed distance (the ellipse lies in
-        // that circle). A sample whose bound is at least the best sampled distance + 0.5 m
-        // can neither be the minimum nor start a refinement (below), so its exact distance,
-        // an iteration, is not computed (+∞ in its place changes no comparison below)
-        let rmax = e.radii[0].max(e.radii[1]);
-        for (l, p) in lower.iter_mut().zip(&pos) {
-            *l = (p[0] - e.center[0]).hypot(p[1] - e.center[1]) - rmax;
-        }
-        let closest = (0..pos.len())
-            .min_by(|&i, &j| lower[i].total_cmp(&lower[j]))
-            .unwrap_or(0);
-        let cutoff = pos
-            .get(closest)
-            .map_or(f64::INFINITY, |p| e.signed_distance(p[0], p[1]).0 + 0.5);
-        // a margin for the rounding of the bound
-        let cutoff = cutoff + 1e-9 * (1.0 + cutoff.abs());
-        let d: Vec<f64> = pos
-            .iter()
-            .zip(&lower)
-            .map(|(p, &l)| {
-                if l >= cutoff {
-                    f64::INFINITY
-                } else {
-                    e.signed_distance(p[0], p[1]).0
-                }
-            })
-            .collect();
-        path_min[o] = refined_minimum(&ts, &d, &mut |t| dist(t, e));
-    }
-    (node_min, path_min)
-}
-
-/// The clearance check's sample times: [0, t_1, …, t_N, tf] with every interval divided into
-/// `samples_per_interval` steps.
-fn clearance_sample_times(sol: &ContinuousSolution, samples_per_interval: usize) -> Vec<f64> {
-    let mut knots = vec![0.0];
-    knots.extend_from_slice(&sol.node_t_s);
-    knots.push(sol.tf_s);
-    let mut ts = Vec::with_capacity((knots.len() - 1) * samples_per_interval + 1);
-    for w in knots.windows(2) {
-        for j in 0..samples_per_interval {
-            ts.push(w[0] + (w[1] - w[0]) * j as f64 / samples_per_interval as f64);
-        }
-    }
-    ts.push(sol.tf_s);
-    ts
-}
-
-/// The smallest of the sampled distances `d` (at times `ts`) and of the golden-section
-/// minima of `dist` around every local minimum of the samples within 0.5 m of the best.
-fn refined_minimum(ts: &[f64], d: &[f64], dist: &mut dyn FnMut(f64) -> f64) -> f64 {
-    let mut best = d.iter().cloned().fold(f64::INFINITY, f64::min);
-    for k in 0..d.len() {
-        let left = if k > 0 { d[k - 1] } else { f64::INFINITY };
-        let right = if k + 1 < d.len() {
-            d[k + 1]
-        } else {
-            f64::INFINITY
-        };
-        if d[k] <= left && d[k] <= right && d[k] < best + 0.5 {
-            let (a, b) = (ts[k.saturating_sub(1)], ts[(k + 1).min(ts.len() - 1)]);
-            let r = model::golden_section(a, b, model::GoldenStop::Steps(40), false, &mut *dist);
-            best = best.min(r.f1).min(r.f2);
-        }
-    }
-    best
 }
 
 /// A plan's options resolved against its scenario, with the initial guess built.
@@ -638,18 +554,57 @@ pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajecto
 /// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
 /// settings. A solve that does not converge is **not** an error: check `status`.
 pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
-    plan_rounds(sc, opts, SAFE_ROUNDS_MAX)
+    let t_start = Instant::now();
+    let safe = opts.formulation.unwrap_or(sc.planner.formulation) == Formulation::Safe;
+    let linear = match &opts.guess {
+        Some(g) => *g == GuessChoice::Linear,
+        None => sc.initial_guess == model::GuessKind::Linear,
+    };
+    if !(safe && linear) {
+        return plan_rounds(sc, opts, SAFE_ROUNDS_MAX, None);
+    }
+    // Safe formulation from the linear guess: the straight line runs through the obstacles,
+    // and a solve from it can settle where the nodes hop around an obstacle the path between
+    // them cuts, or in a gap too narrow for the hull; no round frees it from there. Such a
+    // plan gets half the time limit, and then the rest goes to a plan from the spline guess
+    // (a path around the inflated obstacles).
+    let limit = opts
+        .sqp
+        .as_ref()
+        .map_or(Duration::from_secs_f64(sc.planner.time_limit_s), |s| {
+            s.time_limit
+        });
+    let first = plan_rounds(sc, opts, SAFE_ROUNDS_MAX, Some(t_start + limit / 2))?;
+    if first.status.is_success() {
+        return Ok(first);
+    }
+    let spline = PlanOptions {
+        guess: Some(GuessChoice::Spline),
+        ..opts.clone()
+    };
+    let mut second = plan_rounds(sc, &spline, SAFE_ROUNDS_MAX, Some(t_start + limit))?;
+    second.iterations += first.iterations;
+    second.warm_start_iterations += first.iterations;
+    second.solve_time_s = t_start.elapsed().as_secs_f64();
+    second.guess = format!("{}->spline", first.guess);
+    second.fallback_from = Some(first.status);
+    Ok(second)
 }
 
 /// Solves of the safe formulation's loop in a plan, the first included.
-const SAFE_ROUNDS_MAX: usize = 5;
+pub const SAFE_ROUNDS_MAX: usize = 6;
+
+/// Solves of the safe formulation's loop in the coarse stage.
+const COARSE_ROUNDS_MAX: usize = 3;
 
 /// [`plan`] with at most `safe_rounds` solves in the safe formulation's loop (the
-/// intermediate plan of the mesh sequence, a warm start only, runs one).
+/// intermediate plan of the mesh sequence, a warm start only, runs one), all of it by
+/// `deadline` (default: the settings' time limit from now: the limit is the whole plan's).
 fn plan_rounds(
     sc: &Scenario,
     opts: &PlanOptions,
     safe_rounds: usize,
+    deadline: Option<Instant>,
 ) -> Result<Plan, PlannerError> {
     let t_start = Instant::now();
     let Resolved {
@@ -665,6 +620,7 @@ fn plan_rounds(
         choice,
         g,
     } = resolve(sc, opts)?;
+    let deadline = deadline.unwrap_or(t_start + settings.time_limit);
     // two-level mesh: a cheap single-segment solve on few LG points moves the guess into the
     // basin of a good local optimum; its continuous solution is the full problem's guess
     let coarse = opts.coarse_nodes.unwrap_or(sc.planner.coarse_nodes);
@@ -708,10 +664,11 @@ fn plan_rounds(
         // one solve, no safe rounds: the full plan runs its own (measured, safe formulation,
         // joint, N = 200, the five scenarios x both guesses, interleaved: 7.55 -> 6.62 s in
         // all, fewer SQP iterations in 7 of 10, the same J and statuses)
-        let p = plan_rounds(sc, &o, 1)?;
+        let p = plan_rounds(sc, &o, 1, Some(deadline))?;
         earlier_iterations = p.iterations;
-        // a failed intermediate plan falls back to the coarse stage
-        p.status.is_success().then(|| Guess {
+        // a failed intermediate plan falls back to the coarse stage; one whose path is not yet
+        // clear is a warm start all the same (the full plan's rounds clear it)
+        solver_succeeded(p.status).then(|| Guess {
             trajectory: p.solution.sample(20 * intermediate + 1),
             tf_s: p.tf_s,
             label: g.label.clone(),
@@ -731,20 +688,46 @@ fn plan_rounds(
         && coarse_wanted
         && !matches!(choice, GuessChoice::File(_))
     {
-        let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
-        let (cg, it) = coarse_guess(sc, w, obstacles, formulation, coarse, &g, &settings)?;
+        // the coarse plan: one segment, its own safe rounds (a coarse path that squeezes
+        // through a gap too narrow for the hull between its few nodes would lead the fine
+        // solve there too)
+        let o = PlanOptions {
+            nodes: Some(coarse),
+            segments: Some(1),
+            coarse_nodes: Some(0),
+            intermediate_nodes: Some(0),
+            ..opts.clone()
+        };
+        // at most a quarter of the time left: the coarse stage is a warm start only
+        let now = Instant::now();
+        let coarse_deadline = now + deadline.saturating_duration_since(now) / 4;
+        let p = plan_rounds(sc, &o, COARSE_ROUNDS_MAX, Some(coarse_deadline))?;
         // a failed coarse solve's iterations count too: the plan spent them
-        earlier_iterations += it;
-        match cg {
-            Some(cg) => (cg, WarmStart::Coarse { nodes: coarse }),
-            None => (g, WarmStart::None),
+        earlier_iterations += p.iterations;
+        // a coarse path proved clear is the warm start; one that is not, only in place of
+        // the linear guess (which runs through the obstacles' centres: worse still)
+        let usable = p.status.is_success()
+            || (p.status == PlanStatus::Unsafe && matches!(choice, GuessChoice::Linear));
+        let traj = p.solution.sample(20 * coarse + 1);
+        if usable && traj.check().is_ok() {
+            let cg = Guess {
+                trajectory: traj,
+                tf_s: p.tf_s,
+                label: g.label.clone(),
+            };
+            (cg, WarmStart::Coarse { nodes: coarse })
+        } else {
+            (g, WarmStart::None)
         }
     } else {
         (g, WarmStart::None)
     };
     let tf_ref = g.tf_s;
     let cost_scale = cost_ref(w, &g);
-    let mut inflation = vec![clearance; sc.obstacles.len()];
+    // every obstacle inflated by the clearance at the LG points; between them, constraints
+    // at the path's dips of the rounds before (inflated a little more, PATH_POINT_EXTRA_M)
+    let obstacles: Vec<Ellipse> = sc.obstacles.iter().map(|e| e.inflated(clearance)).collect();
+    let mut path_points: Vec<PathPoint> = Vec::new();
     let mut rounds = Vec::new();
     let mut z_prev: Option<Vec<f64>> = None;
     let mut y_prev: Option<(Vec<f64>, Vec<f64>)> = None;
@@ -754,99 +737,219 @@ fn plan_rounds(
     } else {
         1
     };
+    let thresholds = vec![clearance; sc.obstacles.len()];
     loop {
-        let obstacles: Vec<Ellipse> = sc
-            .obstacles
-            .iter()
-            .zip(&inflation)
-            .map(|(e, &c)| e.inflated(c))
-            .collect();
         let tr = GpmTranscription::new(
-            ocp(sc, w, obstacles, formulation),
+            ocp(sc, w, obstacles.clone(), formulation),
             segments,
             nodes / segments,
             tf_ref,
             cost_scale,
-        )?;
+        )?
+        .with_path_points(path_points.clone())?;
         let z0 = match &z_prev {
             Some(z) => z.clone(),
             None => tr.pack(&node_values_from_guess(&tr, &g))?,
         };
+        // the multipliers of the round before, 0 for its new path points
+        if let Some((_, yi)) = y_prev.as_mut() {
+            yi.resize(tr.m_ineq(), 0.0);
+        }
         let y0 = y_prev.as_ref().map(|(a, b)| (a.as_slice(), b.as_slice()));
-        let res = sqp::solve_warm(&tr, &z0, y0, &settings)?;
+        // the rest of the plan's time (at least a millisecond: the solver then stops at once)
+        let round_settings = SqpSettings {
+            time_limit: deadline
+                .saturating_duration_since(Instant::now())
+                .max(Duration::from_millis(1)),
+            ..settings.clone()
+        };
+        let res = sqp::solve_warm(&tr, &z0, y0, &round_settings)?;
         iterations += res.stats.n_iter;
         let values = tr.unpack(&res.z);
         let sol = ContinuousSolution::new(tr.basis(), &values)
             .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
-        let (node_min, path_min) = path_clearance(&sol, &sc.obstacles, 20);
-        let path_clear = path_min
+        let scan = clearance::scan(&sol, &sc.obstacles, &thresholds, PROOF_TOL_M);
+        let proved_clear = scan
+            .per_obstacle
             .iter()
-            .map(|d| d - vehicle_radius)
+            .all(|c| c.lower_m >= clearance - SAFE_TOL_M);
+        let path_clear = scan
+            .per_obstacle
+            .iter()
+            .map(|c| c.attained_m - vehicle_radius)
             .fold(f64::INFINITY, f64::min);
         rounds.push(SafeRound {
-            inflation_m: inflation.clone(),
+            path_points: path_points.len(),
             status: res.status,
             iterations: res.stats.n_iter,
             min_clearance_path_m: path_clear,
         });
-        let violated: Vec<usize> = (0..sc.obstacles.len())
-            .filter(|&o| path_min[o] - vehicle_radius < margin - 1e-9)
-            .collect();
-        let done = !res.status.is_success()
-            || formulation == Formulation::Paper
-            || violated.is_empty()
-            || rounds.len() >= max_rounds;
-        if done {
-            let (cost, energy) = tr.physical_cost(&res.z);
-            let mean_tu_n = sol.node_u.iter().map(|u| u[0]).sum::<f64>() / sol.node_u.len() as f64;
-            let node_clear = node_min
-                .iter()
-                .map(|d| d - vehicle_radius)
-                .fold(f64::INFINITY, f64::min);
-            let plan = Plan {
-                scenario: sc.name.clone(),
-                objective: obj.name.clone(),
-                weights: w,
-                guess: g.label.clone(),
-                formulation,
-                nodes,
-                segments,
-                warm_start,
-                status: res.status,
-                iterations,
-                warm_start_iterations: earlier_iterations,
-                solve_time_s: t_start.elapsed().as_secs_f64(),
-                tf_s: values.tf_s,
-                cost,
-                energy,
-                mean_tu_n,
-                vehicle_radius_m: vehicle_radius,
-                min_clearance_nodes_m: if sc.obstacles.is_empty() {
-                    f64::INFINITY
-                } else {
-                    node_clear
-                },
-                min_clearance_path_m: if sc.obstacles.is_empty() {
-                    f64::INFINITY
-                } else {
-                    path_clear
-                },
-                clearance_per_obstacle_m: path_min.iter().map(|d| d - vehicle_radius).collect(),
-                max_violation: res.infeasibility,
-                solution: sol,
-                stats: res.stats,
-                history: res.history,
-                rounds,
+        let safe = formulation == Formulation::Paper || proved_clear;
+        if !res.status.is_success() || safe || rounds.len() >= max_rounds {
+            let status = if res.status.is_success() && !safe {
+                PlanStatus::Unsafe
+            } else {
+                PlanStatus::Solver(res.status)
             };
+            let plan = finish_plan(
+                sc,
+                &tr,
+                &res,
+                sol,
+                &scan,
+                PlanHeader {
+                    objective: obj.name.clone(),
+                    weights: w,
+                    guess: g.label.clone(),
+                    formulation,
+                    nodes,
+                    segments,
+                    warm_start,
+                    status,
+                    iterations,
+                    warm_start_iterations: earlier_iterations,
+                    solve_time_s: t_start.elapsed().as_secs_f64(),
+                    vehicle_radius_m: vehicle_radius,
+                },
+                rounds,
+            );
             check_finite(&plan)?;
             return Ok(plan);
         }
-        for &o in &violated {
-            inflation[o] += margin - (path_min[o] - vehicle_radius) + 0.02;
-        }
+        path_points.extend(new_path_points(
+            &scan,
+            &sc.obstacles,
+            clearance,
+            margin,
+            nodes / segments,
+        ));
         z_prev = Some(res.z.clone());
         y_prev = Some((res.y_eq.clone(), res.y_ineq.clone()));
-        let _ = tr.n();
+    }
+}
+
+/// Proved accuracy of the path clearance the planner reports (m): the branch and bound of
+/// [`clearance::scan`] stops when every piece's bound is within this of the best value.
+pub const PROOF_TOL_M: f64 = 2e-6;
+
+/// What the proof may fall short of the safe clearance by and still count as clear (m): the
+/// solver's feasibility tolerance at an active obstacle constraint (a violation of 1e-6 in
+/// q is up to a few micrometres for obstacles of a few metres) plus [`PROOF_TOL_M`].
+pub const SAFE_TOL_M: f64 = 1e-5;
+
+/// Extra inflation of the obstacle at a path point over the clearance (m): the point sits at
+/// the dip's old minimum, and the new minimum moves a little; with this the next round's
+/// minimum is clear as well (measured on the safety campaign's fields).
+pub const PATH_POINT_EXTRA_M: f64 = 2e-3;
+
+/// True when the solver succeeded, whether or not the path was proved clear.
+fn solver_succeeded(s: PlanStatus) -> bool {
+    match s {
+        PlanStatus::Solver(s) => s.is_success(),
+        PlanStatus::Unsafe => true,
+    }
+}
+
+/// Path points for the next round: at every dip of `scan` below the clearance and on both
+/// sides of it (an eighth of a mean LG gap away: the minimum moves when the dip is pushed
+/// out), and at the attained minimum of every obstacle whose proof failed without a sampled
+/// dip. `n_lg`: LG points per segment.
+fn new_path_points(
+    scan: &PathScan,
+    obstacles: &[Ellipse],
+    clearance: f64,
+    margin: f64,
+    n_lg: usize,
+) -> Vec<PathPoint> {
+    let side = 0.25 / (n_lg as f64 + 1.0);
+    let extra = PATH_POINT_EXTRA_M.min(margin.max(PROOF_TOL_M));
+    let inflated: Vec<Ellipse> = obstacles
+        .iter()
+        .map(|e| e.inflated(clearance + extra))
+        .collect();
+    let mut points: Vec<PathPoint> = scan
+        .dips
+        .iter()
+        .flat_map(|d| {
+            [d.tau - side, d.tau, d.tau + side].map(|tau| PathPoint {
+                segment: d.segment,
+                tau: tau.clamp(-1.0, 1.0),
+                ellipse: inflated[d.obstacle],
+            })
+        })
+        .collect();
+    for (o, c) in scan.per_obstacle.iter().enumerate() {
+        if c.lower_m < clearance - SAFE_TOL_M && !scan.dips.iter().any(|d| d.obstacle == o) {
+            points.push(PathPoint {
+                segment: c.segment,
+                tau: c.tau,
+                ellipse: inflated[o],
+            });
+        }
+    }
+    points
+}
+
+/// The parts of a [`Plan`] that the loop knows before the solution's numbers.
+struct PlanHeader {
+    objective: String,
+    weights: (f64, f64),
+    guess: String,
+    formulation: Formulation,
+    nodes: usize,
+    segments: usize,
+    warm_start: WarmStart,
+    status: PlanStatus,
+    iterations: usize,
+    warm_start_iterations: usize,
+    solve_time_s: f64,
+    vehicle_radius_m: f64,
+}
+
+/// The plan of the last round.
+fn finish_plan(
+    sc: &Scenario,
+    tr: &GpmTranscription<AuvDynamics>,
+    res: &sqp::SqpResult,
+    sol: ContinuousSolution,
+    scan: &PathScan,
+    h: PlanHeader,
+    rounds: Vec<SafeRound>,
+) -> Plan {
+    let (cost, energy) = tr.physical_cost(&res.z);
+    let mean_tu_n = sol.node_u.iter().map(|u| u[0]).sum::<f64>() / sol.node_u.len() as f64;
+    let r = h.vehicle_radius_m;
+    let min_or_inf = |v: &mut dyn Iterator<Item = f64>| v.fold(f64::INFINITY, f64::min);
+    Plan {
+        scenario: sc.name.clone(),
+        objective: h.objective,
+        weights: h.weights,
+        guess: h.guess,
+        formulation: h.formulation,
+        nodes: h.nodes,
+        segments: h.segments,
+        warm_start: h.warm_start,
+        status: h.status,
+        iterations: h.iterations,
+        warm_start_iterations: h.warm_start_iterations,
+        solve_time_s: h.solve_time_s,
+        tf_s: sol.tf_s,
+        cost,
+        energy,
+        mean_tu_n,
+        vehicle_radius_m: r,
+        min_clearance_nodes_m: min_or_inf(&mut scan.nodes_m.iter().map(|d| d - r)),
+        min_clearance_path_m: min_or_inf(&mut scan.per_obstacle.iter().map(|c| c.attained_m - r)),
+        min_clearance_path_lower_m: min_or_inf(
+            &mut scan.per_obstacle.iter().map(|c| c.lower_m - r),
+        ),
+        clearance_per_obstacle_m: scan.per_obstacle.iter().map(|c| c.attained_m - r).collect(),
+        max_violation: res.infeasibility,
+        solution: sol,
+        stats: res.stats,
+        history: res.history.clone(),
+        rounds,
+        fallback_from: None,
     }
 }
 
@@ -882,39 +985,37 @@ mod tests {
         (Scenario::paper(), opts)
     }
 
-    /// `path_clearance` without its lower-bound skip: every sample's exact distance.
-    fn path_clearance_every_sample(
-        sol: &ContinuousSolution,
-        obstacles: &[Ellipse],
-        samples_per_interval: usize,
-    ) -> Vec<f64> {
-        let ts = clearance_sample_times(sol, samples_per_interval);
+    /// The minimum over `n` equally spaced samples of every segment's polynomial (τ = ±1
+    /// included), and its largest step between samples (m).
+    fn brute_minimum(sol: &ContinuousSolution, e: &Ellipse, n: usize) -> (f64, f64) {
         let mut x = vec![0.0; 6];
-        let mut dist = |t: f64, e: &Ellipse| {
-            sol.state_at(t, &mut x);
-            e.signed_distance(x[0], x[1]).0
-        };
-        obstacles
-            .iter()
-            .map(|e| {
-                let d: Vec<f64> = ts.iter().map(|&t| dist(t, e)).collect();
-                refined_minimum(&ts, &d, &mut |t| dist(t, e))
-            })
-            .collect()
+        let (mut best, mut step) = (f64::INFINITY, 0.0_f64);
+        for k in 0..sol.seg_states.len() {
+            let mut last: Option<[f64; 2]> = None;
+            for i in 0..=n {
+                sol.segment_state_at(k, -1.0 + 2.0 * i as f64 / n as f64, &mut x);
+                best = best.min(e.signed_distance(x[0], x[1]).0);
+                if let Some(p) = last {
+                    step = step.max((x[0] - p[0]).hypot(x[1] - p[1]));
+                }
+                last = Some([x[0], x[1]]);
+            }
+        }
+        (best, step)
     }
 
     #[test]
-    fn path_clearance_skips_only_samples_that_cannot_matter() {
+    fn the_proved_clearance_bounds_a_dense_sampling_from_below() {
         let (sc, opts) = min_time_10();
         let p = plan(&sc, &opts).expect("plan");
         let sol = &p.solution;
-        // elongated ellipses on both sides of the path at 0.2-6 m, both orientations, and the
-        // scenario's own obstacles: the skip must not change a single distance
+        // the scenario's obstacles and ellipses placed next to the path at 0.05-3 m, both
+        // orientations: the path of 10 LG points cuts into some, passes others
         let mut obstacles = sc.obstacles.clone();
         let mut x = vec![0.0; 6];
-        for (i, frac) in [0.1, 0.3, 0.5, 0.7, 0.9].iter().enumerate() {
+        for (i, frac) in [0.15, 0.4, 0.6, 0.85].iter().enumerate() {
             sol.state_at(frac * sol.tf_s, &mut x);
-            for (j, off) in [0.2, 1.0, 2.5, 6.0].iter().enumerate() {
+            for (j, off) in [0.05, 0.5, 3.0].iter().enumerate() {
                 let radii: [f64; 2] = if (i + j) % 2 == 0 {
                     [3.0, 0.4]
                 } else {
@@ -927,11 +1028,63 @@ mod tests {
                 });
             }
         }
-        let (_, fast) = path_clearance(sol, &obstacles, 20);
-        let every = path_clearance_every_sample(sol, &obstacles, 20);
-        assert_eq!(fast, every);
-        // some of the added obstacles come close to the path, others do not
-        assert!(every.iter().any(|&d| d < 1.0) && every.iter().any(|&d| d > 5.0));
+        let thresholds = vec![0.55; obstacles.len()];
+        let scan = clearance::scan(sol, &obstacles, &thresholds, PROOF_TOL_M);
+        for (o, e) in obstacles.iter().enumerate() {
+            let c = scan.per_obstacle[o];
+            let (brute, step) = brute_minimum(sol, e, 200_000);
+            // a proved bound is below every sample; the value found is attained (so at
+            // least the true minimum, within the samples' spacing of the brute force)
+            assert!(c.lower_m <= brute + 1e-12, "{o}: {c:?} above {brute}");
+            assert!(
+                c.attained_m - c.lower_m <= PROOF_TOL_M + 1e-12,
+                "{o}: {c:?}"
+            );
+            assert!(c.attained_m <= brute + 1e-9, "{o}: {c:?} vs {brute}");
+            assert!(
+                c.attained_m >= brute - step,
+                "{o}: {c:?} vs {brute} (step {step})"
+            );
+            // a dip below the threshold is reported exactly where the minimum is below it
+            let dipped = scan.dips.iter().any(|d| d.obstacle == o);
+            if brute < 0.55 - 1e-6 {
+                assert!(dipped, "{o}: minimum {brute} below the threshold, no dip");
+            }
+            if brute > 0.55 + 1e-6 {
+                assert!(!dipped, "{o}: minimum {brute} above the threshold, a dip");
+            }
+        }
+        assert!(
+            scan.dips.len() >= 2,
+            "the test places obstacles across the path"
+        );
+    }
+
+    /// Safe formulation, the field of the original report (joint objective, linear guess)
+    /// whose path cuts into obstacles between the nodes in its first round: a plan of one
+    /// round must say `unsafe`, never `converged`; the full loop proves it clear.
+    #[test]
+    fn a_plan_whose_path_is_not_proved_clear_is_unsafe() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../tests/cases/converged-joint-negative-clearance.toml");
+        let sc = Scenario::from_file(&path).expect("scenario");
+        let opts = PlanOptions {
+            objective: Some("joint".into()),
+            guess: Some(GuessChoice::Spline),
+            ..Default::default()
+        };
+        let one = plan_rounds(&sc, &opts, 1, None).expect("plan");
+        assert_eq!(one.status, PlanStatus::Unsafe, "{:?}", one.rounds);
+        assert!(one.min_clearance_path_m < sc.planner.margin_m);
+        assert!(matches!(one.rounds[0].status, SqpStatus::Converged));
+        let full = plan(&sc, &opts).expect("plan");
+        assert!(full.status.is_success(), "{}", full.status);
+        assert!(
+            full.min_clearance_path_lower_m >= sc.planner.margin_m - SAFE_TOL_M,
+            "{}",
+            full.min_clearance_path_lower_m
+        );
+        assert!(full.rounds.len() > 1 && full.rounds.last().is_some_and(|r| r.path_points > 0));
     }
 
     #[test]
@@ -940,7 +1093,7 @@ mod tests {
         let s = plan_setup(&sc, &opts).expect("setup");
         let res = sqp::solve(&s.transcription, &s.z0, &s.settings).expect("solve");
         let p = plan(&sc, &opts).expect("plan");
-        assert_eq!(res.status, p.status);
+        assert_eq!(PlanStatus::Solver(res.status), p.status);
         assert_eq!(res.stats.n_iter, p.stats.n_iter);
         assert_eq!(res.stats.n_qp, p.stats.n_qp);
         let tf = s.transcription.unpack(&res.z).tf_s;

@@ -11,4 +11,4 @@ pub use diff_matrix::LgBasis;
 pub use dynamics::{AuvDynamics, Dynamics};
 pub use nodes::lg_points;
 pub use solution::ContinuousSolution;
-pub use transcription::{FinalTime, GpmTranscription, NodeValues, OcpProblem};
+pub use transcription::{FinalTime, GpmTranscription, NodeValues, OcpProblem, PathPoint};

@@ -100,6 +100,26 @@ impl ContinuousSolution {
         }
     }
 
+    /// State on segment `k`'s polynomial at τ ∈ [−1, 1] (τ = 1 is the polynomial's own end,
+    /// which the quadrature constraint ties to the next segment's start to the solver's
+    /// tolerance; [`Self::state_at`] gives the next segment's start there).
+    pub fn segment_state_at(&self, k: usize, tau: f64, out: &mut [f64]) {
+        let m = self.basis.n() + 1;
+        let mut l = vec![0.0; m];
+        self.basis.lagrange_at(tau, &mut l);
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (j, lj) in l.iter().enumerate() {
+            for (o, s) in out.iter_mut().zip(&self.seg_states[k][j]) {
+                *o += lj * s;
+            }
+        }
+    }
+
+    /// The LG points of a segment in τ ∈ (−1, 1), increasing.
+    pub fn lg_tau(&self) -> &[f64] {
+        &self.basis.support[1..]
+    }
+
     /// The same solution with its control interpolant clamped to `[lb, ub]` (the thrust
     /// bounds: a polynomial through bang-bang values overshoots between the nodes).
     pub fn with_control_bounds(mut self, lb: &[f64], ub: &[f64]) -> Self {

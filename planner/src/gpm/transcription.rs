@@ -13,6 +13,9 @@
 //!   obstacles     q_m(x_i, y_i) ≥ 0 at every LG point                       (eq. 14)
 //!                 (q = √(dx² + dy² + ε²) − √(1 + ε²): the same boundary and feasible set as
 //!                 the paper's h = dx² + dy² − 1, see `model::Ellipse::q`)
+//!   path points   q_p(x(τ_p), y(τ_p)) ≥ 0 at extra points between the LG points, with
+//!                 x(τ) = Σ_j L_j(τ) X_j the segment's state polynomial (optional, see
+//!                 [`PathPoint`])
 //! ```
 //!
 //! With K = 1 this is exactly the paper's transcription. Variables are scaled by their
@@ -154,6 +157,24 @@ impl<D: Dynamics> OcpProblem<D> {
     }
 }
 
+/// An obstacle constraint at a point of a segment's state polynomial between its LG points:
+/// q(x(τ), y(τ)) ≥ 0 for `ellipse`, where x(τ) = Σ_j L_j(τ) X_j interpolates the segment's
+/// start state and its LG states (the continuous path of [`super::ContinuousSolution`]).
+/// The safe formulation adds one where the path between the nodes comes too close to an
+/// obstacle (an exchange method for the semi-infinite constraint "clear at every t").
+///
+/// Its Hessian couples the positions of every support point of the segment, so a segment
+/// with path points is one block of [`Nlp::hessian_structure`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathPoint {
+    /// Segment index k.
+    pub segment: usize,
+    /// Position in the segment, τ ∈ [−1, 1].
+    pub tau: f64,
+    /// The (inflated) obstacle kept out at that point.
+    pub ellipse: Ellipse,
+}
+
 /// Node values of a (possibly non-converged) transcription point, unscaled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NodeValues {
@@ -179,6 +200,9 @@ pub struct GpmTranscription<D> {
     obj_scale: f64,
     jx_rows: Vec<Vec<usize>>,
     ju_rows: Vec<Vec<usize>>,
+    path_points: Vec<PathPoint>,
+    /// Per path point, the Lagrange weights L_j(τ_p) of the N + 1 support points.
+    path_weights: Vec<Vec<f64>>,
 }
 
 fn bound_scale(lb: f64, ub: f64) -> f64 {
@@ -248,7 +272,86 @@ impl<D: Dynamics> GpmTranscription<D> {
             obj_scale: 1.0 / cost_ref,
             jx_rows,
             ju_rows,
+            path_points: Vec::new(),
+            path_weights: Vec::new(),
         })
+    }
+
+    /// The same transcription with obstacle constraints at `points` too (after the LG-point
+    /// obstacle rows, in this order).
+    ///
+    /// # Errors
+    /// [`PlannerError`] for a segment out of range, a τ outside [−1, 1], a
+    /// degenerate ellipse, or a problem without a position (nx < 2).
+    pub fn with_path_points(mut self, points: Vec<PathPoint>) -> Result<Self, PlannerError> {
+        if !points.is_empty() && self.nx() < 2 {
+            return Err(PlannerError::invalid(
+                "path_points",
+                "need states 0 and 1 to be the position (nx >= 2)",
+            ));
+        }
+        for (i, p) in points.iter().enumerate() {
+            let ok = p.segment < self.segments
+                && p.tau.is_finite()
+                && (-1.0..=1.0).contains(&p.tau)
+                && p.ellipse.radii.iter().all(|r| r.is_finite() && *r > 0.0)
+                && p.ellipse.center.iter().all(|c| c.is_finite());
+            if !ok {
+                return Err(PlannerError::invalid(
+                    format!("path_points[{i}]"),
+                    format!(
+                        "need a segment < {}, tau in [-1, 1] and a finite ellipse, got {p:?}",
+                        self.segments
+                    ),
+                ));
+            }
+        }
+        let m = self.basis.n() + 1;
+        self.path_weights = points
+            .iter()
+            .map(|p| {
+                let mut l = vec![0.0; m];
+                self.basis.lagrange_at(p.tau, &mut l);
+                l
+            })
+            .collect();
+        self.path_points = points;
+        Ok(self)
+    }
+
+    /// The path points of this transcription.
+    pub fn path_points(&self) -> &[PathPoint] {
+        &self.path_points
+    }
+
+    /// Number of obstacle rows at the LG points (the path points' rows follow).
+    fn node_obstacle_rows(&self) -> usize {
+        self.segments * self.basis.n() * self.problem.obstacles.len()
+    }
+
+    /// Scaled column of the position (x, its y follows) of support point j of segment k
+    /// (j = 0 the segment's start state, j ≥ 1 LG point j), if it is a variable.
+    fn support_col(&self, k: usize, j: usize) -> Option<usize> {
+        if j == 0 {
+            self.start_var(k)
+        } else {
+            Some(self.node(k, j - 1))
+        }
+    }
+
+    /// Position (x, y) of path point `p` on its segment's state polynomial, m.
+    fn path_xy(&self, z: &[f64], p: usize) -> (f64, f64) {
+        let k = self.path_points[p].segment;
+        let (mut x, mut y) = (0.0, 0.0);
+        for (j, &l) in self.path_weights[p].iter().enumerate() {
+            let (xj, yj) = match self.support_col(k, j) {
+                Some(c) => (z[c] * self.x_scale[0], z[c + 1] * self.x_scale[1]),
+                None => (self.problem.x0[0], self.problem.x0[1]),
+            };
+            x += l * xj;
+            y += l * yj;
+        }
+        (x, y)
     }
 
     /// The problem.
@@ -594,18 +697,32 @@ impl<D: Dynamics> GpmTranscription<D> {
                 }
             }
         }
-        if self.problem.obstacles.is_empty() {
-            return;
+        if !self.problem.obstacles.is_empty() {
+            for k in 0..self.segments {
+                for i in 0..n {
+                    let b = self.node(k, i);
+                    let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
+                    for (o, e) in self.problem.obstacles.iter().enumerate() {
+                        let g = e.q_grad(x, y);
+                        let row = m_eq + self.row_obs(k, i, o);
+                        emit(row, b, -g[0] * self.x_scale[0]);
+                        emit(row, b + 1, -g[1] * self.x_scale[1]);
+                    }
+                }
+            }
         }
-        for k in 0..self.segments {
-            for i in 0..n {
-                let b = self.node(k, i);
-                let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
-                for (o, e) in self.problem.obstacles.iter().enumerate() {
-                    let g = e.q_grad(x, y);
-                    let row = m_eq + self.row_obs(k, i, o);
-                    emit(row, b, -g[0] * self.x_scale[0]);
-                    emit(row, b + 1, -g[1] * self.x_scale[1]);
+        let first = m_eq + self.node_obstacle_rows();
+        for (p, pt) in self.path_points.iter().enumerate() {
+            let g = if with_values {
+                let (x, y) = self.path_xy(z, p);
+                pt.ellipse.q_grad(x, y)
+            } else {
+                [0.0; 2]
+            };
+            for (j, &l) in self.path_weights[p].iter().enumerate() {
+                if let Some(c) = self.support_col(pt.segment, j) {
+                    emit(first + p, c, -g[0] * l * self.x_scale[0]);
+                    emit(first + p, c + 1, -g[1] * l * self.x_scale[1]);
                 }
             }
         }
@@ -704,6 +821,37 @@ impl<D: Dynamics> GpmTranscription<D> {
                 }
             }
         }
+        // path points: y_p · ∇²(−q) at x(τ_p), spread over the support points' positions
+        // by L_a L_b (upper triangle: column a's entry before column b's when a < b)
+        for (p, pt) in self.path_points.iter().enumerate() {
+            let sxy = [self.x_scale[0], self.x_scale[1]];
+            let hq = if with_values {
+                let yp = y[m_eq + self.node_obstacle_rows() + p];
+                let (px, py) = self.path_xy(z, p);
+                pt.ellipse.q_hess(px, py).map(|h| -yp * h)
+            } else {
+                [0.0; 3]
+            };
+            let h = |r: usize, c: usize| if r == c { hq[2 * r] } else { hq[1] };
+            let w = &self.path_weights[p];
+            for (a, &la) in w.iter().enumerate() {
+                let Some(ca) = self.support_col(pt.segment, a) else {
+                    continue;
+                };
+                for (b, &lb) in w.iter().enumerate() {
+                    let Some(cb) = self.support_col(pt.segment, b) else {
+                        continue;
+                    };
+                    for r in 0..2 {
+                        for c in 0..2 {
+                            if ca + r <= cb + c && (a != b || r <= c) {
+                                emit(ca + r, cb + c, h(r, c) * la * lb * sxy[r] * sxy[c]);
+                            }
+                        }
+                    }
+                }
+            }
+        }
         if let Some(t) = tfi {
             emit(t, t, 0.0);
         }
@@ -718,7 +866,7 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
         self.segments * (self.basis.n() + 1) * self.nx()
     }
     fn m_ineq(&self) -> usize {
-        self.segments * self.basis.n() * self.problem.obstacles.len()
+        self.node_obstacle_rows() + self.path_points.len()
     }
     fn bounds(&self, lb: &mut [f64], ub: &mut [f64]) {
         let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
@@ -803,17 +951,21 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
                 c_eq[self.row_quad(k, s)] = (e - s0[s] - 0.5 * a * tf * q) / self.x_scale[s];
             }
         }
-        if self.problem.obstacles.is_empty() {
-            return;
-        }
-        for k in 0..self.segments {
-            for i in 0..n {
-                let b = self.node(k, i);
-                let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
-                for (o, e) in self.problem.obstacles.iter().enumerate() {
-                    g_ineq[self.row_obs(k, i, o)] = -e.q(x, y);
+        if !self.problem.obstacles.is_empty() {
+            for k in 0..self.segments {
+                for i in 0..n {
+                    let b = self.node(k, i);
+                    let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
+                    for (o, e) in self.problem.obstacles.iter().enumerate() {
+                        g_ineq[self.row_obs(k, i, o)] = -e.q(x, y);
+                    }
                 }
             }
+        }
+        let first = self.node_obstacle_rows();
+        for (p, pt) in self.path_points.iter().enumerate() {
+            let (x, y) = self.path_xy(z, p);
+            g_ineq[first + p] = -pt.ellipse.q(x, y);
         }
     }
     fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
@@ -846,6 +998,19 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
         let (nxu, n) = (self.nxu(), self.basis.n());
         let mut blocks = Vec::with_capacity(self.segments * n);
         for k in 0..self.segments {
+            if self.path_points.iter().any(|p| p.segment == k) {
+                // one block: every LG point of the segment and the start state's position
+                let mut blk: Vec<usize> = self
+                    .start_var(k)
+                    .map(|c| vec![c, c + 1])
+                    .unwrap_or_default();
+                blk.extend((0..n).flat_map(|i| {
+                    let b = self.node(k, i);
+                    b..b + nxu
+                }));
+                blocks.push(blk);
+                continue;
+            }
             for i in 0..n {
                 let b = self.node(k, i);
                 blocks.push((b..b + nxu).collect());
@@ -917,9 +1082,29 @@ mod tests {
             ),
             (2, FinalTime::Fixed(60.0)),
         ] {
-            let t = GpmTranscription::new(auv_problem(ft, 2.7e-3), segs, 5, 60.0, 200.0).unwrap();
+            let problem = auv_problem(ft, 2.7e-3);
+            // path points in the first segment (its start is the fixed X_start) and, with
+            // several segments, in the last (its start is a variable)
+            let mut points = vec![PathPoint {
+                segment: 0,
+                tau: 0.3,
+                ellipse: problem.obstacles[0],
+            }];
+            if segs > 1 {
+                points.push(PathPoint {
+                    segment: segs - 1,
+                    tau: -0.7,
+                    ellipse: problem.obstacles[1],
+                });
+            }
+            let n_points = points.len();
+            let t = GpmTranscription::new(problem, segs, 5, 60.0, 200.0)
+                .unwrap()
+                .with_path_points(points)
+                .unwrap();
             let z = test_point(&t);
             let (n, me, mi) = (t.n(), t.m_eq(), t.m_ineq());
+            assert_eq!(mi, t.node_obstacle_rows() + n_points);
             let m = me + mi;
             let h = 1e-6;
             let mut g = vec![0.0; n];
