@@ -6,6 +6,7 @@
 //! | 1 | internal failure (a bug, an I/O error writing output, ...) |
 //! | 2 | invalid input (a scenario file or a command-line argument is wrong) |
 //! | 3 | the plan did not converge (a status, not a crash: results are still written) |
+//! | 4 | a plan reported safe touches an obstacle: the certifier or a tracked run says so |
 //!
 //! A command returns `anyhow::Result<Status>`. `Ok(status)` is an outcome the command has
 //! already reported itself (for example `check` prints every invalid file and then returns
@@ -25,6 +26,8 @@ pub enum Status {
     InvalidInput,
     /// Exit 3: the planner ran but did not converge.
     NotConverged,
+    /// Exit 4: a plan reported safe touches an obstacle (`auv run`, `auv paper`).
+    Unsafe,
 }
 
 impl Status {
@@ -35,6 +38,7 @@ impl Status {
             Status::Internal => 1,
             Status::InvalidInput => 2,
             Status::NotConverged => 3,
+            Status::Unsafe => 4,
         }
     }
 }
@@ -101,6 +105,7 @@ mod tests {
         assert_eq!(Status::Internal.code(), 1);
         assert_eq!(Status::InvalidInput.code(), 2);
         assert_eq!(Status::NotConverged.code(), 3);
+        assert_eq!(Status::Unsafe.code(), 4);
     }
 
     #[test]

@@ -26,7 +26,9 @@ use clap::{Parser, Subcommand};
         by SQP (after Xu et al., \"Trajectory Planning of Autonomous Underwater Vehicles Based \
         on Gauss Pseudospectral Method\").",
     after_help = "Exit status: 0 success, 1 internal failure, 2 invalid input (scenario file or \
-        arguments), 3 plan did not converge.\n\n\
+        arguments), 3 plan did not converge or is unsafe (status unsafe: its continuous path could \
+        not be proved clear), 4 a plan reported safe touches an obstacle in `auv run` or `auv \
+        paper` (certifier or tracked run).\n\n\
         Start with:\n    auv check scenarios/*.toml\n    auv paper\n\n\
         See README.md for the scenario format."
 )]

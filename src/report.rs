@@ -251,8 +251,20 @@ pub fn plan_text(plan: &Plan) -> String {
             plan.warm_start_iterations
         ),
     };
+    let status = match plan.fallback_from {
+        Some(first) => format!(
+            "{} (from the spline guess: the plan from the linear guess ended {first})",
+            plan.status
+        ),
+        None if plan.status == planner::PlanStatus::Unsafe => format!(
+            "unsafe (the continuous path comes closer than the safe clearance after {} \
+             rounds; not a plan)",
+            plan.rounds.len()
+        ),
+        None => plan.status.as_str().to_string(),
+    };
     let rows: [(&str, String); 11] = [
-        ("status", plan.status.as_str().to_string()),
+        ("status", status),
         ("iterations", plan.iterations.to_string()),
         ("warm start", warm_start),
         ("solve time", format!("{:.3} s", plan.solve_time_s)),

@@ -182,7 +182,7 @@ pub struct PlannerSpec {
     pub intermediate_nodes: usize,
     /// SQP iteration limit (default 300).
     pub max_iter: usize,
-    /// Wall-clock limit of one solve, s (default 60).
+    /// Wall-clock limit of the whole plan (every stage, round and fallback), s (default 20).
     pub time_limit_s: f64,
     /// Scaled KKT tolerance (default 1e-7).
     pub tol: f64,
@@ -256,7 +256,7 @@ impl Default for PlannerSpec {
             coarse_nodes: 10,
             intermediate_nodes: 50,
             max_iter: 300,
-            time_limit_s: 60.0,
+            time_limit_s: 20.0,
             tol: 1e-7,
             tf_bounds_s: [1.0, 10000.0],
             drag_eps: 0.0,

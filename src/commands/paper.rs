@@ -36,7 +36,8 @@ use crate::exit::Status;
         of scenarios 1 and 2 (Figure 3), thrust of scenarios 1 and 3 (Figure 5)\n\n\
         An existing non-empty DIR is refused unless --force is given; then it is replaced whole.",
     after_help = "Exit status: 0 every plan converged, 3 some did not (everything written anyway), \
-        2 invalid input (DIR in the way), 1 internal failure.\n\n\
+        4 a plan reported safe (safe formulation) touches an obstacle (certifier or tracked \
+        run), 2 invalid input (DIR in the way), 1 internal failure.\n\n\
         Example:\n    cargo run --release -- paper --force"
 )]
 pub struct Args {

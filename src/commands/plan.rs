@@ -40,7 +40,7 @@ use crate::exit::{self, Status};
         --intermediate-nodes 0, a min-time objective from the spline guess, or a guess \
         file), and exits with 0.",
     after_help = "Exit status: 0 the plan converged (status converged or acceptable), 3 it did \
-        not (files written anyway), 2 invalid input (scenario file, option, guess file), \
+        not, or its path could not be proved clear (status unsafe; files written anyway), 2 invalid input (scenario file, option, guess file), \
         1 internal failure.\n\n\
         Examples:\n    auv plan scenarios/paper.toml\n    \
         auv plan scenarios/paper.toml --objective joint --guess linear --out /tmp/joint\n    \

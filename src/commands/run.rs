@@ -36,7 +36,8 @@ use crate::exit::{self, Status};
         (its tracker columns are empty), and the command exits with 3. An existing non-empty \
         DIR is refused unless --force is given; then it is replaced whole.",
     after_help = "Exit status: 0 every plan converged, 3 some did not (results written anyway), \
-        2 invalid input (scenario file, option, guess file, DIR in the way), 1 internal failure.\n\n\
+        4 a plan reported safe (safe formulation) touches an obstacle (certifier or tracked \
+        run), 2 invalid input (scenario file, option, guess file, DIR in the way), 1 internal failure.\n\n\
         Example:\n    auv run scenarios/*.toml --out reports/run --force"
 )]
 pub struct Args {
@@ -159,7 +160,38 @@ pub fn write_tables(dir: &Path, results: &[CaseResult]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The closing line and the exit status.
+/// What contradicts a plan reported safe (a successful plan of the safe formulation): hull
+/// contact on its certified path, or collisions of its tracked runs; `None` when nothing
+/// does, or when the plan makes no claim (the paper formulation, a failed plan).
+pub fn safety_contradiction(c: &CaseResult) -> Option<String> {
+    if c.plan.formulation != model::Formulation::Safe || !c.converged() {
+        return None;
+    }
+    let mut what = Vec::new();
+    if let Some(e) = &c.certification.hull.first_contact {
+        what.push(format!(
+            "the certifier finds hull contact with obstacle {} at t = {:.2} s",
+            e.obstacle, e.time_s
+        ));
+    }
+    for t in &c.tracks {
+        let n = t.metrics.n_collisions();
+        if n > 0 {
+            what.push(format!("the {} run collides {n} times", t.metrics.mode));
+        }
+    }
+    (!what.is_empty()).then(|| {
+        format!(
+            "{}/{} ({})",
+            c.plan.scenario,
+            c.plan.objective,
+            what.join(", ")
+        )
+    })
+}
+
+/// The closing line and the exit status: 4 when a plan reported safe touches an obstacle
+/// ([`safety_contradiction`]), else 3 when a plan did not converge.
 pub fn finish(out: &Path, results: &[CaseResult]) -> anyhow::Result<Status> {
     let failed: Vec<String> = results
         .iter()
@@ -179,7 +211,26 @@ pub fn finish(out: &Path, results: &[CaseResult]) -> anyhow::Result<Status> {
         results.len(),
         results.len() - failed.len()
     );
-    if failed.is_empty() {
+    let contradicted: Vec<String> = results.iter().filter_map(safety_contradiction).collect();
+    if !contradicted.is_empty() {
+        exit::print_error(format_args!(
+            "{} of {} plans reported safe touch an obstacle: {}",
+            contradicted.len(),
+            results.len(),
+            contradicted.join("; ")
+        ));
+    }
+    if !contradicted.is_empty() {
+        if !failed.is_empty() {
+            exit::print_error(format_args!(
+                "{} of {} plans did not converge: {}",
+                failed.len(),
+                results.len(),
+                failed.join(", ")
+            ));
+        }
+        Ok(Status::Unsafe)
+    } else if failed.is_empty() {
         Ok(Status::Success)
     } else {
         exit::print_error(format_args!(
