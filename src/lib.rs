@@ -15,6 +15,7 @@
 pub mod artifacts;
 pub mod bench;
 pub mod error;
+pub mod fields;
 pub mod figures;
 pub mod output;
 pub mod paper;

@@ -10,6 +10,7 @@ mod paper;
 mod plan;
 mod plan_mesh;
 mod run;
+mod safety;
 mod scenarios;
 
 use std::collections::HashMap;

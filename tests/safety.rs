@@ -1,0 +1,149 @@
+//! The safety campaign: seeded random fields ([`auv::fields`]) planned for both objectives
+//! from both guesses in the default (safe) formulation. No plan that is `converged` or
+//! `acceptable` may touch an obstacle, by the certifier's proof on the planned path or in
+//! the PD-tracked simulation; at least 97 % of the plans succeed; and no plan, failed or
+//! not, runs past the planner's wall-clock budget (with a slack for the checks around it).
+//!
+//! `cargo test --test e2e safety` runs the CI set (40 fields, 160 plans);
+//! `cargo test --release --test e2e safety -- --ignored` the larger one (200 fields).
+
+use std::time::Instant;
+
+use auv::fields::random_field;
+use auv::pipeline;
+use model::Scenario;
+use planner::{GuessChoice, PlanOptions};
+use tracker::Mode;
+
+/// What a campaign found.
+#[derive(Debug, Default)]
+struct Campaign {
+    plans: usize,
+    succeeded: usize,
+    /// Plans reported safe that the certifier or the tracked run contradicts.
+    unsafe_successes: Vec<String>,
+    /// Plans that did not succeed (status and seconds).
+    failures: Vec<String>,
+    /// Plans that ran past the budget.
+    over_budget: Vec<String>,
+    slowest_s: f64,
+}
+
+/// Plans, certifies and (on success) PD-tracks one case.
+fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, c: &mut Campaign) {
+    let label = format!("{} {objective} {guess:?} N={}", sc.name, sc.nodes);
+    let opts = PlanOptions {
+        objective: Some(objective.into()),
+        guess: Some(guess),
+        ..Default::default()
+    };
+    let t0 = Instant::now();
+    let plan = pipeline::plan(sc, &opts).unwrap_or_else(|e| panic!("{label}: {e:#}"));
+    let seconds = t0.elapsed().as_secs_f64();
+    c.plans += 1;
+    c.slowest_s = c.slowest_s.max(seconds);
+    // the budget bounds the planner's own clock; the slack covers the last iteration
+    let budget_s = sc.planner.time_limit_s;
+    if plan.solve_time_s > budget_s + 1.0 {
+        c.over_budget
+            .push(format!("{label}: {:.1} s", plan.solve_time_s));
+    }
+    if !plan.status.is_success() {
+        c.failures
+            .push(format!("{label}: {} after {seconds:.1} s", plan.status));
+        return;
+    }
+    c.succeeded += 1;
+    let reference = pipeline::reference(&plan);
+    let cert = pipeline::certify(sc, &reference).expect("certify");
+    if !cert.hull_clear() {
+        c.unsafe_successes.push(format!(
+            "{label}: {} but the certifier finds hull contact {:?}",
+            plan.status, cert.hull.first_contact
+        ));
+    }
+    if plan.min_clearance_path_m < sc.planner.margin_m {
+        c.unsafe_successes.push(format!(
+            "{label}: {} with a path clearance of {} m below the margin",
+            plan.status, plan.min_clearance_path_m
+        ));
+    }
+    let pd = pipeline::track(sc, &reference, Mode::Pd).expect("track");
+    if pd.metrics.n_collisions() > 0 {
+        c.unsafe_successes.push(format!(
+            "{label}: {} but the PD-tracked run collides {} times",
+            plan.status,
+            pd.metrics.n_collisions()
+        ));
+    }
+}
+
+fn campaign(seeds: impl Iterator<Item = u64>) -> Campaign {
+    let mut c = Campaign::default();
+    for seed in seeds {
+        let sc = random_field(seed);
+        for objective in ["min-time", "joint"] {
+            for guess in [GuessChoice::Linear, GuessChoice::Spline] {
+                fly(&sc, objective, guess, &mut c);
+            }
+        }
+    }
+    c
+}
+
+fn assert_campaign(c: &Campaign) {
+    eprintln!(
+        "safety campaign: {} plans, {} succeeded, slowest {:.1} s; failures: {:#?}",
+        c.plans, c.succeeded, c.slowest_s, c.failures
+    );
+    assert!(
+        c.unsafe_successes.is_empty(),
+        "plans reported safe that are not: {:#?}",
+        c.unsafe_successes
+    );
+    assert!(
+        c.over_budget.is_empty(),
+        "plans past the budget: {:#?}",
+        c.over_budget
+    );
+    assert!(
+        c.succeeded * 100 >= 97 * c.plans,
+        "only {} of {} plans succeeded: {:#?}",
+        c.succeeded,
+        c.plans,
+        c.failures
+    );
+}
+
+#[test]
+fn forty_random_fields_plan_safely() {
+    assert_campaign(&campaign(0..40));
+}
+
+#[test]
+#[ignore = "200 fields, 800 plans: minutes in release"]
+fn two_hundred_random_fields_plan_safely() {
+    assert_campaign(&campaign(0..200));
+}
+
+/// The two fields of the original report (in `tests/cases/`): joint plans from the linear
+/// guess that were reported `converged` while the hull touched an obstacle, and while the
+/// planner's own path clearance was negative.
+#[test]
+fn reported_fields_are_safe_or_say_so() {
+    for file in [
+        "converged-joint-collides.toml",
+        "converged-joint-negative-clearance.toml",
+    ] {
+        let path = crate::repo_path(&format!("tests/cases/{file}"));
+        let sc = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+        let mut c = Campaign::default();
+        fly(&sc, "joint", GuessChoice::Linear, &mut c);
+        assert!(
+            c.unsafe_successes.is_empty(),
+            "{file}: {:#?}",
+            c.unsafe_successes
+        );
+        assert_eq!(c.succeeded, 1, "{file}: {:#?}", c.failures);
+    }
+}
