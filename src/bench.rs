@@ -181,8 +181,13 @@ pub fn cases(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<Case>> {
     if s.repeats == 0 {
         return Err(invalid_input("--repeats: must be >= 1"));
     }
-    if s.max_iter == Some(0) {
-        return Err(invalid_input("--max-iter: must be >= 1"));
+    if let Some(m) = s.max_iter
+        && !(1..=model::scenario::MAX_ITER_LIMIT).contains(&m)
+    {
+        return Err(invalid_input(format!(
+            "--max-iter: must be in 1..={}, got {m}",
+            model::scenario::MAX_ITER_LIMIT
+        )));
     }
     if s.nodes.is_empty() && s.obstacle_counts.is_empty() {
         return Err(invalid_input(

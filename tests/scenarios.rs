@@ -16,9 +16,39 @@ const INVALID: &[(&str, &str, &str)] = &[
         "initial_guess",
         "unknown variant `cubic`",
     ),
-    ("bad_name", "name", "must match [a-z0-9_-]+"),
+    (
+        "bad_name",
+        "name",
+        "must be 1 to 64 characters of [a-z0-9_-] (it names output directories), \
+         got \"Broken Scenario\"",
+    ),
     ("bound_inf", "bounds.x[1]", "must be a finite number"),
     ("bounds_inverted", "bounds.y", "must be < upper bound"),
+    (
+        "bounds_not_a_table",
+        "bounds",
+        "must be a table with keys x, y, psi, u, v, r, thrust_lb, thrust_ub, got an array",
+    ),
+    (
+        "bounds_x_three_values",
+        "bounds.x",
+        "expected 2 numbers (lower, upper), got 3",
+    ),
+    (
+        "coarse_nodes_fraction",
+        "planner.coarse_nodes",
+        "expected a whole number of LG points: 0 (off) or 3..=400, got 2.5",
+    ),
+    (
+        "current_too_fast",
+        "sim.current_mps",
+        "the current's speed must be at most 5 m/s, got 2000 m/s",
+    ),
+    (
+        "description_too_long",
+        "description",
+        "must be at most 4096 characters, got 5000",
+    ),
     ("duplicate_key", ".", "duplicate key `nodes`"),
     (
         "duplicate_objective",
@@ -30,9 +60,24 @@ const INVALID: &[(&str, &str, &str)] = &[
     ("goal_nan", "goal[2]", "must be a finite number"),
     ("goal_too_close", "goal", "closer than the safe clearance"),
     (
+        "hydro_scale_too_large",
+        "sim.hydro_scale",
+        "must be in [0.1, 10], got 1000",
+    ),
+    (
         "hull_wider_than_long",
         "hull.length_m",
         "must be >= hull.width_m",
+    ),
+    (
+        "max_iter_negative",
+        "planner.max_iter",
+        "expected a whole number of SQP iterations in 1..=100000, got -1",
+    ),
+    (
+        "max_iter_too_many",
+        "planner.max_iter",
+        "must be in 1..=100000, got 1000000",
     ),
     ("missing_bounds_key", "bounds.r", "missing field `r`"),
     ("missing_nodes", "nodes", "missing field `nodes`"),
@@ -41,25 +86,87 @@ const INVALID: &[(&str, &str, &str)] = &[
         "objectives",
         "missing field `objectives`",
     ),
-    ("nodes_too_few", "nodes", "must be in 2..=400, got 1"),
-    ("nodes_too_many", "nodes", "must be in 2..=400, got 401"),
-    ("nodes_wrong_type", "nodes", "invalid type: string"),
+    (
+        "name_too_long",
+        "name",
+        "must be 1 to 64 characters of [a-z0-9_-] (it names output directories), \
+         got 300 characters",
+    ),
+    (
+        "nodes_fraction",
+        "nodes",
+        "expected a whole number of LG points in 2..=400, got 50.5",
+    ),
+    (
+        "nodes_negative",
+        "nodes",
+        "expected a whole number of LG points in 2..=400, got -5",
+    ),
+    (
+        "nodes_too_few",
+        "nodes",
+        "expected a whole number of LG points in 2..=400, got 1",
+    ),
+    (
+        "nodes_too_many",
+        "nodes",
+        "expected a whole number of LG points in 2..=400, got 401",
+    ),
+    (
+        "nodes_wrong_type",
+        "nodes",
+        "expected a whole number of LG points in 2..=400, got the string \"50\"",
+    ),
     (
         "objective_bad_name",
         "objectives[1].name",
-        "must match [a-z0-9_-]+",
+        "must be 1 to 64 characters of [a-z0-9_-]",
+    ),
+    (
+        "obstacles_not_tables",
+        "obstacles[0]",
+        "must be a table with keys center, radii, got an array",
     ),
     (
         "radii_negative",
         "obstacles[0].radii",
         "semi-axes must be > 0",
     ),
-    ("radii_one_value", "obstacles[0].radii", "invalid length 1"),
+    (
+        "radii_one_value",
+        "obstacles[0].radii",
+        "expected 2 numbers (a along x, b along y), got 1",
+    ),
+    (
+        "radii_three_values",
+        "obstacles[0].radii",
+        "expected 2 numbers (a along x, b along y), got 3",
+    ),
     ("radii_zero", "obstacles[1].radii", "semi-axes must be > 0"),
     ("sim_step_too_large", "sim.dt_s", "must be in [1e-4, 0.1] s"),
     ("start_outside_bounds", "start[0]", "outside bounds.x"),
-    ("start_short", "start", "invalid length 5"),
+    (
+        "segments_wrong_type",
+        "planner.segments",
+        "expected a whole number of LG segments: 0 (automatic), 1, or a divisor of nodes, \
+         got the string \"auto\"",
+    ),
+    (
+        "start_short",
+        "start",
+        "expected 6 numbers (x, y, psi, u, v, r), got 5",
+    ),
+    (
+        "start_too_long",
+        "start",
+        "expected 6 numbers (x, y, psi, u, v, r), got 7",
+    ),
     ("syntax_error", ".", "invalid TOML"),
+    (
+        "thrust_lb_four_values",
+        "bounds.thrust_lb",
+        "expected 3 numbers (Tu, Tv, Tr), got 4",
+    ),
     (
         "thrust_excludes_zero",
         "bounds.thrust_lb[0]",
@@ -79,6 +186,16 @@ const INVALID: &[(&str, &str, &str)] = &[
         "unknown_top_key",
         "descripton",
         "unknown field `descripton`",
+    ),
+    (
+        "time_limit_too_long",
+        "planner.time_limit_s",
+        "must be > 0 s and at most 86400 s (one day), got 1000000",
+    ),
+    (
+        "vehicle_too_stiff",
+        "vehicle.Yvv",
+        "damping too stiff for the simulation",
     ),
     ("vehicle_negative_mass", "vehicle.m", "mass must be > 0"),
     ("weight_negative", "objectives[1].w2", "weight must be >= 0"),

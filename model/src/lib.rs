@@ -16,6 +16,7 @@
 #![deny(clippy::float_cmp)]
 
 pub mod angle;
+mod de;
 pub mod dynamics;
 pub mod error;
 pub mod golden;

@@ -14,9 +14,15 @@ pub const Q_EPS: f64 = 1e-3;
 #[serde(deny_unknown_fields)]
 pub struct Ellipse {
     /// Centre `[x_m, y_m]`.
+    #[serde(deserialize_with = "crate::de::point")]
     pub center: [f64; 2],
     /// Semi-axes `[a_m, b_m]` along x and y.
+    #[serde(deserialize_with = "crate::de::semi_axes")]
     pub radii: [f64; 2],
+}
+
+impl crate::de::Table for Ellipse {
+    const KEYS: &'static str = "center, radii";
 }
 
 impl Ellipse {

@@ -44,6 +44,10 @@ pub struct VehicleParams {
     pub n_rr: f64,
 }
 
+impl crate::de::Table for VehicleParams {
+    const KEYS: &'static str = "m, Iz, Xudot, Yvdot, Nrdot, Xu, Yv, Nr, Xuu, Yvv, Nrr";
+}
+
 impl Default for VehicleParams {
     fn default() -> Self {
         Self {

@@ -62,21 +62,33 @@ impl Formulation {
 #[serde(deny_unknown_fields)]
 pub struct Bounds {
     /// x range, m.
+    #[serde(deserialize_with = "crate::de::range")]
     pub x: [f64; 2],
     /// y range, m.
+    #[serde(deserialize_with = "crate::de::range")]
     pub y: [f64; 2],
     /// Heading range, rad.
+    #[serde(deserialize_with = "crate::de::range")]
     pub psi: [f64; 2],
     /// Surge speed range, m/s.
+    #[serde(deserialize_with = "crate::de::range")]
     pub u: [f64; 2],
     /// Sway speed range, m/s.
+    #[serde(deserialize_with = "crate::de::range")]
     pub v: [f64; 2],
     /// Yaw-rate range, rad/s.
+    #[serde(deserialize_with = "crate::de::range")]
     pub r: [f64; 2],
     /// Lower thrust bounds (Tu N, Tv N, Tr N·m).
+    #[serde(deserialize_with = "crate::de::thrust")]
     pub thrust_lb: [f64; 3],
     /// Upper thrust bounds (Tu N, Tv N, Tr N·m).
+    #[serde(deserialize_with = "crate::de::thrust")]
     pub thrust_ub: [f64; 3],
+}
+
+impl crate::de::Table for Bounds {
+    const KEYS: &'static str = "x, y, psi, u, v, r, thrust_lb, thrust_ub";
 }
 
 impl Bounds {
@@ -105,6 +117,10 @@ pub struct Objective {
     pub w2: f64,
 }
 
+impl crate::de::Table for Objective {
+    const KEYS: &'static str = "name, w1, w2";
+}
+
 /// Hull of the vehicle (`[hull]`): a capsule (stadium) of overall `length_m` and `width_m`
 /// centred on the body origin, its axis along the surge direction. `length_m = width_m = 0`
 /// is a point vehicle.
@@ -115,6 +131,10 @@ pub struct Hull {
     pub length_m: f64,
     /// Overall width (beam), m (default 0.4).
     pub width_m: f64,
+}
+
+impl crate::de::Table for Hull {
+    const KEYS: &'static str = "length_m, width_m";
 }
 
 impl Default for Hull {
@@ -166,11 +186,13 @@ pub struct PlannerSpec {
     /// global polynomial, 0 (the default) picks the largest divisor K of `nodes` with at
     /// least 10 LG points per segment (5 × 10 for N = 50), which keeps the QP's KKT matrix
     /// sparse.
+    #[serde(deserialize_with = "segments_de")]
     pub segments: usize,
     /// LG points of a first, single-segment solve from the initial guess whose solution then
     /// warm-starts the full problem (a two-level mesh; default 10, 0 = off; used for
     /// objectives with an energy term (w2 > 0) and for minimum time from the linear guess,
     /// and ignored when not smaller than `nodes` or when the guess is read from a file).
+    #[serde(deserialize_with = "stage_nodes_de")]
     pub coarse_nodes: usize,
     /// LG points of an intermediate plan whose continuous solution warm-starts plans with an
     /// energy term (w2 > 0) on at least four times as many points (a mesh sequence; default
@@ -179,19 +201,27 @@ pub struct PlannerSpec {
     /// its own coarse stage) but with a single solve in the safe formulation (no re-inflation
     /// rounds: the full plan runs its own), and the full plan then starts from it instead of
     /// from the coarse stage.
+    #[serde(deserialize_with = "stage_nodes_de")]
     pub intermediate_nodes: usize,
     /// SQP iteration limit (default 300).
+    #[serde(deserialize_with = "max_iter_de")]
     pub max_iter: usize,
     /// Wall-clock limit of one solve, s (default 60).
     pub time_limit_s: f64,
     /// Scaled KKT tolerance (default 1e-7).
     pub tol: f64,
     /// Bounds on the final time, s (default [1, 10000]).
+    #[serde(deserialize_with = "crate::de::range")]
     pub tf_bounds_s: [f64; 2],
     /// Smoothing ε of the quadratic drag terms, 0 = plain |z|·z (default 0).
     pub drag_eps: f64,
     /// Nominal speed used to size the initial guess's tf, m/s (default 0.5).
     pub guess_speed_mps: f64,
+}
+
+impl crate::de::Table for PlannerSpec {
+    const KEYS: &'static str = "formulation, margin_m, thrust_reserve, segments, coarse_nodes, \
+        intermediate_nodes, max_iter, time_limit_s, tol, tf_bounds_s, drag_eps, guess_speed_mps";
 }
 
 /// Node count from which the automatic mesh uses segments of 5 LG points instead of 10.
@@ -246,6 +276,31 @@ pub fn is_stage_nodes(n: usize) -> bool {
 /// The rule of [`is_stage_nodes`] as error messages state it.
 pub const STAGE_NODES_RULE: &str = "must be 0 (off) or in 3..=400";
 
+/// What `nodes` must be, as error messages state it.
+pub const NODES_RULE: &str = "a whole number of LG points in 2..=400";
+
+/// Largest `planner.max_iter`.
+pub const MAX_ITER_LIMIT: usize = 100_000;
+
+fn nodes_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+    crate::de::whole(d, NODES_RULE)
+}
+
+fn segments_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+    crate::de::whole(
+        d,
+        "a whole number of LG segments: 0 (automatic), 1, or a divisor of nodes",
+    )
+}
+
+fn stage_nodes_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+    crate::de::whole(d, "a whole number of LG points: 0 (off) or 3..=400")
+}
+
+fn max_iter_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+    crate::de::whole(d, "a whole number of SQP iterations in 1..=100000")
+}
+
 impl Default for PlannerSpec {
     fn default() -> Self {
         Self {
@@ -272,10 +327,15 @@ pub struct SimSpec {
     /// Fixed physics step, s (default 0.01; allowed 1e-4 ..= 0.1).
     pub dt_s: f64,
     /// Constant water current in the world frame `[east, north]`, m/s (default [0, 0]).
+    #[serde(deserialize_with = "crate::de::east_north")]
     pub current_mps: [f64; 2],
     /// Factor on every hydrodynamic coefficient of the simulated vehicle (model mismatch;
     /// default 1).
     pub hydro_scale: f64,
+}
+
+impl crate::de::Table for SimSpec {
+    const KEYS: &'static str = "dt_s, current_mps, hydro_scale";
 }
 
 impl Default for SimSpec {
@@ -298,9 +358,15 @@ impl Default for SimSpec {
 #[serde(deny_unknown_fields, default)]
 pub struct TrackerSpec {
     /// Pose gains (surge N/m, sway N/m, yaw N·m/rad) (default [140, 170, 80]).
+    #[serde(deserialize_with = "crate::de::gains")]
     pub kp: [f64; 3],
     /// Velocity gains (surge N·s/m, sway N·s/m, yaw N·m·s/rad) (default [240, 280, 95]).
+    #[serde(deserialize_with = "crate::de::gains")]
     pub kd: [f64; 3],
+}
+
+impl crate::de::Table for TrackerSpec {
+    const KEYS: &'static str = "kp, kd";
 }
 
 impl Default for TrackerSpec {
@@ -322,34 +388,39 @@ pub struct Scenario {
     #[serde(default)]
     pub description: Option<String>,
     /// Number of Legendre-Gauss points N (2 ..= 400).
+    #[serde(deserialize_with = "nodes_de")]
     pub nodes: usize,
     /// Default initial guess.
     pub initial_guess: GuessKind,
     /// Start state (x m, y m, ψ rad, u m/s, v m/s, r rad/s).
+    #[serde(deserialize_with = "crate::de::state")]
     pub start: [f64; 6],
     /// Goal state, same units.
+    #[serde(deserialize_with = "crate::de::state")]
     pub goal: [f64; 6],
     /// State and thrust bounds.
+    #[serde(deserialize_with = "crate::de::table")]
     pub bounds: Bounds,
     /// Vehicle parameters (default: paper Table 1).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::de::table")]
     pub vehicle: VehicleParams,
     /// Objectives, one or more.
+    #[serde(deserialize_with = "crate::de::tables")]
     pub objectives: Vec<Objective>,
     /// Elliptical obstacles, zero or more.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::de::tables")]
     pub obstacles: Vec<Ellipse>,
     /// Hull of the vehicle.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::de::table")]
     pub hull: Hull,
     /// Planner settings.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::de::table")]
     pub planner: PlannerSpec,
     /// Simulation settings.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::de::table")]
     pub sim: SimSpec,
     /// Tracker gains.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::de::table")]
     pub tracker: TrackerSpec,
 }
 
@@ -370,10 +441,58 @@ fn bad(field: impl Into<String>, reason: impl Into<String>) -> Bad {
     }
 }
 
+/// Longest scenario or objective name, characters: names become directory names of the
+/// outputs (`reports/run/<scenario>/<objective>/`), which must stay well inside the usual
+/// 255-byte file name limit.
+pub const MAX_NAME_CHARS: usize = 64;
+
+/// Longest `description`, characters.
+pub const MAX_DESCRIPTION_CHARS: usize = 4096;
+
+/// Largest scenario file, bytes (1 MiB): the largest shipped scenario is under 3 KiB, and a
+/// file of 1000 obstacles about 50 KiB. A larger file is refused before it is read whole.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// Most `[[obstacles]]` entries: the planner's constraint count grows with obstacles × nodes
+/// (`auv bench` measures up to 64).
+pub const MAX_OBSTACLES: usize = 1000;
+
+/// Most `[[objectives]]` entries (`auv run` plans and flies every one).
+pub const MAX_OBJECTIVES: usize = 100;
+
+/// Largest speed of the water current `sim.current_mps`, m/s: the strongest tidal streams
+/// an AUV is deployed in reach about 5 m/s, five times the paper vehicle's speed bound.
+pub const MAX_CURRENT_MPS: f64 = 5.0;
+
+/// Largest `planner.time_limit_s`, s (one day).
+pub const MAX_TIME_LIMIT_S: f64 = 86_400.0;
+
+/// Largest `sim.hydro_scale` (model mismatch factor); its inverse is the smallest.
+pub const MAX_HYDRO_SCALE: f64 = 10.0;
+
+/// Largest damping rate × `sim.dt_s` the simulation accepts (RK4's stability limit on
+/// the negative real axis is about 2.79); see `Scenario::check_stiffness`.
+pub const MAX_STIFFNESS: f64 = 2.5;
+
+/// The rule of [`valid_name`] as error messages state it.
+const NAME_RULE: &str = "must be 1 to 64 characters of [a-z0-9_-] (it names output directories)";
+
 fn valid_name(s: &str) -> bool {
     !s.is_empty()
+        && s.len() <= MAX_NAME_CHARS
         && s.bytes()
             .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == b'_' || c == b'-')
+}
+
+/// `"abc"`, or for a long name its length and first characters.
+fn show_name(s: &str) -> String {
+    let n = s.chars().count();
+    if n <= MAX_NAME_CHARS {
+        format!("{s:?}")
+    } else {
+        let head: String = s.chars().take(20).collect();
+        format!("{n} characters ({head:?}...)")
+    }
 }
 
 fn finite(field: &str, vals: &[f64]) -> Result<(), Bad> {
@@ -398,10 +517,28 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError`] naming the file, the field and the reason.
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        use std::io::Read as _;
+        let io = |source| ScenarioError::Io {
             file: path.to_path_buf(),
             source,
-        })?;
+        };
+        // read at most one byte more than allowed: a larger file is refused unread
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(ScenarioError::Invalid {
+                file: path.to_path_buf(),
+                field: ".".into(),
+                reason: format!(
+                    "the file is larger than {} bytes (1 MiB), the most a scenario file may be",
+                    MAX_FILE_BYTES
+                ),
+            });
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
         Self::from_toml_str(&text, path)
     }
 
@@ -511,17 +648,69 @@ impl Scenario {
             .collect()
     }
 
+    /// The simulation integrates the model with fixed steps of `sim.dt_s` (RK4 targets;
+    /// stable for damping rates λ with λ·dt ≲ 2.8): each axis's damping rate at the
+    /// largest speed it can see, λ = (|linear| + 2·|quadratic|·s) / inertia with the
+    /// coefficients scaled by `sim.hydro_scale` and s the largest speed bound of the axis
+    /// plus the current's speed (yaw: the largest |r| bound), must satisfy
+    /// λ·dt ≤ [`MAX_STIFFNESS`].
+    fn check_stiffness(&self) -> Result<(), Bad> {
+        let v = self.vehicle.with_hydro_scaled(self.sim.hydro_scale);
+        let current = self.sim.current_mps[0].hypot(self.sim.current_mps[1]);
+        let b = &self.bounds;
+        let most = |r: [f64; 2]| r[0].abs().max(r[1].abs());
+        let speed = most(b.u).max(most(b.v)) + current;
+        let dt = self.sim.dt_s;
+        for (axis, lin, quad, inertia, s) in [
+            (("Xu", "Xuu"), v.x_u, v.x_uu, v.m_u(), speed),
+            (("Yv", "Yvv"), v.y_v, v.y_vv, v.m_v(), speed),
+            (("Nr", "Nrr"), v.n_r, v.n_rr, v.m_r(), most(b.r)),
+        ] {
+            let rate = (lin.abs() + 2.0 * quad.abs() * s) / inertia;
+            if rate * dt > MAX_STIFFNESS {
+                let field = if 2.0 * quad.abs() * s > lin.abs() {
+                    axis.1
+                } else {
+                    axis.0
+                };
+                return Err(bad(
+                    format!("vehicle.{field}"),
+                    format!(
+                        "damping too stiff for the simulation: rate (|{}| + 2|{}|·s)/inertia = \
+                         {rate:.4e} 1/s at s = {s} (the largest speed bound plus the current; \
+                         coefficients times sim.hydro_scale = {}), times sim.dt_s = {dt} s is \
+                         {:.3}, more than {MAX_STIFFNESS}; reduce the coefficient or sim.dt_s",
+                        axis.0,
+                        axis.1,
+                        self.sim.hydro_scale,
+                        rate * dt
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn validate(&self) -> Result<(), Bad> {
         if !valid_name(&self.name) {
             return Err(bad(
                 "name",
-                format!("must match [a-z0-9_-]+, got {:?}", self.name),
+                format!("{NAME_RULE}, got {}", show_name(&self.name)),
             ));
+        }
+        if let Some(d) = &self.description {
+            let n = d.chars().count();
+            if n > MAX_DESCRIPTION_CHARS {
+                return Err(bad(
+                    "description",
+                    format!("must be at most {MAX_DESCRIPTION_CHARS} characters, got {n}"),
+                ));
+            }
         }
         if !(2..=400).contains(&self.nodes) {
             return Err(bad(
                 "nodes",
-                format!("must be in 2..=400, got {}", self.nodes),
+                format!("expected {NODES_RULE}, got {}", self.nodes),
             ));
         }
         finite("start", &self.start)?;
@@ -591,11 +780,29 @@ impl Scenario {
                 "at least one [[objectives]] entry is required",
             ));
         }
+        if self.objectives.len() > MAX_OBJECTIVES {
+            return Err(bad(
+                "objectives",
+                format!(
+                    "at most {MAX_OBJECTIVES} [[objectives]] entries are allowed, got {}",
+                    self.objectives.len()
+                ),
+            ));
+        }
+        if self.obstacles.len() > MAX_OBSTACLES {
+            return Err(bad(
+                "obstacles",
+                format!(
+                    "at most {MAX_OBSTACLES} [[obstacles]] entries are allowed, got {}",
+                    self.obstacles.len()
+                ),
+            ));
+        }
         for (k, o) in self.objectives.iter().enumerate() {
             if !valid_name(&o.name) {
                 return Err(bad(
                     format!("objectives[{k}].name"),
-                    format!("must match [a-z0-9_-]+, got {:?}", o.name),
+                    format!("{NAME_RULE}, got {}", show_name(&o.name)),
                 ));
             }
             finite(&format!("objectives[{k}].w1"), &[o.w1])?;
@@ -684,14 +891,20 @@ impl Scenario {
                 ),
             ));
         }
-        if p.max_iter == 0 {
-            return Err(bad("planner.max_iter", "must be >= 1"));
+        if !(1..=MAX_ITER_LIMIT).contains(&p.max_iter) {
+            return Err(bad(
+                "planner.max_iter",
+                format!("must be in 1..={MAX_ITER_LIMIT}, got {}", p.max_iter),
+            ));
         }
         finite("planner.time_limit_s", &[p.time_limit_s])?;
-        if p.time_limit_s <= 0.0 {
+        if !(p.time_limit_s > 0.0 && p.time_limit_s <= MAX_TIME_LIMIT_S) {
             return Err(bad(
                 "planner.time_limit_s",
-                format!("must be > 0 s, got {}", p.time_limit_s),
+                format!(
+                    "must be > 0 s and at most {MAX_TIME_LIMIT_S} s (one day), got {}",
+                    p.time_limit_s
+                ),
             ));
         }
         finite("planner.tol", &[p.tol])?;
@@ -742,13 +955,29 @@ impl Scenario {
             ));
         }
         finite("sim.current_mps", &s.current_mps)?;
-        finite("sim.hydro_scale", &[s.hydro_scale])?;
-        if s.hydro_scale <= 0.0 {
+        let speed = s.current_mps[0].hypot(s.current_mps[1]);
+        if speed > MAX_CURRENT_MPS {
             return Err(bad(
-                "sim.hydro_scale",
-                format!("must be > 0, got {}", s.hydro_scale),
+                "sim.current_mps",
+                format!(
+                    "the current's speed must be at most {MAX_CURRENT_MPS} m/s, got {speed} m/s \
+                     ([{}, {}])",
+                    s.current_mps[0], s.current_mps[1]
+                ),
             ));
         }
+        finite("sim.hydro_scale", &[s.hydro_scale])?;
+        if !(s.hydro_scale >= 1.0 / MAX_HYDRO_SCALE && s.hydro_scale <= MAX_HYDRO_SCALE) {
+            return Err(bad(
+                "sim.hydro_scale",
+                format!(
+                    "must be in [{}, {MAX_HYDRO_SCALE}], got {}",
+                    1.0 / MAX_HYDRO_SCALE,
+                    s.hydro_scale
+                ),
+            ));
+        }
+        self.check_stiffness()?;
         finite("tracker.kp", &self.tracker.kp)?;
         finite("tracker.kd", &self.tracker.kd)?;
         for (f, g) in [
@@ -931,7 +1160,62 @@ mod tests {
                 "planner.intermediate_nodes",
                 "3..=400",
             ),
-            (|s| s.planner.max_iter = 0, "planner.max_iter", ">= 1"),
+            (|s| s.planner.max_iter = 0, "planner.max_iter", "1..=100000"),
+            (
+                |s| s.planner.max_iter = 100_001,
+                "planner.max_iter",
+                "1..=100000",
+            ),
+            (
+                |s| s.planner.time_limit_s = 86_401.0,
+                "planner.time_limit_s",
+                "at most 86400 s",
+            ),
+            (
+                |s| s.sim.current_mps = [3.0, 4.1],
+                "sim.current_mps",
+                "at most 5 m/s",
+            ),
+            (|s| s.sim.hydro_scale = 0.09, "sim.hydro_scale", "[0.1, 10]"),
+            (
+                |s| s.vehicle.y_vv = -1e7,
+                "vehicle.Yvv",
+                "damping too stiff for the simulation",
+            ),
+            (
+                |s| s.vehicle.n_r = -1e6,
+                "vehicle.Nr",
+                "damping too stiff for the simulation",
+            ),
+            (|s| s.name = "a".repeat(65), "name", "65 characters"),
+            (
+                |s| s.objectives[1].name = "b".repeat(65),
+                "objectives[1].name",
+                "1 to 64 characters",
+            ),
+            (
+                |s| s.description = Some("d".repeat(4097)),
+                "description",
+                "at most 4096 characters",
+            ),
+            (
+                |s| s.obstacles = vec![Ellipse::circle([100.0, 100.0], 1.0); 1001],
+                "obstacles",
+                "at most 1000",
+            ),
+            (
+                |s| {
+                    let o = s.objectives[0].clone();
+                    s.objectives = (0..101)
+                        .map(|k| Objective {
+                            name: format!("o{k}"),
+                            ..o.clone()
+                        })
+                        .collect();
+                },
+                "objectives",
+                "at most 100",
+            ),
             (|s| s.planner.tol = 0.0, "planner.tol", "(0, 1)"),
             (|s| s.planner.margin_m = -0.1, "planner.margin_m", ">= 0"),
             (
@@ -954,7 +1238,7 @@ mod tests {
                 "planner.guess_speed_mps",
                 "> 0",
             ),
-            (|s| s.sim.hydro_scale = 0.0, "sim.hydro_scale", "> 0"),
+            (|s| s.sim.hydro_scale = 0.0, "sim.hydro_scale", "[0.1, 10]"),
             (
                 |s| s.sim.current_mps = [0.0, f64::INFINITY],
                 "sim.current_mps[1]",
@@ -982,6 +1266,185 @@ mod tests {
             let (f, r) = invalid(&sc);
             assert_eq!(f, field, "reason was {r:?}");
             assert!(r.contains(fragment), "{field}: {r:?} lacks {fragment:?}");
+        }
+    }
+
+    #[test]
+    fn limits_themselves_are_accepted() {
+        let mut sc = Scenario::paper();
+        sc.name = "a".repeat(MAX_NAME_CHARS);
+        sc.description = Some("d".repeat(MAX_DESCRIPTION_CHARS));
+        sc.sim.current_mps = [3.0, 4.0];
+        sc.sim.hydro_scale = MAX_HYDRO_SCALE;
+        sc.planner.max_iter = MAX_ITER_LIMIT;
+        sc.planner.time_limit_s = MAX_TIME_LIMIT_S;
+        sc.check(Path::new("t"))
+            .expect("every value at its limit is valid");
+        sc.sim.hydro_scale = 0.1;
+        sc.check(Path::new("t"))
+            .expect("the smallest hydro_scale is valid");
+    }
+
+    /// `(field, the paper text to edit, its value with one number too many, expected
+    /// length, the names in the message)` for every array of the format.
+    const ARRAYS: &[(&str, &str, &str, usize, &str)] = &[
+        (
+            "start",
+            "start = [0.0, 0.0, 1.0471975511965976, 0.0, 0.0, 0.0]",
+            "start = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, nan]",
+            6,
+            "x, y, psi, u, v, r",
+        ),
+        (
+            "goal",
+            "goal = [25.0, 25.0, 0.5235987755982988, 0.0, 0.0, 0.0]",
+            "goal = [25.0, 25.0, 0.5, 0.0, 0.0, 0.0, 0.0]",
+            6,
+            "x, y, psi, u, v, r",
+        ),
+        (
+            "bounds.x",
+            "x = [0.0, 30.0]",
+            "x = [0.0, 30.0, 1.0]",
+            2,
+            "lower, upper",
+        ),
+        (
+            "bounds.y",
+            "y = [0.0, 30.0]",
+            "y = [0.0, 30.0, 1.0]",
+            2,
+            "lower, upper",
+        ),
+        (
+            "bounds.u",
+            "u = [-1.0, 1.0]",
+            "u = [-1.0, 1.0, 1.0]",
+            2,
+            "lower, upper",
+        ),
+        (
+            "bounds.v",
+            "v = [-1.0, 1.0]",
+            "v = [-1.0, 1.0, 1.0]",
+            2,
+            "lower, upper",
+        ),
+        (
+            "bounds.thrust_lb",
+            "thrust_lb = [-53.0, -53.0, -53.0]",
+            "thrust_lb = [-53.0, -53.0, -53.0, -53.0]",
+            3,
+            "Tu, Tv, Tr",
+        ),
+        (
+            "bounds.thrust_ub",
+            "thrust_ub = [74.0, 74.0, 74.0]",
+            "thrust_ub = [74.0, 74.0, 74.0, 74.0]",
+            3,
+            "Tu, Tv, Tr",
+        ),
+        (
+            "obstacles[0].center",
+            "center = [10.0, 10.0]",
+            "center = [10.0, 10.0, 0.0]",
+            2,
+            "x, y",
+        ),
+        (
+            "obstacles[0].radii",
+            "radii = [2.0, 2.0]",
+            "radii = [2.0, 2.0, 2.0]",
+            2,
+            "a along x, b along y",
+        ),
+    ];
+
+    /// Arrays of the optional tables: (table, key, a valid value, its length, names).
+    const TABLE_ARRAYS: &[(&str, &str, &str, usize, &str)] = &[
+        ("planner", "tf_bounds_s", "1.0, 100.0", 2, "lower, upper"),
+        ("sim", "current_mps", "0.1, 0.0", 2, "east, north"),
+        ("tracker", "kp", "1.0, 1.0, 1.0", 3, "surge, sway, yaw"),
+        ("tracker", "kd", "1.0, 1.0, 1.0", 3, "surge, sway, yaw"),
+    ];
+
+    #[test]
+    fn every_array_must_have_its_exact_length() {
+        let check = |text: &str, field: &str, n: usize, got: usize, names: &str| {
+            let e = parse(text).expect_err(field);
+            assert_eq!(e.field(), Some(field), "{e}");
+            let want = format!("expected {n} numbers ({names}), got {got}");
+            assert_eq!(e.reason(), Some(want.as_str()), "{e}");
+        };
+        for (field, old, long, n, names) in ARRAYS {
+            check(&paper_with(old, long), field, *n, n + 1, names);
+            // and one too few: the long value without its last two entries
+            let cut = long.rfind(',').expect("a comma");
+            let short = format!("{}]", &long[..long[..cut].rfind(',').expect("two")]);
+            check(&paper_with(old, &short), field, *n, n - 1, names);
+        }
+        for (table, key, value, n, names) in TABLE_ARRAYS {
+            let field = format!("{table}.{key}");
+            let ok = format!("{PAPER_TOML}\n[{table}]\n{key} = [{value}]\n");
+            parse(&ok).unwrap_or_else(|e| panic!("{field}: {e}"));
+            let long = format!("{PAPER_TOML}\n[{table}]\n{key} = [{value}, 0.0]\n");
+            check(&long, &field, *n, n + 1, names);
+            let short = format!("{PAPER_TOML}\n[{table}]\n{key} = [0.0]\n");
+            check(&short, &field, *n, 1, names);
+            let scalar = format!("{PAPER_TOML}\n[{table}]\n{key} = 1.0\n");
+            let e = parse(&scalar).expect_err("a scalar");
+            assert!(
+                e.reason()
+                    .is_some_and(|r| r.contains("got the single number")),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn tables_must_be_tables_and_integers_whole_numbers() {
+        for (text, field, fragment) in [
+            (
+                paper_with("nodes = 50\n", "nodes = 50\nhull = [1.0]\n"),
+                "hull",
+                "must be a table with keys length_m, width_m, got an array",
+            ),
+            (
+                paper_with("nodes = 50\n", "nodes = 50\nplanner = \"fast\"\n"),
+                "planner",
+                "must be a table with keys formulation, margin_m",
+            ),
+            (
+                paper_with(
+                    "nodes = 50\n",
+                    "nodes = 50\nobjectives = { name = \"x\" }\n",
+                )
+                .replace("[[objectives]]", "[[objectives_]]"),
+                "objectives",
+                "must be an array of tables, each with keys name, w1, w2, got a single table",
+            ),
+            (
+                format!("{PAPER_TOML}\n[planner]\nintermediate_nodes = -3\n"),
+                "planner.intermediate_nodes",
+                "expected a whole number of LG points: 0 (off) or 3..=400, got -3",
+            ),
+            (
+                format!("{PAPER_TOML}\n[planner]\nmax_iter = true\n"),
+                "planner.max_iter",
+                "expected a whole number of SQP iterations in 1..=100000, got true",
+            ),
+            (
+                paper_with("x = [0.0, 30.0]", "x = [0.0, \"30\"]"),
+                "bounds.x[1]",
+                "expected a number, got the string \"30\"",
+            ),
+        ] {
+            let e = parse(&text).expect_err(field);
+            assert_eq!(e.field(), Some(field), "{e}");
+            assert!(
+                e.reason().is_some_and(|r| r.contains(fragment)),
+                "{field}: {e} lacks {fragment:?}"
+            );
         }
     }
 
