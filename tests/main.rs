@@ -6,6 +6,7 @@
 mod bench;
 mod cli;
 mod fields;
+mod limits;
 mod paper;
 mod plan;
 mod plan_mesh;

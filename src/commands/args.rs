@@ -24,16 +24,72 @@ impl From<FormulationArg> for Formulation {
     }
 }
 
+/// Largest `--guess` CSV file, bytes (4 MiB): a guess at 400 LG points is about 80 KiB,
+/// `plan_dense.csv` about 200 KiB.
+pub const MAX_GUESS_BYTES: u64 = 4 << 20;
+
+/// How far a `--guess` file's first and last rows may be from the scenario's start and
+/// goal positions, m: 1 m or 5 % of the straight start-goal distance, whichever is larger.
+pub fn guess_tolerance_m(sc: &Scenario) -> f64 {
+    (0.05 * sc.straight_distance_m()).max(1.0)
+}
+
 /// Parses `--guess`: `linear`, `spline`, or a CSV file that must be readable as a guess
-/// (checked here, before any planning starts).
+/// (checked here, before any planning starts): at most [`MAX_GUESS_BYTES`], and starting
+/// and ending within [`guess_tolerance_m`] of the start and goal positions of every
+/// scenario it is used for (`scenarios`: file and scenario).
 ///
 /// # Errors
 /// Invalid input naming the file and the reason.
-pub fn guess(arg: Option<&str>) -> anyhow::Result<Option<GuessChoice>> {
+pub fn guess(
+    arg: Option<&str>,
+    scenarios: &[(&Path, &Scenario)],
+) -> anyhow::Result<Option<GuessChoice>> {
     let Some(s) = arg else { return Ok(None) };
     let choice = GuessChoice::parse(s);
     if let GuessChoice::File(path) = &choice {
-        planner::guess::from_csv(path).map_err(|e| invalid_input(format!("--guess {}", e)))?;
+        if let Ok(meta) = std::fs::metadata(path)
+            && meta.len() > MAX_GUESS_BYTES
+        {
+            return Err(invalid_input(format!(
+                "--guess {}: the file is {} bytes, more than the {MAX_GUESS_BYTES} bytes (4 MiB) \
+                 a guess file may have",
+                path.display(),
+                meta.len()
+            )));
+        }
+        let g =
+            planner::guess::from_csv(path).map_err(|e| invalid_input(format!("--guess {}", e)))?;
+        let states = &g.trajectory.states;
+        let (Some(first), Some(last)) = (states.first(), states.last()) else {
+            return Err(invalid_input(format!(
+                "--guess {}: no rows",
+                path.display()
+            )));
+        };
+        for (file, sc) in scenarios {
+            let tol = guess_tolerance_m(sc);
+            for (row, end, what, want) in [
+                ("last", last, "goal", &sc.goal),
+                ("first", first, "start", &sc.start),
+            ] {
+                let d = (end[0] - want[0]).hypot(end[1] - want[1]);
+                if !(d <= tol) {
+                    return Err(invalid_input(format!(
+                        "--guess {}: its {row} row is at ({}, {}), {d:.3} m from the {what} \
+                         ({}, {}) of {}; a guess must {} within {tol:.3} m of it (1 m or 5 % of \
+                         the start-goal distance, whichever is larger)",
+                        path.display(),
+                        end[0],
+                        end[1],
+                        want[0],
+                        want[1],
+                        file.display(),
+                        if what == "goal" { "end" } else { "start" },
+                    )));
+                }
+            }
+        }
     }
     Ok(Some(choice))
 }

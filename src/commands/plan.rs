@@ -110,7 +110,7 @@ pub struct Args {
 pub fn run(a: &Args) -> anyhow::Result<Status> {
     let sc = args::load(&a.scenario)?;
     let objective = args::objective(&sc, &a.scenario, a.objective.as_deref())?.to_string();
-    let guess = args::guess(a.guess.as_deref())?;
+    let guess = args::guess(a.guess.as_deref(), &[(&a.scenario, &sc)])?;
     let out = a
         .out
         .clone()

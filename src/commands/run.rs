@@ -113,7 +113,13 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             None => cases.extend(sc.objectives.iter().map(|o| (k, o.name.clone()))),
         }
     }
-    let guess = args::guess(a.guess.as_deref())?;
+    let files: Vec<(&Path, &Scenario)> = a
+        .scenarios
+        .iter()
+        .map(PathBuf::as_path)
+        .zip(scenarios.iter())
+        .collect();
+    let guess = args::guess(a.guess.as_deref(), &files)?;
     let staged = StagedDir::new(&a.out, a.force)?;
     let mut progress = Progress::new(cases.len());
     let mut results: Vec<CaseResult> = Vec::with_capacity(cases.len());
