@@ -7,6 +7,7 @@ mod bench;
 mod cli;
 mod fields;
 mod limits;
+mod output;
 mod paper;
 mod plan;
 mod plan_mesh;

@@ -141,7 +141,10 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    assert_eq!(names, ["plan.csv", "plan_dense.csv", "summary.csv"]);
+    assert_eq!(
+        names,
+        [".auv-output", "plan.csv", "plan_dense.csv", "summary.csv"]
+    );
 
     // warm start from the plan just written: same optimum, few iterations
     let out2 = dir.join("warm");

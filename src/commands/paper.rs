@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use auv::artifacts;
 use auv::figures;
-use auv::output::StagedDir;
+use auv::output::{Rules, StagedDir};
 use auv::paper::{self, PaperRun};
 use auv::pipeline;
 use auv::progress::Progress;
@@ -34,7 +34,10 @@ use crate::exit::Status;
         and velocity figures (the paper's Figures 1, 2 and 4)\n  \
         DIR/figures/           per formulation: the three trajectories, mean thrust and speed \
         of scenarios 1 and 2 (Figure 3), thrust of scenarios 1 and 3 (Figure 5)\n\n\
-        An existing non-empty DIR is refused unless --force is given; then it is replaced whole.",
+        DIR gets a marker file .auv-output naming the command. An existing non-empty DIR is \
+        refused unless it holds that marker (an earlier auv output) and --force is given; it \
+        is then replaced whole. A directory auv did not write is never replaced, nor one that \
+        contains the current directory.",
     after_help = "Exit status: 0 every plan converged, 3 some did not (everything written anyway), \
         2 invalid input (DIR in the way), 1 internal failure.\n\n\
         Example:\n    cargo run --release -- paper --force"
@@ -44,7 +47,8 @@ pub struct Args {
     #[arg(long, value_name = "DIR", default_value = "reports/paper")]
     pub out: PathBuf,
 
-    /// Replace an existing non-empty output directory whole.
+    /// Replace an existing output directory whole, if an earlier auv command wrote it (it
+    /// holds .auv-output).
     #[arg(long)]
     pub force: bool,
 }
@@ -58,7 +62,7 @@ const FORMULATIONS: [Formulation; 2] = [Formulation::Paper, Formulation::Safe];
 /// Invalid input when DIR is in the way; internal failures abort and leave DIR untouched.
 pub fn run(a: &Args) -> anyhow::Result<Status> {
     let sc = Scenario::paper();
-    let staged = StagedDir::new(&a.out, a.force)?;
+    let staged = StagedDir::new(&a.out, Rules::new("paper", a.force))?;
     let cases = paper::cases();
     let mut progress = Progress::new(cases.len() * FORMULATIONS.len());
     let mut runs: Vec<PaperRun> = Vec::new();

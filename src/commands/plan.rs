@@ -25,6 +25,12 @@ use crate::exit::{self, Status};
         warm_start,warm_start_nodes,status,iterations,solve_time_s,\n                  \
         tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\n                  \
         min_clearance_path_m,max_violation\n\n\
+        The directory is written under a temporary name next to it and renamed into place \
+        (the three files are replaced as one), with a marker file .auv-output. An existing \
+        directory is replaced whole when it is empty or an earlier `auv plan` output (its \
+        marker, or nothing but the three files); an output of another auv command only with \
+        --force; a directory auv did not write, or one containing the scenario file or the \
+        current directory, never.\n\n\
         warm_start names what the solve on the plan's own mesh started from: none (the \
         initial guess), coarse (the coarse single-segment solve on warm_start_nodes LG \
         points) or mesh_sequence (the plan on warm_start_nodes points); iterations count \
@@ -96,11 +102,19 @@ pub struct Args {
     #[arg(long, value_name = "FILE.csv")]
     pub guess_out: Option<PathBuf>,
 
-    /// Output directory, created if needed; the three files in it are replaced
-    /// [default: reports/plan/<scenario>/<objective>].
+    /// Output directory, created if needed; an earlier `auv plan` output there is replaced
+    /// whole [default: reports/plan/<scenario>/<objective>].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+
+    /// Also replace an output directory that another auv command wrote (it holds
+    /// .auv-output); a directory auv did not write is never replaced.
+    #[arg(long)]
+    pub force: bool,
 }
+
+/// The files `auv plan` writes.
+const PLAN_FILES: [&str; 3] = ["plan.csv", "plan_dense.csv", "summary.csv"];
 
 /// Runs `auv plan`.
 ///
@@ -115,11 +129,14 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         .out
         .clone()
         .unwrap_or_else(|| args::case_dir(&PathBuf::from("reports/plan"), &sc.name, &objective));
-    if out.exists() && !out.is_dir() {
-        return Err(auv::error::invalid_input(format!(
-            "--out {}: exists and is not a directory",
-            out.display()
-        )));
+    let rules = output::Rules {
+        replace_own: true,
+        own_files: &PLAN_FILES,
+        ..output::Rules::new("plan", a.force).protecting(std::slice::from_ref(&a.scenario))
+    };
+    if a.guess_out.is_none() {
+        // fail before planning, not after (checked again when the files are written)
+        output::check_target(&out, &rules)?;
     }
     for (flag, n) in [
         ("--coarse-nodes", a.coarse_nodes),
@@ -169,14 +186,17 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     let dense = report::trajectory_csv(&plan.dense(pipeline::DENSE_CSV_SAMPLES));
     let summary = report::table_csv(&report::PLAN_COLUMNS, &[report::plan_values(&plan)])
         .context("formatting summary.csv")?;
-    output::write_files(
-        &out,
-        &[
-            ("plan.csv", nodes.as_bytes()),
-            ("plan_dense.csv", dense.as_bytes()),
-            ("summary.csv", &summary),
-        ],
-    )?;
+    let staged = output::StagedDir::new(&out, rules)?;
+    for (name, content) in [
+        (PLAN_FILES[0], nodes.as_bytes()),
+        (PLAN_FILES[1], dense.as_bytes()),
+        (PLAN_FILES[2], &summary[..]),
+    ] {
+        let path = staged.path().join(name);
+        std::fs::write(&path, content)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
+    staged.commit()?;
     let mut stdout = std::io::stdout().lock();
     write!(stdout, "{}", report::plan_text(&plan)).context("writing to stdout")?;
     writeln!(

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use auv::artifacts;
 use auv::error::invalid_input;
-use auv::output::StagedDir;
+use auv::output::{Rules, StagedDir};
 use auv::pipeline::{self, CaseResult};
 use auv::progress::Progress;
 use auv::report;
@@ -33,8 +33,12 @@ use crate::exit::{self, Status};
         DIR/<scenario>/<objective>/  plan.csv, plan_dense.csv, track_open-loop.csv, \
         track_pd.csv, trajectory/thrust/velocity figures (.png and .svg)\n\n\
         A plan that did not converge is reported with its status, certified but not tracked \
-        (its tracker columns are empty), and the command exits with 3. An existing non-empty \
-        DIR is refused unless --force is given; then it is replaced whole.",
+        (its tracker columns are empty), and the command exits with 3.\n\n\
+        DIR gets a marker file .auv-output naming the command. An existing non-empty DIR is \
+        refused unless it holds that marker (an earlier auv output) and --force is given; it \
+        is then replaced whole. A directory auv did not write is never replaced, nor one that \
+        contains a scenario file or the current directory. The leftovers of a killed run \
+        (.DIR.partial-PID) are removed by the next run into the same place.",
     after_help = "Exit status: 0 every plan converged, 3 some did not (results written anyway), \
         2 invalid input (scenario file, option, guess file, DIR in the way), 1 internal failure.\n\n\
         Example:\n    auv run scenarios/*.toml --out reports/run --force"
@@ -57,7 +61,8 @@ pub struct Args {
     #[arg(long, value_name = "DIR", default_value = "reports/run")]
     pub out: PathBuf,
 
-    /// Replace an existing non-empty output directory whole.
+    /// Replace an existing output directory whole, if an earlier auv command wrote it (it
+    /// holds .auv-output).
     #[arg(long)]
     pub force: bool,
 }
@@ -120,7 +125,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         .zip(scenarios.iter())
         .collect();
     let guess = args::guess(a.guess.as_deref(), &files)?;
-    let staged = StagedDir::new(&a.out, a.force)?;
+    let staged = StagedDir::new(&a.out, Rules::new("run", a.force).protecting(&a.scenarios))?;
     let mut progress = Progress::new(cases.len());
     let mut results: Vec<CaseResult> = Vec::with_capacity(cases.len());
     for (k, objective) in &cases {
