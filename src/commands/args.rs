@@ -74,7 +74,7 @@ pub fn guess(
                 ("first", first, "start", &sc.start),
             ] {
                 let d = (end[0] - want[0]).hypot(end[1] - want[1]);
-                if !(d <= tol) {
+                if d.is_nan() || d > tol {
                     return Err(invalid_input(format!(
                         "--guess {}: its {row} row is at ({}, {}), {d:.3} m from the {what} \
                          ({}, {}) of {}; a guess must {} within {tol:.3} m of it (1 m or 5 % of \
