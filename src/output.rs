@@ -569,6 +569,7 @@ mod tests {
         let _ = fs::remove_dir_all(&root);
     }
 
+    #[cfg(unix)]
     #[test]
     fn leftovers_of_dead_runs_are_removed_and_nothing_else() {
         let root = scratch("leftovers");
