@@ -6,6 +6,8 @@
 mod bench;
 mod cli;
 mod fields;
+mod limits;
+mod output;
 mod paper;
 mod plan;
 mod plan_mesh;
