@@ -80,6 +80,64 @@ pub fn random_field(seed: u64) -> Scenario {
     }
 }
 
+/// A field as a scenario file (the keys the generator sets; the rest are the defaults), so a
+/// failing case can be rerun with `auv run`. [`Scenario::from_toml_str`] reads it back to the
+/// same scenario (floats are written in Rust's shortest round-trip form).
+pub fn scenario_toml(sc: &Scenario) -> String {
+    use std::fmt::Write as _;
+    let list = |v: &[f64]| {
+        let cells: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+        format!("[{}]", cells.join(", "))
+    };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# {}\n# Units: m, rad, m/s, rad/s, N, N*m.",
+        sc.description.as_deref().unwrap_or("random field")
+    );
+    let _ = writeln!(s, "name = {:?}", sc.name);
+    if let Some(d) = &sc.description {
+        let _ = writeln!(s, "description = {d:?}");
+    }
+    let _ = writeln!(s, "nodes = {}", sc.nodes);
+    let guess = match sc.initial_guess {
+        model::GuessKind::Linear => "linear",
+        model::GuessKind::Spline => "spline",
+    };
+    let _ = writeln!(s, "initial_guess = {guess:?}");
+    let _ = writeln!(s, "start = {}", list(&sc.start));
+    let _ = writeln!(s, "goal = {}\n\n[bounds]", list(&sc.goal));
+    let b = &sc.bounds;
+    for (k, v) in [
+        ("x", &b.x[..]),
+        ("y", &b.y[..]),
+        ("psi", &b.psi[..]),
+        ("u", &b.u[..]),
+        ("v", &b.v[..]),
+        ("r", &b.r[..]),
+        ("thrust_lb", &b.thrust_lb[..]),
+        ("thrust_ub", &b.thrust_ub[..]),
+    ] {
+        let _ = writeln!(s, "{k} = {}", list(v));
+    }
+    for o in &sc.objectives {
+        let _ = writeln!(
+            s,
+            "\n[[objectives]]\nname = {:?}\nw1 = {:?}\nw2 = {:?}",
+            o.name, o.w1, o.w2
+        );
+    }
+    for e in &sc.obstacles {
+        let _ = writeln!(
+            s,
+            "\n[[obstacles]]\ncenter = {}\nradii = {}",
+            list(&e.center),
+            list(&e.radii)
+        );
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -109,6 +167,13 @@ mod tests {
             }
             let apart = (sc.start[0] - sc.goal[0]).hypot(sc.start[1] - sc.goal[1]);
             assert!(apart >= 0.5 * w.min(h));
+        }
+        // the scenario file reads back to the same scenario
+        for seed in [0, 11, 26] {
+            let sc = random_field(seed);
+            let back = Scenario::from_toml_str(&scenario_toml(&sc), std::path::Path::new("<f>"))
+                .expect("the written field is a valid scenario");
+            assert_eq!(format!("{back:?}"), format!("{sc:?}"), "seed {seed}");
         }
         // different seeds, different fields
         assert_ne!(

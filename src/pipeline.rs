@@ -172,6 +172,37 @@ impl CaseResult {
     pub fn converged(&self) -> bool {
         self.plan.status.is_success()
     }
+
+    /// What contradicts a plan reported safe (a successful plan of the safe formulation):
+    /// hull contact on its certified path, or collisions of its tracked runs, as
+    /// `scenario/objective (what)`; `None` when nothing does, or when the plan makes no such
+    /// claim (the paper formulation, a plan that did not succeed).
+    pub fn safety_contradiction(&self) -> Option<String> {
+        if self.plan.formulation != model::Formulation::Safe || !self.converged() {
+            return None;
+        }
+        let mut what = Vec::new();
+        if let Some(e) = &self.certification.hull.first_contact {
+            what.push(format!(
+                "the certifier finds hull contact with obstacle {} at t = {:.2} s",
+                e.obstacle, e.time_s
+            ));
+        }
+        for t in &self.tracks {
+            let n = t.metrics.n_collisions();
+            if n > 0 {
+                what.push(format!("the {} run collides {n} times", t.metrics.mode));
+            }
+        }
+        (!what.is_empty()).then(|| {
+            format!(
+                "{}/{} ({})",
+                self.plan.scenario,
+                self.plan.objective,
+                what.join(", ")
+            )
+        })
+    }
 }
 
 /// What [`run_case`] is doing, for progress reports.
@@ -304,6 +335,28 @@ pub(crate) mod tests {
             assert!(case.track(mode).is_some());
             assert!(run.metrics.t_end_s >= case.plan.tf_s - 1e-9);
         }
+    }
+
+    /// The small case's path cuts in (paper formulation, no claim of safety); the same
+    /// results labelled as a safe plan must be reported as contradicted, naming what touched.
+    #[test]
+    fn a_safe_plan_that_touches_is_a_contradiction_and_a_paper_plan_is_not() {
+        let case = small_case();
+        assert_eq!(case.safety_contradiction(), None);
+        let mut safe = case.clone();
+        safe.plan.formulation = model::Formulation::Safe;
+        let said = safe
+            .safety_contradiction()
+            .expect("hull contact on the path");
+        assert!(said.contains("certifier finds hull contact"), "{said}");
+        assert!(said.starts_with("paper/min-time ("), "{said}");
+        // collisions of a tracked run alone are one too
+        safe.certification.hull.first_contact = None;
+        let collided = safe.tracks.iter().any(|t| t.metrics.n_collisions() > 0);
+        assert_eq!(safe.safety_contradiction().is_some(), collided);
+        // a plan that did not succeed claims nothing
+        safe.plan.status = planner::PlanStatus::Unsafe;
+        assert_eq!(safe.safety_contradiction(), None);
     }
 
     #[test]

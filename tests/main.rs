@@ -12,7 +12,6 @@ mod paper;
 mod plan;
 mod plan_mesh;
 mod run;
-mod safety;
 mod scenarios;
 
 use std::collections::HashMap;

@@ -4,14 +4,16 @@
 //! the PD-tracked simulation; at least 97 % of the plans succeed; and no plan, failed or
 //! not, runs past the planner's wall-clock budget (with a slack for the checks around it).
 //!
-//! `cargo test --test e2e safety` runs the CI set (40 fields, 160 plans);
-//! `cargo test --release --test e2e safety -- --ignored` the larger one (200 fields).
+//! `cargo test --test safety` runs the CI set (40 fields, 160 plans, two worker threads:
+//! about 4 minutes on 2 cores); `cargo test --release --test safety -- --ignored` the larger
+//! one (200 fields).
 
 use std::time::Instant;
 
 use auv::fields::random_field;
 use auv::pipeline;
 use model::Scenario;
+use planner::plan::SAFE_TOL_M;
 use planner::{GuessChoice, PlanOptions};
 use tracker::Mode;
 
@@ -42,6 +44,7 @@ fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, c: &mut Campaign) {
     let seconds = t0.elapsed().as_secs_f64();
     c.plans += 1;
     c.slowest_s = c.slowest_s.max(seconds);
+    eprintln!("{label}: {} in {seconds:.2} s", plan.status);
     // the budget bounds the planner's own clock; the slack covers the last iteration
     let budget_s = sc.planner.time_limit_s;
     if plan.solve_time_s > budget_s + 1.0 {
@@ -62,10 +65,11 @@ fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, c: &mut Campaign) {
             plan.status, cert.hull.first_contact
         ));
     }
-    if plan.min_clearance_path_m < sc.planner.margin_m {
+    // the planner proves the clearance to SAFE_TOL_M (the solver's feasibility tolerance)
+    if plan.min_clearance_path_lower_m < sc.planner.margin_m - SAFE_TOL_M {
         c.unsafe_successes.push(format!(
-            "{label}: {} with a path clearance of {} m below the margin",
-            plan.status, plan.min_clearance_path_m
+            "{label}: {} with a proved path clearance of {} m below the margin",
+            plan.status, plan.min_clearance_path_lower_m
         ));
     }
     let pd = pipeline::track(sc, &reference, Mode::Pd).expect("track");
@@ -78,16 +82,45 @@ fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, c: &mut Campaign) {
     }
 }
 
-fn campaign(seeds: impl Iterator<Item = u64>) -> Campaign {
+/// The campaign over `seeds`, the fields shared out over two threads (the outcome of a plan
+/// does not depend on the thread; the lists are sorted).
+fn campaign(seeds: std::ops::Range<u64>) -> Campaign {
+    let workers: u64 = 2;
+    let parts: Vec<Campaign> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..workers)
+            .map(|w| {
+                let seeds = seeds.clone();
+                s.spawn(move || {
+                    let mut c = Campaign::default();
+                    for seed in seeds.filter(|k| k % workers == w) {
+                        let sc = random_field(seed);
+                        for objective in ["min-time", "joint"] {
+                            for guess in [GuessChoice::Linear, GuessChoice::Spline] {
+                                fly(&sc, objective, guess, &mut c);
+                            }
+                        }
+                    }
+                    c
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a campaign thread"))
+            .collect()
+    });
     let mut c = Campaign::default();
-    for seed in seeds {
-        let sc = random_field(seed);
-        for objective in ["min-time", "joint"] {
-            for guess in [GuessChoice::Linear, GuessChoice::Spline] {
-                fly(&sc, objective, guess, &mut c);
-            }
-        }
+    for p in parts {
+        c.plans += p.plans;
+        c.succeeded += p.succeeded;
+        c.unsafe_successes.extend(p.unsafe_successes);
+        c.failures.extend(p.failures);
+        c.over_budget.extend(p.over_budget);
+        c.slowest_s = c.slowest_s.max(p.slowest_s);
     }
+    c.unsafe_successes.sort();
+    c.failures.sort();
+    c.over_budget.sort();
     c
 }
 
@@ -121,7 +154,7 @@ fn forty_random_fields_plan_safely() {
 }
 
 #[test]
-#[ignore = "200 fields, 800 plans: minutes in release"]
+#[ignore = "200 fields, 800 plans: about 20 minutes in release on 2 cores"]
 fn two_hundred_random_fields_plan_safely() {
     assert_campaign(&campaign(0..200));
 }
@@ -135,7 +168,9 @@ fn reported_fields_are_safe_or_say_so() {
         "converged-joint-collides.toml",
         "converged-joint-negative-clearance.toml",
     ] {
-        let path = crate::repo_path(&format!("tests/cases/{file}"));
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/cases")
+            .join(file);
         let sc = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
         let mut c = Campaign::default();
         fly(&sc, "joint", GuessChoice::Linear, &mut c);

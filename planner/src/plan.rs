@@ -561,20 +561,22 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         None => sc.initial_guess == model::GuessKind::Linear,
     };
     if !(safe && linear) {
-        return plan_rounds(sc, opts, SAFE_ROUNDS_MAX, None);
+        return plan_rounds(sc, opts, SAFE_ROUNDS_MAX, None, false);
     }
     // Safe formulation from the linear guess: the straight line runs through the obstacles,
     // and a solve from it can settle where the nodes hop around an obstacle the path between
     // them cuts, or in a gap too narrow for the hull; no round frees it from there. Such a
-    // plan gets half the time limit, and then the rest goes to a plan from the spline guess
-    // (a path around the inflated obstacles).
+    // plan gets half the time limit, and ends at once when its coarse stage cannot clear its
+    // path; then the rest goes to a plan from the spline guess (a path around the inflated
+    // obstacles). Measured on the 40 fields of tests/safety.rs: without the early end, 17 of
+    // the 80 plans from the linear guess ran 10-22 s, most of it before the fallback.
     let limit = opts
         .sqp
         .as_ref()
         .map_or(Duration::from_secs_f64(sc.planner.time_limit_s), |s| {
             s.time_limit
         });
-    let first = plan_rounds(sc, opts, SAFE_ROUNDS_MAX, Some(t_start + limit / 2))?;
+    let first = plan_rounds(sc, opts, SAFE_ROUNDS_MAX, Some(t_start + limit / 2), true)?;
     if first.status.is_success() {
         return Ok(first);
     }
@@ -582,7 +584,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
         guess: Some(GuessChoice::Spline),
         ..opts.clone()
     };
-    let mut second = plan_rounds(sc, &spline, SAFE_ROUNDS_MAX, Some(t_start + limit))?;
+    let mut second = plan_rounds(sc, &spline, SAFE_ROUNDS_MAX, Some(t_start + limit), false)?;
     second.iterations += first.iterations;
     second.warm_start_iterations += first.iterations;
     second.solve_time_s = t_start.elapsed().as_secs_f64();
@@ -600,11 +602,14 @@ const COARSE_ROUNDS_MAX: usize = 3;
 /// [`plan`] with at most `safe_rounds` solves in the safe formulation's loop (the
 /// intermediate plan of the mesh sequence, a warm start only, runs one), all of it by
 /// `deadline` (default: the settings' time limit from now: the limit is the whole plan's).
+/// With `need_clear_coarse`, a coarse stage whose path is not proved clear ends the plan:
+/// the coarse plan is returned, with its status.
 fn plan_rounds(
     sc: &Scenario,
     opts: &PlanOptions,
     safe_rounds: usize,
     deadline: Option<Instant>,
+    need_clear_coarse: bool,
 ) -> Result<Plan, PlannerError> {
     let t_start = Instant::now();
     let Resolved {
@@ -664,7 +669,7 @@ fn plan_rounds(
         // one solve, no safe rounds: the full plan runs its own (measured, safe formulation,
         // joint, N = 200, the five scenarios x both guesses, interleaved: 7.55 -> 6.62 s in
         // all, fewer SQP iterations in 7 of 10, the same J and statuses)
-        let p = plan_rounds(sc, &o, 1, Some(deadline))?;
+        let p = plan_rounds(sc, &o, 1, Some(deadline), false)?;
         earlier_iterations = p.iterations;
         // a failed intermediate plan falls back to the coarse stage; one whose path is not yet
         // clear is a warm start all the same (the full plan's rounds clear it)
@@ -698,10 +703,14 @@ fn plan_rounds(
             intermediate_nodes: Some(0),
             ..opts.clone()
         };
-        // at most a quarter of the time left: the coarse stage is a warm start only
+        // at most an eighth of the time left: the coarse stage is a warm start only (it
+        // takes 0.02-0.3 s where it clears its path)
         let now = Instant::now();
-        let coarse_deadline = now + deadline.saturating_duration_since(now) / 4;
-        let p = plan_rounds(sc, &o, COARSE_ROUNDS_MAX, Some(coarse_deadline))?;
+        let coarse_deadline = now + deadline.saturating_duration_since(now) / 8;
+        let p = plan_rounds(sc, &o, COARSE_ROUNDS_MAX, Some(coarse_deadline), false)?;
+        if need_clear_coarse && !p.status.is_success() {
+            return Ok(p);
+        }
         // a failed coarse solve's iterations count too: the plan spent them
         earlier_iterations += p.iterations;
         // a coarse path proved clear is the warm start; one that is not, only in place of
@@ -1073,7 +1082,7 @@ mod tests {
             guess: Some(GuessChoice::Spline),
             ..Default::default()
         };
-        let one = plan_rounds(&sc, &opts, 1, None).expect("plan");
+        let one = plan_rounds(&sc, &opts, 1, None, false).expect("plan");
         assert_eq!(one.status, PlanStatus::Unsafe, "{:?}", one.rounds);
         assert!(one.min_clearance_path_m < sc.planner.margin_m);
         assert!(matches!(one.rounds[0].status, SqpStatus::Converged));

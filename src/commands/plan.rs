@@ -37,7 +37,8 @@ use crate::exit::{self, Status};
         every solve, the earlier stage's included.\n\n\
         The trajectory files have the columns t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,\
         tv_n,tr_nm. A plan that did not converge is still written, with its status \
-        (max_iterations, max_time, infeasible, qp_failed, numerical_error) in summary.csv, \
+        (max_iterations, max_time, infeasible, qp_failed, numerical_error, or unsafe: a safe \
+        plan whose continuous path could not be proved clear) in summary.csv, \
         and the command exits with 3. Clearances are distances to the obstacles minus the \
         hull circumradius (formulation safe) or of the point vehicle (formulation paper).\n\n\
         With --guess-out FILE.csv nothing is solved: the command writes the initial guess at \

@@ -171,38 +171,8 @@ pub fn write_tables(dir: &Path, results: &[CaseResult]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// What contradicts a plan reported safe (a successful plan of the safe formulation): hull
-/// contact on its certified path, or collisions of its tracked runs; `None` when nothing
-/// does, or when the plan makes no claim (the paper formulation, a failed plan).
-pub fn safety_contradiction(c: &CaseResult) -> Option<String> {
-    if c.plan.formulation != model::Formulation::Safe || !c.converged() {
-        return None;
-    }
-    let mut what = Vec::new();
-    if let Some(e) = &c.certification.hull.first_contact {
-        what.push(format!(
-            "the certifier finds hull contact with obstacle {} at t = {:.2} s",
-            e.obstacle, e.time_s
-        ));
-    }
-    for t in &c.tracks {
-        let n = t.metrics.n_collisions();
-        if n > 0 {
-            what.push(format!("the {} run collides {n} times", t.metrics.mode));
-        }
-    }
-    (!what.is_empty()).then(|| {
-        format!(
-            "{}/{} ({})",
-            c.plan.scenario,
-            c.plan.objective,
-            what.join(", ")
-        )
-    })
-}
-
 /// The closing line and the exit status: 4 when a plan reported safe touches an obstacle
-/// ([`safety_contradiction`]), else 3 when a plan did not converge.
+/// ([`CaseResult::safety_contradiction`]), else 3 when a plan did not converge.
 pub fn finish(out: &Path, results: &[CaseResult]) -> anyhow::Result<Status> {
     let failed: Vec<String> = results
         .iter()
@@ -222,7 +192,10 @@ pub fn finish(out: &Path, results: &[CaseResult]) -> anyhow::Result<Status> {
         results.len(),
         results.len() - failed.len()
     );
-    let contradicted: Vec<String> = results.iter().filter_map(safety_contradiction).collect();
+    let contradicted: Vec<String> = results
+        .iter()
+        .filter_map(CaseResult::safety_contradiction)
+        .collect();
     if !contradicted.is_empty() {
         exit::print_error(format_args!(
             "{} of {} plans reported safe touch an obstacle: {}",

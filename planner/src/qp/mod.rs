@@ -235,6 +235,8 @@ pub struct QpSolver {
     p: CscPattern,
     a: CscPattern,
     settings: QpSettings,
+    /// No solve runs past this (see [`QpSolver::set_deadline`]).
+    deadline: Option<Instant>,
     solver: Option<DefaultSolver<f64>>,
     kkt: Option<ActiveSetKkt>,
     /// Active inequality rows of the last solution (the shortcut's guess).
@@ -272,6 +274,7 @@ impl QpSolver {
             p,
             a,
             settings,
+            deadline: None,
             solver: None,
             kkt: None,
             active: None,
@@ -313,8 +316,22 @@ impl QpSolver {
             max_threads: 1,
             iterative_refinement_max_iter: self.settings.refine_max_iter,
             iterative_refinement_reltol: self.settings.refine_reltol,
+            time_limit: self.time_left_s(),
             ..DefaultSettings::default()
         }
+    }
+
+    /// Seconds to the deadline (∞ without one).
+    fn time_left_s(&self) -> f64 {
+        self.deadline.map_or(f64::INFINITY, |d| {
+            d.saturating_duration_since(Instant::now()).as_secs_f64()
+        })
+    }
+
+    /// Sets a wall-clock deadline for the solves that follow: one that starts past it ends
+    /// [`QpStatus::MaxTime`] at once, and Clarabel stops at it.
+    pub fn set_deadline(&mut self, deadline: Option<Instant>) {
+        self.deadline = deadline;
     }
 
     /// Solves with the given stored values (`p_nz`, `a_nz` in pattern order).
@@ -374,6 +391,9 @@ impl QpSolver {
             || b.len() != self.a.m
         {
             return fail(QpStatus::SetupFailed);
+        }
+        if self.time_left_s() <= 0.0 {
+            return fail(QpStatus::MaxTime);
         }
         let (mut kkt_factorizations, mut kkt_updates) = (0, 0);
         let mut ill_conditioned = false;
@@ -472,10 +492,13 @@ impl QpSolver {
         }
         let t_setup = Instant::now();
         let mut updated = false;
+        let clarabel = self.clarabel_settings();
         if self.settings.reuse_solver
             && let Some(s) = self.solver.as_mut()
         {
-            updated = s.update_P(&p_nz.to_vec()).is_ok()
+            // the time limit is not one of the settings Clarabel refuses to change
+            updated = s.update_settings(clarabel).is_ok()
+                && s.update_P(&p_nz.to_vec()).is_ok()
                 && s.update_A(&a_nz.to_vec()).is_ok()
                 && s.update_q(&q.to_vec()).is_ok()
                 && s.update_b(&b.to_vec()).is_ok();

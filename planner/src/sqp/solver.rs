@@ -107,6 +107,8 @@ struct Workspace {
     elastic: Option<QpSolver>,
     elastic_a_slots: Vec<usize>,
     qp_settings: crate::qp::QpSettings,
+    /// No QP solve runs past this: the solve's time limit from its start.
+    qp_deadline: Option<Instant>,
 }
 
 /// Evaluation of the NLP at a point.
@@ -217,6 +219,9 @@ pub fn solve_warm<P: Nlp + ?Sized>(
         });
     }
     let mut ws = Workspace::new(nlp, settings)?;
+    // no QP runs past the time limit either (an iteration of a single segment of many
+    // points can take seconds)
+    ws.set_qp_deadline(t_start + settings.time_limit);
     let (m_eq, m_in) = (ws.m_eq, ws.m_in);
     let mut stats = SqpStats::default();
 
@@ -1172,6 +1177,7 @@ impl Workspace {
             elastic: None,
             elastic_a_slots: Vec::new(),
             qp_settings: settings.qp.clone(),
+            qp_deadline: None,
         })
     }
 
@@ -1606,7 +1612,9 @@ impl Workspace {
                 active_set_max_factorizations: 0,
                 ..self.qp_settings()
             };
-            self.elastic = Some(QpSolver::new(pp, ap, m_eq, qs));
+            let mut eqp = QpSolver::new(pp, ap, m_eq, qs);
+            eqp.set_deadline(self.qp_deadline);
+            self.elastic = Some(eqp);
         }
         let Some(eqp) = self.elastic.as_mut() else {
             unreachable!("invariant: elastic QP built above")
@@ -1704,5 +1712,14 @@ impl Workspace {
 
     fn qp_settings(&self) -> crate::qp::QpSettings {
         self.qp_settings.clone()
+    }
+
+    /// No QP solve runs past `deadline` (the elastic QP, built later, gets it there).
+    fn set_qp_deadline(&mut self, deadline: Instant) {
+        self.qp_deadline = Some(deadline);
+        self.qp.set_deadline(self.qp_deadline);
+        if let Some(e) = self.elastic.as_mut() {
+            e.set_deadline(self.qp_deadline);
+        }
     }
 }
