@@ -6,7 +6,7 @@
 //! | 1 | internal failure (a bug, an I/O error writing output, ...) |
 //! | 2 | invalid input (a scenario file or a command-line argument is wrong) |
 //! | 3 | the plan did not converge (a status, not a crash: results are still written) |
-//! | 4 | a plan reported safe touches an obstacle: the certifier or a tracked run says so |
+//! | 4 | a plan reported safe touches an obstacle: the certifier or the PD-tracked run says so |
 //!
 //! A command returns `anyhow::Result<Status>`. `Ok(status)` is an outcome the command has
 //! already reported itself (for example `check` prints every invalid file and then returns

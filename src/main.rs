@@ -28,7 +28,7 @@ use clap::{Parser, Subcommand};
     after_help = "Exit status: 0 success, 1 internal failure, 2 invalid input (scenario file or \
         arguments), 3 plan did not converge or is unsafe (status unsafe: its continuous path could \
         not be proved clear), 4 a plan reported safe touches an obstacle in `auv run` or `auv \
-        paper` (certifier or tracked run).\n\n\
+        paper` (certifier or PD-tracked run).\n\n\
         Start with:\n    auv check scenarios/*.toml\n    auv paper\n\n\
         See README.md for the scenario format."
 )]

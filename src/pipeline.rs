@@ -174,9 +174,11 @@ impl CaseResult {
     }
 
     /// What contradicts a plan reported safe (a successful plan of the safe formulation):
-    /// hull contact on its certified path, or collisions of its tracked runs, as
+    /// hull contact on its certified path, or collisions of its PD-tracked run, as
     /// `scenario/objective (what)`; `None` when nothing does, or when the plan makes no such
-    /// claim (the paper formulation, a plan that did not succeed).
+    /// claim (the paper formulation, a plan that did not succeed). The open-loop run is no
+    /// claim either: replayed without feedback, a bang-bang minimum-time plan drifts off its
+    /// path by metres (the reference README) and may hit what the plan clears.
     pub fn safety_contradiction(&self) -> Option<String> {
         if self.plan.formulation != model::Formulation::Safe || !self.converged() {
             return None;
@@ -188,10 +190,11 @@ impl CaseResult {
                 e.obstacle, e.time_s
             ));
         }
-        for t in &self.tracks {
+        if let Some(t) = self.track(Mode::Pd) {
             let n = t.metrics.n_collisions();
             if n > 0 {
-                what.push(format!("the {} run collides {n} times", t.metrics.mode));
+                let s = if n == 1 { "" } else { "s" };
+                what.push(format!("the {} run has {n} collision{s}", t.metrics.mode));
             }
         }
         (!what.is_empty()).then(|| {
@@ -350,10 +353,24 @@ pub(crate) mod tests {
             .expect("hull contact on the path");
         assert!(said.contains("certifier finds hull contact"), "{said}");
         assert!(said.starts_with("paper/min-time ("), "{said}");
-        // collisions of a tracked run alone are one too
+        // collisions of the PD-tracked run alone are one too, the open-loop run's not
         safe.certification.hull.first_contact = None;
-        let collided = safe.tracks.iter().any(|t| t.metrics.n_collisions() > 0);
-        assert_eq!(safe.safety_contradiction().is_some(), collided);
+        let pd = safe
+            .track(Mode::Pd)
+            .expect("tracked")
+            .metrics
+            .n_collisions();
+        assert_eq!(safe.safety_contradiction().is_some(), pd > 0);
+        let contact = model::ContactEvent {
+            time_s: 1.0,
+            obstacle: 0,
+        };
+        for t in &mut safe.tracks {
+            t.metrics.contacts = vec![contact];
+        }
+        let said = safe.safety_contradiction().expect("a PD collision");
+        assert!(said.contains("the pd run has 1 collision"), "{said}");
+        assert!(!said.contains("open-loop"), "{said}");
         // a plan that did not succeed claims nothing
         safe.plan.status = planner::PlanStatus::Unsafe;
         assert_eq!(safe.safety_contradiction(), None);

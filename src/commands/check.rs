@@ -129,6 +129,26 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
             sc.planner.formulation.as_str()
         ),
     )?;
+    let k = sc.planner.segments_for(sc.nodes);
+    let mesh = if k == 1
+        && sc.planner.segments == 0
+        && sc.nodes > 2 * model::scenario::auto_segment_points(sc.nodes)
+    {
+        format!(
+            "1 segment of {} LG points (no divisor of {} gives segments of {}: one dense \
+             polynomial, slow; see README \"Not yet\")",
+            sc.nodes,
+            sc.nodes,
+            model::scenario::auto_segment_points(sc.nodes)
+        )
+    } else {
+        format!(
+            "{k} segment{} of {} LG points",
+            if k == 1 { "" } else { "s" },
+            sc.nodes / k
+        )
+    };
+    row(out, "mesh", mesh)?;
     row(
         out,
         "straight line",
@@ -249,6 +269,26 @@ mod tests {
         );
         assert!(s.contains("safe clearance:  0.55 m"), "{s}");
         assert!(s.contains("line too close:  yes, to obstacles[0]"), "{s}");
+        assert!(
+            s.contains("mesh:            5 segments of 10 LG points\n"),
+            "{s}"
+        );
+    }
+
+    #[test]
+    fn a_node_count_without_a_good_divisor_is_said_to_be_one_slow_segment() {
+        let mut sc = Scenario::paper();
+        sc.nodes = 73;
+        let s = summary(&sc);
+        assert!(
+            s.contains("mesh:            1 segment of 73 LG points (no divisor of 73 gives"),
+            "{s}"
+        );
+        sc.nodes = 20;
+        assert!(summary(&sc).contains("mesh:            2 segments of 10 LG points\n"));
+        // a small single segment is no warning
+        sc.nodes = 15;
+        assert!(summary(&sc).contains("mesh:            1 segment of 15 LG points\n"));
     }
 
     #[test]

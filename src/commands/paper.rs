@@ -39,7 +39,7 @@ use crate::exit::Status;
         is then replaced whole. A directory auv did not write is never replaced, nor one that \
         contains the current directory.",
     after_help = "Exit status: 0 every plan converged, 3 some did not (everything written anyway), \
-        4 a plan reported safe (safe formulation) touches an obstacle (certifier or tracked \
+        4 a plan reported safe (safe formulation) touches an obstacle (certifier or PD-tracked \
         run), 2 invalid input (DIR in the way), 1 internal failure.\n\n\
         Example:\n    cargo run --release -- paper --force"
 )]

@@ -40,7 +40,7 @@ use crate::exit::{self, Status};
         contains a scenario file or the current directory. The leftovers of a killed run \
         (.DIR.partial-PID) are removed by the next run into the same place.",
     after_help = "Exit status: 0 every plan converged, 3 some did not (results written anyway), \
-        4 a plan reported safe (safe formulation) touches an obstacle (certifier or tracked \
+        4 a plan reported safe (safe formulation) touches an obstacle (certifier or PD-tracked \
         run), 2 invalid input (scenario file, option, guess file, DIR in the way), 1 internal failure.\n\n\
         Example:\n    auv run scenarios/*.toml --out reports/run --force"
 )]
