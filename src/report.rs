@@ -233,8 +233,8 @@ pub fn plan_text(plan: &Plan) -> String {
             "none (from the initial guess)".to_string()
         }
         WarmStart::None => format!(
-            "none: the earlier stage failed ({} of the iterations), the solve started from the \
-             initial guess",
+            "none: the earlier stage failed or its path was not clear ({} of the iterations), \
+             the solve started from the initial guess",
             plan.warm_start_iterations
         ),
         WarmStart::Coarse { nodes } => format!(

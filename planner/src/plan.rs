@@ -99,7 +99,8 @@ pub struct SafeRound {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum WarmStart {
-    /// The initial guess (no earlier stage, or every earlier stage failed).
+    /// The initial guess (no earlier stage, every earlier stage failed, or, safe formulation,
+    /// the coarse path from the spline guess was not proved clear).
     None,
     /// The solution of the coarse single-segment solve on `nodes` LG points.
     Coarse {
@@ -596,7 +597,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
 /// Solves of the safe formulation's loop in a plan, the first included.
 pub const SAFE_ROUNDS_MAX: usize = 6;
 
-/// Solves of the safe formulation's loop in the coarse stage.
+/// Solves of the safe formulation's loop in the coarse stage from the linear guess.
 const COARSE_ROUNDS_MAX: usize = 3;
 
 /// [`plan`] with at most `safe_rounds` solves in the safe formulation's loop (the
@@ -707,7 +708,14 @@ fn plan_rounds(
         // takes 0.02-0.3 s where it clears its path)
         let now = Instant::now();
         let coarse_deadline = now + deadline.saturating_duration_since(now) / 8;
-        let p = plan_rounds(sc, &o, COARSE_ROUNDS_MAX, Some(coarse_deadline), false)?;
+        // from the spline guess one solve: a coarse path not clear at once is dropped for the
+        // spline itself (a path around the inflated obstacles already)
+        let rounds = if matches!(choice, GuessChoice::Linear) {
+            COARSE_ROUNDS_MAX
+        } else {
+            1
+        };
+        let p = plan_rounds(sc, &o, rounds, Some(coarse_deadline), false)?;
         if need_clear_coarse && !p.status.is_success() {
             return Ok(p);
         }
