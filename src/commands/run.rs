@@ -204,25 +204,19 @@ pub fn finish(out: &Path, results: &[CaseResult]) -> anyhow::Result<Status> {
             contradicted.join("; ")
         ));
     }
-    if !contradicted.is_empty() {
-        if !failed.is_empty() {
-            exit::print_error(format_args!(
-                "{} of {} plans did not converge: {}",
-                failed.len(),
-                results.len(),
-                failed.join(", ")
-            ));
-        }
-        Ok(Status::Unsafe)
-    } else if failed.is_empty() {
-        Ok(Status::Success)
-    } else {
+    if !failed.is_empty() {
         exit::print_error(format_args!(
             "{} of {} plans did not converge: {}",
             failed.len(),
             results.len(),
             failed.join(", ")
         ));
-        Ok(Status::NotConverged)
     }
+    Ok(if !contradicted.is_empty() {
+        Status::Unsafe
+    } else if !failed.is_empty() {
+        Status::NotConverged
+    } else {
+        Status::Success
+    })
 }

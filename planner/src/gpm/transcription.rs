@@ -339,6 +339,27 @@ impl<D: Dynamics> GpmTranscription<D> {
         }
     }
 
+    /// Visits every obstacle row at the LG points: (its index among the inequality rows, the
+    /// LG point's base column, its position (x, y) in m, the obstacle).
+    fn for_each_node_obstacle(
+        &self,
+        z: &[f64],
+        mut f: impl FnMut(usize, usize, (f64, f64), &Ellipse),
+    ) {
+        if self.problem.obstacles.is_empty() {
+            return;
+        }
+        for k in 0..self.segments {
+            for i in 0..self.basis.n() {
+                let b = self.node(k, i);
+                let xy = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
+                for (o, e) in self.problem.obstacles.iter().enumerate() {
+                    f(self.row_obs(k, i, o), b, xy, e);
+                }
+            }
+        }
+    }
+
     /// Position (x, y) of path point `p` on its segment's state polynomial, m.
     fn path_xy(&self, z: &[f64], p: usize) -> (f64, f64) {
         let k = self.path_points[p].segment;
@@ -697,20 +718,11 @@ impl<D: Dynamics> GpmTranscription<D> {
                 }
             }
         }
-        if !self.problem.obstacles.is_empty() {
-            for k in 0..self.segments {
-                for i in 0..n {
-                    let b = self.node(k, i);
-                    let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
-                    for (o, e) in self.problem.obstacles.iter().enumerate() {
-                        let g = e.q_grad(x, y);
-                        let row = m_eq + self.row_obs(k, i, o);
-                        emit(row, b, -g[0] * self.x_scale[0]);
-                        emit(row, b + 1, -g[1] * self.x_scale[1]);
-                    }
-                }
-            }
-        }
+        self.for_each_node_obstacle(z, |row, b, (x, y), e| {
+            let g = e.q_grad(x, y);
+            emit(m_eq + row, b, -g[0] * self.x_scale[0]);
+            emit(m_eq + row, b + 1, -g[1] * self.x_scale[1]);
+        });
         let first = m_eq + self.node_obstacle_rows();
         for (p, pt) in self.path_points.iter().enumerate() {
             let g = if with_values {
@@ -951,17 +963,7 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
                 c_eq[self.row_quad(k, s)] = (e - s0[s] - 0.5 * a * tf * q) / self.x_scale[s];
             }
         }
-        if !self.problem.obstacles.is_empty() {
-            for k in 0..self.segments {
-                for i in 0..n {
-                    let b = self.node(k, i);
-                    let (x, y) = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
-                    for (o, e) in self.problem.obstacles.iter().enumerate() {
-                        g_ineq[self.row_obs(k, i, o)] = -e.q(x, y);
-                    }
-                }
-            }
-        }
+        self.for_each_node_obstacle(z, |row, _, (x, y), e| g_ineq[row] = -e.q(x, y));
         let first = self.node_obstacle_rows();
         for (p, pt) in self.path_points.iter().enumerate() {
             let (x, y) = self.path_xy(z, p);
