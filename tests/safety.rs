@@ -6,7 +6,7 @@
 //!
 //! `cargo test --test safety` runs the CI set (40 fields, 160 plans, two worker threads:
 //! about 4 minutes on 2 cores); `cargo test --release --test safety -- --ignored` the larger
-//! one (200 fields).
+//! one (200 fields, 24 minutes), which does not pass yet (README "Not yet").
 
 use std::time::Instant;
 
@@ -154,7 +154,7 @@ fn forty_random_fields_plan_safely() {
 }
 
 #[test]
-#[ignore = "200 fields, 800 plans: about 20 minutes in release on 2 cores"]
+#[ignore = "200 fields, 800 plans: 24 minutes in release on 2 cores; fails yet (README)"]
 fn two_hundred_random_fields_plan_safely() {
     assert_campaign(&campaign(0..200));
 }
