@@ -391,6 +391,14 @@ struct Resolved<'a> {
     g: Guess,
 }
 
+/// The initial guess `opts` choose, or the scenario's.
+fn guess_choice(sc: &Scenario, opts: &PlanOptions) -> GuessChoice {
+    opts.guess.clone().unwrap_or(match sc.initial_guess {
+        model::GuessKind::Linear => GuessChoice::Linear,
+        model::GuessKind::Spline => GuessChoice::Spline,
+    })
+}
+
 /// Resolves `opts` against `sc` (objective, formulation, mesh, settings) and builds the
 /// initial guess.
 fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, PlannerError> {
@@ -445,10 +453,7 @@ fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, Pla
         Formulation::Paper => (0.0, 0.0),
     };
     let clearance = vehicle_radius + margin;
-    let choice = opts.guess.clone().unwrap_or(match sc.initial_guess {
-        model::GuessKind::Linear => GuessChoice::Linear,
-        model::GuessKind::Spline => GuessChoice::Spline,
-    });
+    let choice = guess_choice(sc, opts);
     let g = match &choice {
         GuessChoice::Linear => guess::linear(sc),
         // the spline's waypoints keep the safe clearance plus 0.5 m
@@ -559,11 +564,7 @@ pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajecto
 pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     let t_start = Instant::now();
     let safe = opts.formulation.unwrap_or(sc.planner.formulation) == Formulation::Safe;
-    let linear = match &opts.guess {
-        Some(g) => *g == GuessChoice::Linear,
-        None => sc.initial_guess == model::GuessKind::Linear,
-    };
-    if !(safe && linear) {
+    if !(safe && guess_choice(sc, opts) == GuessChoice::Linear) {
         return plan_rounds(sc, opts, SAFE_ROUNDS_MAX, None, false);
     }
     // Safe formulation from the linear guess: the straight line runs through the obstacles,
@@ -576,9 +577,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     let limit = opts
         .sqp
         .as_ref()
-        .map_or(Duration::from_secs_f64(sc.planner.time_limit_s), |s| {
-            s.time_limit
-        });
+        .map_or_else(|| sqp_settings_from(sc).time_limit, |s| s.time_limit);
     let first = plan_rounds(sc, opts, SAFE_ROUNDS_MAX, Some(t_start + limit / 2), true)?;
     if first.status.is_success() {
         return Ok(first);
