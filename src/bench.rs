@@ -221,10 +221,10 @@ pub fn cases(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<Case>> {
             return Err(invalid_input(format!("{option}: {n} is not in 2..=400")));
         }
         let k = s.segments;
-        if k > 0 && (!n.is_multiple_of(k) || n / k < 2) {
+        if k > 0 && n / k < 2 {
             return Err(invalid_input(format!(
-                "--segments {k}: N = {n} ({option}) cannot be split into {k} equal segments \
-                 of >= 2 LG points"
+                "--segments {k}: N = {n} ({option}) cannot be split into {k} segments of >= 2 \
+                 LG points"
             )));
         }
     }
@@ -983,7 +983,7 @@ pub fn markdown(header: &Header, settings: &BenchSettings, rows: &[Row]) -> Stri
         } else if base.planner.segments > 0 {
             format!("{} (scenario)", base.planner.segments)
         } else {
-            "automatic (largest divisor K of N with N/K >= 10; >= 5 from N = 80)".to_string()
+            "automatic (K = N/10 rounded down; N/5 from N = 80)".to_string()
         },
         settings.max_iter.unwrap_or(base.planner.max_iter),
         base.planner.time_limit_s,
@@ -1239,7 +1239,7 @@ mod tests {
             },
             "--objectives",
         );
-        bad(BenchSettings { segments: 3, ..d() }, "--segments 3");
+        bad(BenchSettings { segments: 6, ..d() }, "--segments 6");
         bad(
             BenchSettings {
                 nodes: vec![10, 10],

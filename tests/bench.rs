@@ -177,7 +177,7 @@ fn bench_rejects_bad_arguments_with_2_naming_the_option() {
     for (extra, needle) in [
         (&["--nodes", "1"][..], "--nodes"),
         (&["--objectives", "fastest"][..], "--objectives"),
-        (&["--segments", "3"][..], "--segments 3"),
+        (&["--segments", "6"][..], "--segments 6"),
         (&["--obstacles", "200"][..], "--obstacles 200"),
         (&["--guesses", "straight"][..], "--guesses"),
         (&["--repeats", "0"][..], "--repeats"),

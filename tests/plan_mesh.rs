@@ -112,12 +112,12 @@ fn guess_out_writes_start_nodes_goal_and_reads_back_as_a_guess() {
 }
 
 #[test]
-fn segments_that_do_not_divide_the_nodes_are_invalid_input() {
+fn segments_of_fewer_than_two_points_are_invalid_input() {
     let dir = scratch_dir("plan-segments");
     let (guess, out) = (dir.join("guess.csv"), dir.join("out"));
     let (g, o) = (path_str(&guess), path_str(&out));
     for extra in [vec![], vec!["--guess-out", g.as_str()]] {
-        let mut args = vec!["--segments", "7", "--out", &o];
+        let mut args = vec!["--segments", "26", "--out", &o];
         args.extend(extra);
         let (code, stdout, stderr) = plan_paper("50", &args);
         assert_eq!(code, Some(2), "auv plan {args:?}: {stdout}{stderr}");

@@ -8,6 +8,7 @@
 //! about 4 minutes on 2 cores); `cargo test --release --test safety -- --ignored` the larger
 //! one (200 fields, 24 minutes), which does not pass yet (README "Not yet").
 
+use std::sync::Mutex;
 use std::time::Instant;
 
 use auv::fields::random_field;
@@ -16,6 +17,11 @@ use model::Scenario;
 use planner::plan::SAFE_TOL_M;
 use planner::{GuessChoice, PlanOptions};
 use tracker::Mode;
+
+/// Held by every test of this binary while it plans: the harness runs tests in parallel,
+/// and a plan's outcome depends on its wall clock (the time limit), so the campaign's two
+/// workers get the machine's two cores to themselves.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 /// What a campaign found.
 #[derive(Debug, Default)]
@@ -150,12 +156,14 @@ fn assert_campaign(c: &Campaign) {
 
 #[test]
 fn forty_random_fields_plan_safely() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     assert_campaign(&campaign(0..40));
 }
 
 #[test]
 #[ignore = "200 fields, 800 plans: 24 minutes in release on 2 cores; fails yet (README)"]
 fn two_hundred_random_fields_plan_safely() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     assert_campaign(&campaign(0..200));
 }
 
@@ -164,6 +172,7 @@ fn two_hundred_random_fields_plan_safely() {
 /// planner's own path clearance was negative.
 #[test]
 fn reported_fields_are_safe_or_say_so() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     for file in [
         "converged-joint-collides.toml",
         "converged-joint-negative-clearance.toml",

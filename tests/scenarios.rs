@@ -148,8 +148,8 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "segments_wrong_type",
         "planner.segments",
-        "expected a whole number of LG segments: 0 (automatic), 1, or a divisor of nodes, \
-         got the string \"auto\"",
+        "expected a whole number of LG segments: 0 (automatic) or 1..=nodes/2, got the \
+         string \"auto\"",
     ),
     (
         "start_short",

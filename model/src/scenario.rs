@@ -183,9 +183,9 @@ pub struct PlannerSpec {
     /// bounds.
     pub thrust_reserve: f64,
     /// Number of LG segments of the multi-interval transcription; 1 is the paper's single
-    /// global polynomial, 0 (the default) picks the largest divisor K of `nodes` with at
-    /// least 10 LG points per segment (5 × 10 for N = 50), which keeps the QP's KKT matrix
-    /// sparse.
+    /// global polynomial, 0 (the default) picks K = ⌊nodes / 10⌋ (5 × 10 for N = 50; 5 from
+    /// N = 80 on: see [`auto_segments`]), which keeps the QP's KKT matrix sparse. When K
+    /// does not divide `nodes` the segments' sizes differ by one (73 = 3 × 11 + 4 × 10).
     #[serde(deserialize_with = "segments_de")]
     pub segments: usize,
     /// LG points of a first, single-segment solve from the initial guess whose solution then
@@ -244,10 +244,7 @@ pub fn auto_segment_points(nodes: usize) -> usize {
 }
 
 impl PlannerSpec {
-    /// The segment count for `nodes` LG points: `segments`, or for 0 the largest divisor K
-    /// of `nodes` with `nodes / K >=` [`auto_segment_points`] (1 when there is none): 10 LG
-    /// points per segment below [`FINE_MESH_NODES`] nodes (5 × 10 for 50), 5 from there on
-    /// (16 × 5 for 80, 40 × 5 for 200).
+    /// The segment count for `nodes` LG points: `segments`, or for 0 [`auto_segments`].
     pub fn segments_for(&self, nodes: usize) -> usize {
         if self.segments > 0 {
             self.segments
@@ -257,14 +254,15 @@ impl PlannerSpec {
     }
 }
 
-/// The automatic mesh's segment count for `nodes` LG points: the largest divisor K of
-/// `nodes` with `nodes / K >=` [`auto_segment_points`] (1 when there is none).
+/// The automatic mesh's segment count for `nodes` LG points: the most segments of at least
+/// [`auto_segment_points`] points, K = ⌊nodes / p⌋ (at least 1): 10 LG points per segment
+/// below [`FINE_MESH_NODES`] nodes (5 × 10 for 50), 5 from there on (16 × 5 for 80, 40 × 5
+/// for 200). The planner splits the nodes into K segments whose sizes differ by at most one
+/// (73 nodes: 3 × 11 + 4 × 10), so no node count is left as one dense polynomial: on the
+/// one-segment meshes the old divisor rule gave prime N (41, 43, 47, 53, ...) the plans were
+/// 3-6x slower (docs/BENCHMARKS.md, "Unequal segments").
 pub fn auto_segments(nodes: usize) -> usize {
-    let points = auto_segment_points(nodes);
-    (1..=nodes / points)
-        .rev()
-        .find(|&k| nodes.is_multiple_of(k))
-        .unwrap_or(1)
+    (nodes / auto_segment_points(nodes)).max(1)
 }
 
 /// Whether `n` is a valid LG-point count of an earlier planning stage
@@ -289,7 +287,7 @@ fn nodes_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
 fn segments_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
     crate::de::whole(
         d,
-        "a whole number of LG segments: 0 (automatic), 1, or a divisor of nodes",
+        "a whole number of LG segments: 0 (automatic) or 1..=nodes/2",
     )
 }
 
@@ -881,12 +879,12 @@ impl Scenario {
                 format!("must be a fraction in [0, 0.5), got {}", p.thrust_reserve),
             ));
         }
-        if p.segments > 1 && (p.segments > self.nodes / 2 || !self.nodes.is_multiple_of(p.segments))
-        {
+        if p.segments > 1 && p.segments > self.nodes / 2 {
             return Err(bad(
                 "planner.segments",
                 format!(
-                    "must be 0 (auto), 1, or a divisor of nodes = {} of at most nodes/2, got {}",
+                    "must be 0 (auto) or 1..=nodes/2 (segments of >= 2 LG points; nodes = {}), \
+                     got {}",
                     self.nodes, p.segments
                 ),
             ));
@@ -1047,13 +1045,16 @@ mod tests {
     fn automatic_segments_use_10_points_below_80_nodes_and_5_from_there_on() {
         let spec = PlannerSpec::default();
         for (nodes, k) in [
+            (2, 1),
             (10, 1),
             (19, 1),
             (20, 2),
+            (43, 4),
             (50, 5),
-            (79, 1),
+            (73, 7),
+            (79, 7),
             (80, 16),
-            (97, 1),
+            (97, 19),
             (120, 24),
             (200, 40),
             (400, 80),
@@ -1148,7 +1149,7 @@ mod tests {
         let base = Scenario::paper();
         type Edit = fn(&mut Scenario);
         let cases: Vec<(Edit, &str, &str)> = vec![
-            (|s| s.planner.segments = 7, "planner.segments", "divisor"),
+            (|s| s.planner.segments = 26, "planner.segments", "nodes/2"),
             (|s| s.planner.segments = 50, "planner.segments", "nodes/2"),
             (
                 |s| s.planner.coarse_nodes = 2,

@@ -150,17 +150,22 @@ pub fn scan(
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
-    // the sample τ of a segment: [-1, LG points, 1], every gap in SAMPLES_PER_GAP pieces
-    let mut knots = vec![-1.0];
-    knots.extend_from_slice(sol.lg_tau());
-    knots.push(1.0);
-    let mut taus = Vec::with_capacity((knots.len() - 1) * SAMPLES_PER_GAP + 1);
-    for w in knots.windows(2) {
-        for j in 0..SAMPLES_PER_GAP {
-            taus.push(w[0] + (w[1] - w[0]) * j as f64 / SAMPLES_PER_GAP as f64);
-        }
-    }
-    taus.push(1.0);
+    // the sample τ of each segment: [-1, LG points, 1], every gap in SAMPLES_PER_GAP pieces
+    let seg_taus: Vec<Vec<f64>> = (0..segs)
+        .map(|k| {
+            let mut knots = vec![-1.0];
+            knots.extend_from_slice(sol.lg_tau(k));
+            knots.push(1.0);
+            let mut taus = Vec::with_capacity((knots.len() - 1) * SAMPLES_PER_GAP + 1);
+            for w in knots.windows(2) {
+                for j in 0..SAMPLES_PER_GAP {
+                    taus.push(w[0] + (w[1] - w[0]) * j as f64 / SAMPLES_PER_GAP as f64);
+                }
+            }
+            taus.push(1.0);
+            taus
+        })
+        .collect();
     let seg_time = |k: usize, tau: f64| {
         let (t0, t1) = (sol.seg_bounds_s[k], sol.seg_bounds_s[k + 1]);
         t0 + 0.5 * (tau + 1.0) * (t1 - t0)
@@ -171,7 +176,7 @@ pub fn scan(
     };
     let speed: Vec<f64> = (0..segs).map(|k| speed_bound(sol, k)).collect();
     let samples: Vec<Vec<[f64; 2]>> = (0..segs)
-        .map(|k| taus.iter().map(|&t| pos_at(k, t)).collect())
+        .map(|k| seg_taus[k].iter().map(|&t| pos_at(k, t)).collect())
         .collect();
     let mut per_obstacle = Vec::with_capacity(obstacles.len());
     let mut dips = Vec::new();
@@ -187,7 +192,7 @@ pub fn scan(
                 let c = cheap(p);
                 if c < best_cheap {
                     best_cheap = c;
-                    best_at = (k, taus[i]);
+                    best_at = (k, seg_taus[k][i]);
                     best = exact(p);
                 }
             }
@@ -196,6 +201,7 @@ pub fn scan(
         let mut stack: Vec<(usize, Piece)> = Vec::new();
         for (k, row) in samples.iter().enumerate() {
             let w_s = sol.seg_bounds_s[k + 1] - sol.seg_bounds_s[k];
+            let taus = &seg_taus[k];
             for i in 0..row.len() - 1 {
                 let (ca, cb) = (cheap(row[i]), cheap(row[i + 1]));
                 let width = 0.5 * (taus[i + 1] - taus[i]) * w_s;
@@ -254,6 +260,7 @@ pub fn scan(
         // dips: local minima of the sampled distance below the threshold, refined
         let below = threshold_m[o];
         for (k, row) in samples.iter().enumerate() {
+            let taus = &seg_taus[k];
             let d: Vec<f64> = row
                 .iter()
                 .map(|&p| {
@@ -313,10 +320,12 @@ mod tests {
     use super::*;
     use crate::gpm::{LgBasis, NodeValues};
 
-    /// A two-segment solution whose positions wiggle (a polynomial of the segment degree).
+    /// A two-segment solution whose positions wiggle, on an unequal mesh (n + 1 and n LG
+    /// points).
     fn wiggle(n: usize) -> ContinuousSolution {
-        let basis = LgBasis::new(n);
+        let mesh = crate::gpm::Mesh::new(vec![n + 1, n]).unwrap();
         let tf = 40.0;
+        let bounds = mesh.bounds_s(tf);
         let pos = |t: f64| {
             [
                 t + 3.0 * (0.4 * t).sin(),
@@ -325,14 +334,15 @@ mod tests {
         };
         let mut seg_states = Vec::new();
         let mut seg_controls = Vec::new();
-        for k in 0..2 {
-            let (t0, t1) = (tf * k as f64 / 2.0, tf * (k + 1) as f64 / 2.0);
+        for (k, &m) in mesh.points().iter().enumerate() {
+            let basis = LgBasis::new(m);
+            let (t0, t1) = (bounds[k], bounds[k + 1]);
             let at = |tau: f64| {
                 let p = pos(t0 + 0.5 * (tau + 1.0) * (t1 - t0));
                 vec![p[0], p[1], 0.0, 0.0, 0.0, 0.0]
             };
             seg_states.push(basis.support.iter().map(|&tau| at(tau)).collect());
-            seg_controls.push(vec![vec![0.0; 3]; n]);
+            seg_controls.push(vec![vec![0.0; 3]; m]);
         }
         let v = NodeValues {
             tf_s: tf,
@@ -340,7 +350,7 @@ mod tests {
             seg_controls,
             x_final: vec![0.0; 6],
         };
-        ContinuousSolution::new(&basis, &v)
+        ContinuousSolution::new(&v)
     }
 
     #[test]

@@ -32,7 +32,8 @@ use model::{DragForm, Ellipse, Formulation, Scenario, Trajectory};
 use crate::clearance::{self, PathScan};
 use crate::error::PlannerError;
 use crate::gpm::{
-    AuvDynamics, ContinuousSolution, FinalTime, GpmTranscription, NodeValues, OcpProblem, PathPoint,
+    AuvDynamics, ContinuousSolution, FinalTime, GpmTranscription, Mesh, NodeValues, OcpProblem,
+    PathPoint,
 };
 use crate::guess::{self, Guess};
 use crate::nlp::Nlp;
@@ -340,14 +341,13 @@ fn ocp(
 /// Samples a guess trajectory at the transcription's node times.
 fn node_values_from_guess(t: &GpmTranscription<AuvDynamics>, g: &Guess) -> NodeValues {
     let k = t.segments();
-    let n = t.nodes_per_segment();
     let tf = g.tf_s;
+    let bounds = t.mesh().bounds_s(tf);
     let mut seg_states = Vec::with_capacity(k);
     let mut seg_controls = Vec::with_capacity(k);
-    for s in 0..k {
-        let t0 = tf * s as f64 / k as f64;
+    for (s, &t0) in bounds.iter().take(k).enumerate() {
         let mut xs = vec![g.trajectory.sample(t0).0.to_vec()];
-        let mut us = Vec::with_capacity(n);
+        let mut us = Vec::with_capacity(t.mesh().points()[s]);
         for &ti in &t.node_times(tf, s) {
             let (x, u) = g.trajectory.sample(ti);
             xs.push(x.to_vec());
@@ -382,7 +382,7 @@ struct Resolved<'a> {
     w: (f64, f64),
     formulation: Formulation,
     nodes: usize,
-    segments: usize,
+    mesh: Mesh,
     settings: SqpSettings,
     vehicle_radius: f64,
     margin: f64,
@@ -422,24 +422,17 @@ fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, Pla
     let w = (obj.w1, obj.w2);
     let formulation = opts.formulation.unwrap_or(sc.planner.formulation);
     let nodes = opts.nodes.unwrap_or(sc.nodes);
-    let segments = match opts.segments.unwrap_or(sc.planner.segments) {
-        0 => sc.planner.segments_for(nodes),
-        k => k,
-    };
-    if segments == 0 || !nodes.is_multiple_of(segments) || nodes / segments < 2 {
-        return Err(PlannerError::invalid(
-            "segments",
-            format!(
-                "{nodes} nodes cannot be split into {segments} equal segments of >= 2 LG points"
-            ),
-        ));
-    }
     if !(2..=400).contains(&nodes) {
         return Err(PlannerError::invalid(
             "nodes",
             format!("must be in 2..=400, got {nodes}"),
         ));
     }
+    let segments = match opts.segments.unwrap_or(sc.planner.segments) {
+        0 => sc.planner.segments_for(nodes),
+        k => k,
+    };
+    let mesh = Mesh::split(nodes, segments)?;
     let mut settings = opts.sqp.clone().unwrap_or_else(|| sqp_settings_from(sc));
     // without an energy term the thrust enters the Lagrangian linearly: its reduced Hessian is
     // singular along singular arcs, and the inertia test's small shifts give long steps along
@@ -465,7 +458,7 @@ fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, Pla
         w,
         formulation,
         nodes,
-        segments,
+        mesh,
         settings,
         vehicle_radius,
         margin,
@@ -508,8 +501,7 @@ pub fn plan_setup(sc: &Scenario, opts: &PlanOptions) -> Result<PlanSetup, Planne
         .collect();
     let tr = GpmTranscription::new(
         ocp(sc, r.w, obstacles, r.formulation),
-        r.segments,
-        r.nodes / r.segments,
+        r.mesh.clone(),
         r.g.tf_s,
         cost_ref(r.w, &r.g),
     )?;
@@ -546,14 +538,13 @@ pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajecto
         .collect();
     let tr = GpmTranscription::new(
         ocp(sc, r.w, obstacles, r.formulation),
-        r.segments,
-        r.nodes / r.segments,
+        r.mesh.clone(),
         r.g.tf_s,
         1.0,
     )?;
     // pack/unpack: the values exactly as the solver sees them (start and goal fixed)
     let values = tr.unpack(&tr.pack(&node_values_from_guess(&tr, &r.g))?);
-    Ok(node_rows(&ContinuousSolution::new(tr.basis(), &values)))
+    Ok(node_rows(&ContinuousSolution::new(&values)))
 }
 
 /// Plans one objective of a scenario.
@@ -626,7 +617,7 @@ fn plan_rounds(
         w,
         formulation,
         nodes,
-        segments,
+        mesh,
         settings,
         vehicle_radius,
         margin,
@@ -652,8 +643,7 @@ fn plan_rounds(
     loop {
         let tr = GpmTranscription::new(
             ocp(sc, w, obstacles.clone(), formulation),
-            segments,
-            nodes / segments,
+            mesh.clone(),
             tf_ref,
             cost_scale,
         )?
@@ -677,7 +667,7 @@ fn plan_rounds(
         let res = sqp::solve_warm(&tr, &z0, y0, &round_settings)?;
         iterations += res.stats.n_iter;
         let values = tr.unpack(&res.z);
-        let sol = ContinuousSolution::new(tr.basis(), &values)
+        let sol = ContinuousSolution::new(&values)
             .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
         let scan = clearance::scan(&sol, &sc.obstacles, &thresholds, PROOF_TOL_M);
         let proved_clear = scan
@@ -714,7 +704,7 @@ fn plan_rounds(
                     guess: g.label.clone(),
                     formulation,
                     nodes,
-                    segments,
+                    segments: mesh.segments(),
                     warm_start,
                     status,
                     iterations,
@@ -732,7 +722,7 @@ fn plan_rounds(
             &sc.obstacles,
             clearance,
             margin,
-            nodes / segments,
+            &mesh,
         ));
         z_prev = Some(res.z.clone());
         y_prev = Some((res.y_eq.clone(), res.y_ineq.clone()));
@@ -764,15 +754,15 @@ fn solver_succeeded(s: PlanStatus) -> bool {
 /// Path points for the next round: at every dip of `scan` below the clearance and on both
 /// sides of it (an eighth of a mean LG gap away: the minimum moves when the dip is pushed
 /// out), and at the attained minimum of every obstacle whose proof failed without a sampled
-/// dip. `n_lg`: LG points per segment.
+/// dip.
 fn new_path_points(
     scan: &PathScan,
     obstacles: &[Ellipse],
     clearance: f64,
     margin: f64,
-    n_lg: usize,
+    mesh: &Mesh,
 ) -> Vec<PathPoint> {
-    let side = 0.25 / (n_lg as f64 + 1.0);
+    let side = |segment: usize| 0.25 / (mesh.points()[segment] as f64 + 1.0);
     let extra = PATH_POINT_EXTRA_M.min(margin.max(PROOF_TOL_M));
     let inflated: Vec<Ellipse> = obstacles
         .iter()
@@ -782,6 +772,7 @@ fn new_path_points(
         .dips
         .iter()
         .flat_map(|d| {
+            let side = side(d.segment);
             [d.tau - side, d.tau, d.tau + side].map(|tau| PathPoint {
                 segment: d.segment,
                 tau: tau.clamp(-1.0, 1.0),

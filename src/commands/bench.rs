@@ -144,9 +144,8 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "paper")]
     pub formulation: FormulationArg,
 
-    /// LG segments K, a divisor of every N with N/K >= 2; 0 = the scenario's choice
-    /// (automatic: the largest divisor K of N with N/K >= 10 below N = 80, N/K >= 5 from 80
-    /// on).
+    /// LG segments K, with N/K >= 2 for every N (sizes differ by at most one); 0 = the
+    /// scenario's choice (automatic: K = N/10 rounded down below N = 80, N/5 from 80 on).
     #[arg(long, value_name = "K", default_value_t = 0)]
     pub segments: u16,
 

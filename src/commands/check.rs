@@ -129,24 +129,10 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
             sc.planner.formulation.as_str()
         ),
     )?;
-    let k = sc.planner.segments_for(sc.nodes);
-    let mesh = if k == 1
-        && sc.planner.segments == 0
-        && sc.nodes > 2 * model::scenario::auto_segment_points(sc.nodes)
-    {
-        format!(
-            "1 segment of {} LG points (no divisor of {} gives segments of {}: one dense \
-             polynomial, slow; see README \"Not yet\")",
-            sc.nodes,
-            sc.nodes,
-            model::scenario::auto_segment_points(sc.nodes)
-        )
-    } else {
-        format!(
-            "{k} segment{} of {} LG points",
-            if k == 1 { "" } else { "s" },
-            sc.nodes / k
-        )
+    // a checked scenario's segments are in 1..=nodes/2
+    let mesh = match planner::gpm::Mesh::split(sc.nodes, sc.planner.segments_for(sc.nodes)) {
+        Ok(m) => m.describe(),
+        Err(e) => e.to_string(),
     };
     row(out, "mesh", mesh)?;
     row(
@@ -276,12 +262,12 @@ mod tests {
     }
 
     #[test]
-    fn a_node_count_without_a_good_divisor_is_said_to_be_one_slow_segment() {
+    fn a_prime_node_count_gets_segments_of_unequal_size() {
         let mut sc = Scenario::paper();
         sc.nodes = 73;
         let s = summary(&sc);
         assert!(
-            s.contains("mesh:            1 segment of 73 LG points (no divisor of 73 gives"),
+            s.contains("mesh:            7 segments: 3 of 11 and 4 of 10 LG points\n"),
             "{s}"
         );
         sc.nodes = 20;

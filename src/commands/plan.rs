@@ -73,9 +73,10 @@ pub struct Args {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(2..=400))]
     pub nodes: Option<u16>,
 
-    /// Number of LG segments of the multi-interval transcription; must divide N into
-    /// segments of >= 2 points; 0 = the scenario's `planner.segments` (whose 0 is automatic:
-    /// the most segments of >= 10 points below 80 nodes, of >= 5 from 80 on) [default: 0].
+    /// Number of LG segments of the multi-interval transcription, 1..=N/2 (sizes differ by at
+    /// most one when K does not divide N); 0 = the scenario's `planner.segments` (whose 0 is
+    /// automatic: the most segments of >= 10 points below 80 nodes, of >= 5 from 80 on)
+    /// [default: 0].
     #[arg(long, value_name = "K")]
     pub segments: Option<usize>,
 

@@ -2,6 +2,7 @@
 
 pub mod diff_matrix;
 pub mod dynamics;
+pub mod mesh;
 pub mod nodes;
 pub mod samples;
 pub mod solution;
@@ -9,6 +10,7 @@ pub mod transcription;
 
 pub use diff_matrix::LgBasis;
 pub use dynamics::{AuvDynamics, Dynamics};
+pub use mesh::Mesh;
 pub use nodes::lg_points;
 pub use solution::ContinuousSolution;
 pub use transcription::{FinalTime, GpmTranscription, NodeValues, OcpProblem, PathPoint};

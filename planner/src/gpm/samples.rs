@@ -83,14 +83,14 @@ impl ScalarTransfer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gpm::GpmTranscription;
+    use crate::gpm::{GpmTranscription, Mesh};
     use crate::nlp::Nlp;
     use crate::sqp::{SqpSettings, SqpStatus, solve};
 
     /// Largest error of state and control at the LG points, and of the cost.
     fn errors(n: usize) -> (f64, f64) {
         let p = ScalarTransfer { a: 2.0 };
-        let t = GpmTranscription::new(p.problem(), 1, n, 1.0, 1.0).unwrap();
+        let t = GpmTranscription::new(p.problem(), Mesh::split(n, 1).unwrap(), 1.0, 1.0).unwrap();
         let z0 = vec![0.0; t.n()];
         let settings = SqpSettings {
             tol: 1e-11,
@@ -146,22 +146,34 @@ mod tests {
     /// Multi-interval exactness (issue 6), the counterpart of the single-interval D and
     /// quadrature tests: for ẋ = u on [0, 1] with x(t) = 1 − t^d and u = ẋ, the collocation and
     /// quadrature rows of the K-segment transcription vanish and the quadrature cost is exact
-    /// whenever the polynomial degree d does not exceed the LG points per segment; one degree
-    /// more and the collocation residual is clearly nonzero.
+    /// whenever the polynomial degree d does not exceed the LG points of any segment; one
+    /// degree more than the largest segment's and the collocation residual is clearly
+    /// nonzero. Equal and unequal meshes.
     #[test]
     fn multi_interval_transcription_is_exact_for_polynomials_of_the_segment_degree() {
-        use crate::gpm::GpmTranscription;
-        use crate::nlp::Nlp;
         let p = ScalarTransfer { a: 0.0 }.problem();
-        for (k_seg, n_seg) in [(1usize, 10usize), (2, 5), (5, 2), (4, 6)] {
+        for points in [
+            vec![10],
+            vec![5, 5],
+            vec![2; 5],
+            vec![6; 4],
+            vec![6, 5, 5],
+            vec![3, 2],
+        ] {
+            let mesh = Mesh::new(points.clone()).unwrap();
+            let k_seg = points.len();
+            let (n_min, n_max) = (
+                points.iter().copied().min().unwrap_or(0),
+                points.iter().copied().max().unwrap_or(0),
+            );
+            let bounds = mesh.bounds_s(1.0);
             let residual = |d: usize| {
-                let tr = GpmTranscription::new(p.clone(), k_seg, n_seg, 1.0, 1.0).expect("tr");
+                let tr = GpmTranscription::new(p.clone(), mesh.clone(), 1.0, 1.0).expect("tr");
                 let x = |t: f64| 1.0 - t.powi(d as i32);
                 let u = |t: f64| -(d as f64) * t.powi(d as i32 - 1);
-                let alpha = 1.0 / k_seg as f64;
                 let seg_states = (0..k_seg)
                     .map(|k| {
-                        let mut v = vec![vec![x(k as f64 * alpha)]];
+                        let mut v = vec![vec![x(bounds[k])]];
                         v.extend(tr.node_times(1.0, k).iter().map(|&t| vec![x(t)]));
                         v
                     })
@@ -187,16 +199,16 @@ mod tests {
                     (energy - exact).abs() / exact,
                 )
             };
-            for d in 1..=n_seg {
+            for d in 1..=n_min {
                 let (r, e) = residual(d);
-                assert!(r <= 1e-10, "K={k_seg} n={n_seg} d={d}: residual {r:e}");
+                assert!(r <= 1e-10, "{points:?} d={d}: residual {r:e}");
                 // the quadrature is exact to degree 2n − 1 ≥ 2d − 2
-                assert!(e <= 1e-10, "K={k_seg} n={n_seg} d={d}: energy error {e:e}");
+                assert!(e <= 1e-10, "{points:?} d={d}: energy error {e:e}");
             }
-            let (r, _) = residual(n_seg + 1);
+            let (r, _) = residual(n_max + 1);
             assert!(
                 r > 1e-8,
-                "K={k_seg} n={n_seg}: degree n+1 should not be exact ({r:e})"
+                "{points:?}: degree n+1 should not be exact ({r:e})"
             );
         }
     }

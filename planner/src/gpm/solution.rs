@@ -6,17 +6,20 @@
 use model::Trajectory;
 
 use super::diff_matrix::LgBasis;
+use super::mesh::Mesh;
 use super::transcription::NodeValues;
 
 /// A continuous trajectory from node values.
 #[derive(Debug, Clone)]
 pub struct ContinuousSolution {
-    basis: LgBasis,
+    mesh: Mesh,
+    /// Per segment, the LG basis of its points.
+    bases: Vec<LgBasis>,
     /// Final time, s.
     pub tf_s: f64,
     /// Segment boundaries t_0 = 0 < … < t_K = tf, s.
     pub seg_bounds_s: Vec<f64>,
-    /// Per segment: the N + 1 support states (start, then LG).
+    /// Per segment: the n_k + 1 support states (start, then LG).
     pub seg_states: Vec<Vec<Vec<f64>>>,
     /// Times of all LG points, s (segment-major, increasing).
     pub node_t_s: Vec<f64>,
@@ -26,21 +29,42 @@ pub struct ContinuousSolution {
     pub node_u: Vec<Vec<f64>>,
     /// Final state (the goal enforced by the quadrature constraint).
     pub x_final: Vec<f64>,
-    /// Barycentric weights of the N LG points of a segment (control interpolation).
-    lg_bary: Vec<f64>,
+    /// Per segment, the barycentric weights of its LG points (control interpolation).
+    lg_bary: Vec<Vec<f64>>,
     /// Optional control bounds the interpolant is clamped to.
     u_bounds: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl ContinuousSolution {
-    /// Builds the continuous solution from node values and the segment basis.
-    pub fn new(basis: &LgBasis, v: &NodeValues) -> Self {
-        let k = v.seg_states.len();
-        let seg_bounds_s: Vec<f64> = (0..=k).map(|i| v.tf_s * i as f64 / k as f64).collect();
+    /// Builds the continuous solution from node values; the mesh is theirs (segment k has
+    /// as many LG points as `v.seg_controls[k]` holds).
+    ///
+    /// # Panics
+    /// If a segment has fewer than 2 or more than 400 LG points (values that come from a
+    /// transcription never do).
+    pub fn new(v: &NodeValues) -> Self {
+        let mesh = Mesh::new(v.seg_controls.iter().map(Vec::len).collect())
+            .expect("node values of a transcription mesh");
+        let mut bases: Vec<LgBasis> = Vec::with_capacity(mesh.segments());
+        let mut lg_bary: Vec<Vec<f64>> = Vec::with_capacity(mesh.segments());
+        for &n in mesh.points() {
+            match bases.iter().position(|b| b.n() == n) {
+                Some(j) => {
+                    bases.push(bases[j].clone());
+                    lg_bary.push(lg_bary[j].clone());
+                }
+                None => {
+                    let b = LgBasis::new(n);
+                    lg_bary.push(lg_barycentric(&b.support[1..]));
+                    bases.push(b);
+                }
+            }
+        }
+        let seg_bounds_s = mesh.bounds_s(v.tf_s);
         let mut node_t_s = Vec::new();
         let mut node_x = Vec::new();
         let mut node_u = Vec::new();
-        for s in 0..k {
+        for (s, basis) in bases.iter().enumerate() {
             let (t0, t1) = (seg_bounds_s[s], seg_bounds_s[s + 1]);
             for i in 0..basis.n() {
                 let tau = basis.support[i + 1];
@@ -49,25 +73,11 @@ impl ContinuousSolution {
                 node_u.push(v.seg_controls[s][i].clone());
             }
         }
-        // barycentric weights of the LG points alone: w_j = 1 / Π_{k≠j} (τ_j − τ_k), scaled
-        let lg: Vec<f64> = basis.support[1..].to_vec();
-        let mut lg_bary: Vec<f64> = (0..lg.len())
-            .map(|j| {
-                let p: f64 = (0..lg.len())
-                    .filter(|&k| k != j)
-                    .map(|k| 2.0 * (lg[j] - lg[k]))
-                    .product();
-                1.0 / p
-            })
-            .collect();
-        let wmax = lg_bary.iter().fold(0.0_f64, |a, w| a.max(w.abs()));
-        if wmax > 0.0 && wmax.is_finite() {
-            lg_bary.iter_mut().for_each(|w| *w /= wmax);
-        }
         Self {
             lg_bary,
             u_bounds: None,
-            basis: basis.clone(),
+            mesh,
+            bases,
             tf_s: v.tf_s,
             seg_bounds_s,
             seg_states: v.seg_states.clone(),
@@ -81,16 +91,12 @@ impl ContinuousSolution {
     /// State at time `t_s` (clamped to [0, tf]) from the segment's polynomial.
     pub fn state_at(&self, t_s: f64, out: &mut [f64]) {
         let t = t_s.clamp(0.0, self.tf_s);
-        let k = self.seg_states.len();
-        let mut s = ((t / self.tf_s) * k as f64).floor() as usize;
-        if s >= k {
-            s = k - 1;
-        }
+        let s = self.mesh.segment_at(t, self.tf_s, &self.seg_bounds_s);
         let (t0, t1) = (self.seg_bounds_s[s], self.seg_bounds_s[s + 1]);
         let tau = 2.0 * (t - t0) / (t1 - t0) - 1.0;
-        let m = self.basis.n() + 1;
+        let m = self.bases[s].n() + 1;
         let mut l = vec![0.0; m];
-        self.basis.lagrange_at(tau, &mut l);
+        self.bases[s].lagrange_at(tau, &mut l);
         let nx = out.len();
         out.iter_mut().for_each(|v| *v = 0.0);
         for j in 0..m {
@@ -104,9 +110,9 @@ impl ContinuousSolution {
     /// which the quadrature constraint ties to the next segment's start to the solver's
     /// tolerance; [`Self::state_at`] gives the next segment's start there).
     pub fn segment_state_at(&self, k: usize, tau: f64, out: &mut [f64]) {
-        let m = self.basis.n() + 1;
+        let m = self.bases[k].n() + 1;
         let mut l = vec![0.0; m];
-        self.basis.lagrange_at(tau, &mut l);
+        self.bases[k].lagrange_at(tau, &mut l);
         out.iter_mut().for_each(|v| *v = 0.0);
         for (j, lj) in l.iter().enumerate() {
             for (o, s) in out.iter_mut().zip(&self.seg_states[k][j]) {
@@ -115,9 +121,14 @@ impl ContinuousSolution {
         }
     }
 
-    /// The LG points of a segment in τ ∈ (−1, 1), increasing.
-    pub fn lg_tau(&self) -> &[f64] {
-        &self.basis.support[1..]
+    /// The LG points of segment k in τ ∈ (−1, 1), increasing.
+    pub fn lg_tau(&self, k: usize) -> &[f64] {
+        &self.bases[k].support[1..]
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
     }
 
     /// The same solution with its control interpolant clamped to `[lb, ub]` (the thrust
@@ -133,13 +144,13 @@ impl ContinuousSolution {
     /// bounds if they were given.
     pub fn control_at(&self, t_s: f64, out: &mut [f64]) {
         let t = t_s.clamp(0.0, self.tf_s);
-        let k = self.seg_states.len();
-        let n = self.basis.n();
-        let s = (((t / self.tf_s) * k as f64).floor() as usize).min(k - 1);
+        let s = self.mesh.segment_at(t, self.tf_s, &self.seg_bounds_s);
+        let n = self.bases[s].n();
         let (t0, t1) = (self.seg_bounds_s[s], self.seg_bounds_s[s + 1]);
         let tau = 2.0 * (t - t0) / (t1 - t0) - 1.0;
-        let lg = &self.basis.support[1..];
-        let nodes = &self.node_u[s * n..(s + 1) * n];
+        let lg = &self.bases[s].support[1..];
+        let c = self.mesh.first(s);
+        let nodes = &self.node_u[c..c + n];
         #[allow(clippy::float_cmp)] // exact hit of a node: the barycentric formula divides by 0
         if let Some(j) = lg.iter().position(|&x| x == tau) {
             out.copy_from_slice(&nodes[j]);
@@ -147,7 +158,7 @@ impl ContinuousSolution {
             out.iter_mut().for_each(|v| *v = 0.0);
             let mut den = 0.0;
             for j in 0..n {
-                let c = self.lg_bary[j] / (tau - lg[j]);
+                let c = self.lg_bary[s][j] / (tau - lg[j]);
                 den += c;
                 for (o, u) in out.iter_mut().zip(&nodes[j]) {
                     *o += c * u;
@@ -196,24 +207,50 @@ impl ContinuousSolution {
     }
 }
 
+/// Barycentric weights of the LG points alone, w_j = 1 / Π_{k≠j} 2(τ_j − τ_k), scaled to
+/// max |w| = 1.
+fn lg_barycentric(lg: &[f64]) -> Vec<f64> {
+    let mut w: Vec<f64> = (0..lg.len())
+        .map(|j| {
+            let p: f64 = (0..lg.len())
+                .filter(|&k| k != j)
+                .map(|k| 2.0 * (lg[j] - lg[k]))
+                .product();
+            1.0 / p
+        })
+        .collect();
+    let wmax = w.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    if wmax > 0.0 && wmax.is_finite() {
+        w.iter_mut().for_each(|v| *v /= wmax);
+    }
+    w
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::gpm::LgBasis;
 
     /// The control interpolant reproduces a polynomial of degree N − 1 exactly (and the
-    /// node values themselves), per segment; clamping applies the bounds.
+    /// node values themselves), per segment, on equal and unequal meshes; clamping applies
+    /// the bounds.
     #[test]
     fn control_interpolant_is_exact_for_degree_n_minus_1() {
-        let n = 6;
-        let basis = LgBasis::new(n);
-        let k = 2;
+        for points in [vec![6, 6], vec![7, 6, 6]] {
+            control_interpolant_case(&points);
+        }
+    }
+
+    fn control_interpolant_case(points: &[usize]) {
+        let mesh = Mesh::new(points.to_vec()).unwrap();
         let tf = 10.0;
+        let bounds = mesh.bounds_s(tf);
         let poly = |t: f64| 1.0 + 0.3 * t - 0.05 * t.powi(3) + 0.001 * t.powi(5);
         let mut seg_states = Vec::new();
         let mut seg_controls = Vec::new();
-        for s in 0..k {
-            let (t0, t1) = (tf * s as f64 / k as f64, tf * (s + 1) as f64 / k as f64);
+        for (s, &n) in points.iter().enumerate() {
+            let basis = LgBasis::new(n);
+            let (t0, t1) = (bounds[s], bounds[s + 1]);
             seg_states.push(vec![vec![0.0]; n + 1]);
             seg_controls.push(
                 basis.support[1..]
@@ -228,7 +265,8 @@ mod tests {
             seg_controls,
             x_final: vec![0.0],
         };
-        let sol = ContinuousSolution::new(&basis, &v);
+        let sol = ContinuousSolution::new(&v);
+        assert_eq!(sol.node_t_s.len(), mesh.total());
         let mut u = [0.0];
         for i in 0..=100 {
             let t = tf * i as f64 / 100.0;

@@ -2,14 +2,15 @@
 //! [`Nlp`], single- or multi-interval.
 //!
 //! ```text
-//! t ∈ [0, tf] is cut into K equal segments; segment k maps τ ∈ [−1, 1] to
-//!     t = tf·(k + (τ + 1)/2)/K,   so dt/dτ = α·tf/2 with α = 1/K.
-//! Per segment: support values S_k (segment start state), X_1..X_N at the LG points,
-//! controls U_1..U_N at the LG points.
-//!   collocation   Σ_j D_ij X_j − (α tf/2) f(X_i, U_i) = 0          i = 1..N   (eq. 12)
-//!   quadrature    E_k − S_k − (α tf/2) Σ_i w_i f(X_i, U_i) = 0               (eq. 13)
+//! t ∈ [0, tf] is cut into K segments of n_k LG points ([`Mesh`]); segment k maps
+//! τ ∈ [−1, 1] to t = tf·α_k·(s_k + (τ + 1)/2), so dt/dτ = α_k·tf/2 with α_k = n_k/N its share
+//! of the N points (1/K for equal segments).
+//! Per segment: support values S_k (segment start state), X_1..X_n at the LG points,
+//! controls U_1..U_n at the LG points.
+//!   collocation   Σ_j D_ij X_j − (α_k tf/2) f(X_i, U_i) = 0        i = 1..n_k  (eq. 12)
+//!   quadrature    E_k − S_k − (α_k tf/2) Σ_i w_i f(X_i, U_i) = 0             (eq. 13)
 //! with S_0 = X_start, E_{K−1} = X_goal fixed, and E_k = S_{k+1} shared (continuity).
-//!   cost          J = w_time tf + w_energy Σ_k (α tf/2) Σ_i w_i |U_i|²       (eq. 15)
+//!   cost          J = w_time tf + w_energy Σ_k (α_k tf/2) Σ_i w_i |U_i|²     (eq. 15)
 //!   obstacles     q_m(x_i, y_i) ≥ 0 at every LG point                       (eq. 14)
 //!                 (q = √(dx² + dy² + ε²) − √(1 + ε²): the same boundary and feasible set as
 //!                 the paper's h = dx² + dy² − 1, see `model::Ellipse::q`)
@@ -31,6 +32,7 @@ use model::Ellipse;
 
 use super::diff_matrix::LgBasis;
 use super::dynamics::Dynamics;
+use super::mesh::Mesh;
 use crate::error::PlannerError;
 use crate::nlp::{HessianStructure, Nlp};
 
@@ -180,9 +182,9 @@ pub struct PathPoint {
 pub struct NodeValues {
     /// Final time, s.
     pub tf_s: f64,
-    /// Per segment: start state S_k then the LG states (N + 1 vectors of nx).
+    /// Per segment: start state S_k then the LG states (n_k + 1 vectors of nx).
     pub seg_states: Vec<Vec<Vec<f64>>>,
-    /// Per segment: the LG controls (N vectors of nu).
+    /// Per segment: the LG controls (n_k vectors of nu).
     pub seg_controls: Vec<Vec<Vec<f64>>>,
     /// Final state E_{K−1} (the goal).
     pub x_final: Vec<f64>,
@@ -192,8 +194,9 @@ pub struct NodeValues {
 #[derive(Debug, Clone)]
 pub struct GpmTranscription<D> {
     problem: OcpProblem<D>,
-    segments: usize,
-    basis: LgBasis,
+    mesh: Mesh,
+    /// Per segment, the LG basis of its n_k points.
+    bases: Vec<LgBasis>,
     x_scale: Vec<f64>,
     u_scale: Vec<f64>,
     tf_scale: f64,
@@ -201,7 +204,7 @@ pub struct GpmTranscription<D> {
     jx_rows: Vec<Vec<usize>>,
     ju_rows: Vec<Vec<usize>>,
     path_points: Vec<PathPoint>,
-    /// Per path point, the Lagrange weights L_j(τ_p) of the N + 1 support points.
+    /// Per path point, the Lagrange weights L_j(τ_p) of its segment's n_k + 1 support points.
     path_weights: Vec<Vec<f64>>,
 }
 
@@ -216,27 +219,18 @@ fn bound_scale(lb: f64, ub: f64) -> f64 {
 }
 
 impl<D: Dynamics> GpmTranscription<D> {
-    /// Transcribes `problem` with `segments` segments of `nodes_per_segment` LG points;
-    /// `tf_ref_s` and `cost_ref` (positive) set the scaling of tf and of the cost.
+    /// Transcribes `problem` on `mesh`; `tf_ref_s` and `cost_ref` (positive) set the scaling
+    /// of tf and of the cost.
     ///
     /// # Errors
-    /// [`PlannerError`] for invalid problems or sizes.
+    /// [`PlannerError`] for invalid problems or scalings.
     pub fn new(
         problem: OcpProblem<D>,
-        segments: usize,
-        nodes_per_segment: usize,
+        mesh: Mesh,
         tf_ref_s: f64,
         cost_ref: f64,
     ) -> Result<Self, PlannerError> {
         problem.validate()?;
-        if segments == 0 || !(2..=400).contains(&nodes_per_segment) {
-            return Err(PlannerError::invalid(
-                "mesh",
-                format!(
-                    "need >= 1 segment of 2..=400 LG points, got {segments} x {nodes_per_segment}"
-                ),
-            ));
-        }
         if !(tf_ref_s.is_finite() && tf_ref_s > 0.0 && cost_ref.is_finite() && cost_ref > 0.0) {
             return Err(PlannerError::invalid(
                 "scaling",
@@ -262,10 +256,18 @@ impl<D: Dynamics> GpmTranscription<D> {
             FinalTime::Free { .. } => tf_ref_s,
             FinalTime::Fixed(t) => t,
         };
+        let mut bases: Vec<LgBasis> = Vec::with_capacity(mesh.segments());
+        for &n in mesh.points() {
+            let b = match bases.iter().find(|b| b.n() == n) {
+                Some(b) => b.clone(),
+                None => LgBasis::new(n),
+            };
+            bases.push(b);
+        }
         Ok(Self {
-            basis: LgBasis::new(nodes_per_segment),
+            bases,
             problem,
-            segments,
+            mesh,
             x_scale,
             u_scale,
             tf_scale,
@@ -291,7 +293,7 @@ impl<D: Dynamics> GpmTranscription<D> {
             ));
         }
         for (i, p) in points.iter().enumerate() {
-            let ok = p.segment < self.segments
+            let ok = p.segment < self.segments()
                 && p.tau.is_finite()
                 && (-1.0..=1.0).contains(&p.tau)
                 && p.ellipse.radii.iter().all(|r| r.is_finite() && *r > 0.0)
@@ -301,17 +303,17 @@ impl<D: Dynamics> GpmTranscription<D> {
                     format!("path_points[{i}]"),
                     format!(
                         "need a segment < {}, tau in [-1, 1] and a finite ellipse, got {p:?}",
-                        self.segments
+                        self.segments()
                     ),
                 ));
             }
         }
-        let m = self.basis.n() + 1;
         self.path_weights = points
             .iter()
             .map(|p| {
-                let mut l = vec![0.0; m];
-                self.basis.lagrange_at(p.tau, &mut l);
+                let basis = &self.bases[p.segment];
+                let mut l = vec![0.0; basis.n() + 1];
+                basis.lagrange_at(p.tau, &mut l);
                 l
             })
             .collect();
@@ -326,7 +328,7 @@ impl<D: Dynamics> GpmTranscription<D> {
 
     /// Number of obstacle rows at the LG points (the path points' rows follow).
     fn node_obstacle_rows(&self) -> usize {
-        self.segments * self.basis.n() * self.problem.obstacles.len()
+        self.mesh.total() * self.problem.obstacles.len()
     }
 
     /// Scaled column of the position (x, its y follows) of support point j of segment k
@@ -349,8 +351,8 @@ impl<D: Dynamics> GpmTranscription<D> {
         if self.problem.obstacles.is_empty() {
             return;
         }
-        for k in 0..self.segments {
-            for i in 0..self.basis.n() {
+        for k in 0..self.segments() {
+            for i in 0..self.points(k) {
                 let b = self.node(k, i);
                 let xy = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
                 for (o, e) in self.problem.obstacles.iter().enumerate() {
@@ -380,19 +382,24 @@ impl<D: Dynamics> GpmTranscription<D> {
         &self.problem
     }
 
-    /// The LG basis of one segment.
-    pub fn basis(&self) -> &LgBasis {
-        &self.basis
+    /// The LG basis of segment k.
+    pub fn basis(&self, k: usize) -> &LgBasis {
+        &self.bases[k]
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
     }
 
     /// Number of segments K.
     pub fn segments(&self) -> usize {
-        self.segments
+        self.mesh.segments()
     }
 
-    /// LG points per segment N.
-    pub fn nodes_per_segment(&self) -> usize {
-        self.basis.n()
+    /// LG points n_k of segment k.
+    fn points(&self, k: usize) -> usize {
+        self.mesh.points()[k]
     }
 
     fn nx(&self) -> usize {
@@ -404,42 +411,40 @@ impl<D: Dynamics> GpmTranscription<D> {
     fn nxu(&self) -> usize {
         self.nx() + self.nu()
     }
-    fn seg_stride(&self) -> usize {
-        self.basis.n() * self.nxu() + self.nx()
-    }
     fn tf_free(&self) -> bool {
         matches!(self.problem.final_time, FinalTime::Free { .. })
     }
     /// Index of the tf variable, if tf is free.
     pub fn tf_index(&self) -> Option<usize> {
         if self.tf_free() {
-            Some(self.segments * self.seg_stride() - self.nx())
+            Some(self.mesh.total() * self.nxu() + (self.segments() - 1) * self.nx())
         } else {
             None
         }
     }
-    /// Base index of LG point i (0-based) of segment k.
+    /// Base index of LG point i (0-based; i = n_k is the end state) of segment k: the
+    /// segments before it hold c_k LG points and k end states.
     fn node(&self, k: usize, i: usize) -> usize {
-        k * self.seg_stride() + i * self.nxu()
+        (self.mesh.first(k) + i) * self.nxu() + k * self.nx()
     }
     /// Base index of the start state of segment k, if it is a variable.
     fn start_var(&self, k: usize) -> Option<usize> {
         if k == 0 {
             None
         } else {
-            Some((k - 1) * self.seg_stride() + self.basis.n() * self.nxu())
+            Some(self.node(k, 0) - self.nx())
         }
     }
     /// Base index of the end state of segment k, if it is a variable.
     fn end_var(&self, k: usize) -> Option<usize> {
-        if k + 1 == self.segments {
+        if k + 1 == self.segments() {
             None
         } else {
-            Some(k * self.seg_stride() + self.basis.n() * self.nxu())
+            Some(self.node(k, self.points(k)))
         }
     }
-    fn alpha(&self) -> f64 {
-        1.0 / self.segments as f64
+    fn alpha(&self, k: usize) -> f64 {
+        self.mesh.alpha(k)
     }
     fn tf(&self, z: &[f64]) -> f64 {
         match self.tf_index() {
@@ -470,16 +475,17 @@ impl<D: Dynamics> GpmTranscription<D> {
     /// # Errors
     /// [`PlannerError::Dimension`] if the shapes do not match this transcription.
     pub fn pack(&self, v: &NodeValues) -> Result<Vec<f64>, PlannerError> {
-        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
-        if v.seg_states.len() != self.segments || v.seg_controls.len() != self.segments {
+        let (nx, nu) = (self.nx(), self.nu());
+        if v.seg_states.len() != self.segments() || v.seg_controls.len() != self.segments() {
             return Err(PlannerError::Dimension {
                 what: "segments in node values",
-                expected: self.segments,
+                expected: self.segments(),
                 got: v.seg_states.len(),
             });
         }
         let mut z = vec![0.0; self.n()];
-        for k in 0..self.segments {
+        for k in 0..self.segments() {
+            let n = self.points(k);
             if v.seg_states[k].len() != n + 1 || v.seg_controls[k].len() != n {
                 return Err(PlannerError::Dimension {
                     what: "LG points in node values",
@@ -519,10 +525,11 @@ impl<D: Dynamics> GpmTranscription<D> {
 
     /// Unpacks a decision vector into unscaled node values.
     pub fn unpack(&self, z: &[f64]) -> NodeValues {
-        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
-        let mut seg_states = Vec::with_capacity(self.segments);
-        let mut seg_controls = Vec::with_capacity(self.segments);
-        for k in 0..self.segments {
+        let (nx, nu) = (self.nx(), self.nu());
+        let mut seg_states = Vec::with_capacity(self.segments());
+        let mut seg_controls = Vec::with_capacity(self.segments());
+        for k in 0..self.segments() {
+            let n = self.points(k);
             let mut xs = Vec::with_capacity(n + 1);
             let mut s0 = vec![0.0; nx];
             self.seg_start(z, k, &mut s0);
@@ -549,10 +556,9 @@ impl<D: Dynamics> GpmTranscription<D> {
 
     /// Times of the LG points of segment k for final time tf, s.
     pub fn node_times(&self, tf_s: f64, k: usize) -> Vec<f64> {
-        let a = self.alpha();
-        self.basis.support[1..]
+        self.bases[k].support[1..]
             .iter()
-            .map(|&tau| tf_s * a * (k as f64 + 0.5 * (tau + 1.0)))
+            .map(|&tau| self.mesh.time_s(tf_s, k, tau))
             .collect()
     }
 
@@ -566,25 +572,35 @@ impl<D: Dynamics> GpmTranscription<D> {
     }
 
     fn energy(&self, z: &[f64]) -> f64 {
-        let (nx, n) = (self.nx(), self.basis.n());
-        let half = 0.5 * self.alpha() * self.tf(z);
-        let mut e = 0.0;
-        for k in 0..self.segments {
-            for i in 0..n {
+        let nx = self.nx();
+        let tf = self.tf(z);
+        // equal segments: one factor α tf/2 over the whole sum, as it always was computed
+        let uniform = self.mesh.is_uniform();
+        let (mut total, mut e) = (0.0, 0.0);
+        for k in 0..self.segments() {
+            for i in 0..self.points(k) {
                 let b = self.node(k, i) + nx;
                 let u2: f64 = (0..self.nu())
                     .map(|c| (z[b + c] * self.u_scale[c]).powi(2))
                     .sum();
-                e += self.basis.weights[i] * u2;
+                e += self.bases[k].weights[i] * u2;
+            }
+            if !uniform {
+                total += 0.5 * self.alpha(k) * tf * e;
+                e = 0.0;
             }
         }
-        half * e
+        if uniform {
+            0.5 * self.alpha(0) * tf * e
+        } else {
+            total
+        }
     }
 
     /// Per-node f, ∂f/∂x, ∂f/∂u (segment-major).
     fn node_derivs(&self, z: &[f64], with_jac: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
-        let nn = self.segments * n;
+        let (nx, nu) = (self.nx(), self.nu());
+        let nn = self.mesh.total();
         let mut f = vec![0.0; nn * nx];
         let mut jx = if with_jac {
             vec![0.0; nn * nx * nx]
@@ -598,9 +614,9 @@ impl<D: Dynamics> GpmTranscription<D> {
         };
         let mut x = vec![0.0; nx];
         let mut u = vec![0.0; nu];
-        for k in 0..self.segments {
-            for i in 0..n {
-                let p = k * n + i;
+        for k in 0..self.segments() {
+            for i in 0..self.points(k) {
+                let p = self.mesh.first(k) + i;
                 let b = self.node(k, i);
                 self.state_at(z, b, &mut x);
                 self.control_at(z, b, &mut u);
@@ -620,45 +636,47 @@ impl<D: Dynamics> GpmTranscription<D> {
         (f, jx, ju)
     }
 
+    /// Collocation row of state s at LG point i of segment k (the segments before it have
+    /// c_k collocation and k quadrature row blocks).
     fn row_col(&self, k: usize, i: usize, s: usize) -> usize {
-        k * (self.basis.n() + 1) * self.nx() + i * self.nx() + s
+        (self.mesh.first(k) + k + i) * self.nx() + s
     }
     fn row_quad(&self, k: usize, s: usize) -> usize {
-        k * (self.basis.n() + 1) * self.nx() + self.basis.n() * self.nx() + s
+        self.row_col(k, self.points(k), s)
     }
     fn row_obs(&self, k: usize, i: usize, o: usize) -> usize {
-        (k * self.basis.n() + i) * self.problem.obstacles.len() + o
+        (self.mesh.first(k) + i) * self.problem.obstacles.len() + o
     }
 
     /// Visits the Jacobian entries (row, col, value) in a fixed order.
     fn for_each_jac(&self, z: &[f64], with_values: bool, mut emit: impl FnMut(usize, usize, f64)) {
-        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let (nx, nu, nn) = (self.nx(), self.nu(), self.mesh.total());
         let (f, jx, ju) = if with_values {
             self.node_derivs(z, true)
         } else {
             (
-                vec![0.0; self.segments * n * nx],
-                vec![0.0; self.segments * n * nx * nx],
-                vec![0.0; self.segments * n * nx * nu],
+                vec![0.0; nn * nx],
+                vec![0.0; nn * nx * nx],
+                vec![0.0; nn * nx * nu],
             )
         };
-        let a = self.alpha();
         let tf = if with_values { self.tf(z) } else { 1.0 };
         let tfi = self.tf_index();
         let m_eq = self.m_eq();
-        for k in 0..self.segments {
+        for k in 0..self.segments() {
+            let (n, a, basis) = (self.points(k), self.alpha(k), &self.bases[k]);
             let sv = self.start_var(k);
             for i in 0..n {
-                let p = k * n + i;
+                let p = self.mesh.first(k) + i;
                 let b = self.node(k, i);
                 for s in 0..nx {
                     let row = self.row_col(k, i, s);
                     let c = 0.5 * a * tf / self.x_scale[s];
                     if let Some(sb) = sv {
-                        emit(row, sb + s, self.basis.d_at(i + 1, 0));
+                        emit(row, sb + s, basis.d_at(i + 1, 0));
                     }
                     for j in 1..=n {
-                        emit(row, self.node(k, j - 1) + s, self.basis.d_at(i + 1, j));
+                        emit(row, self.node(k, j - 1) + s, basis.d_at(i + 1, j));
                     }
                     for &s2 in &self.jx_rows[s] {
                         emit(
@@ -693,9 +711,9 @@ impl<D: Dynamics> GpmTranscription<D> {
                 }
                 let mut fsum = 0.0;
                 for i in 0..n {
-                    let p = k * n + i;
+                    let p = self.mesh.first(k) + i;
                     let b = self.node(k, i);
-                    let w = self.basis.weights[i];
+                    let w = basis.weights[i];
                     let c = 0.5 * a * tf * w / self.x_scale[s];
                     for &s2 in &self.jx_rows[s] {
                         emit(
@@ -749,9 +767,8 @@ impl<D: Dynamics> GpmTranscription<D> {
         with_values: bool,
         mut emit: impl FnMut(usize, usize, f64),
     ) {
-        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let (nx, nu) = (self.nx(), self.nu());
         let nxu = nx + nu;
-        let a = self.alpha();
         let tfi = self.tf_index();
         let tf = if with_values { self.tf(z) } else { 1.0 };
         let m_eq = self.m_eq();
@@ -764,10 +781,11 @@ impl<D: Dynamics> GpmTranscription<D> {
         let mut jx = vec![0.0; nx * nx];
         let mut ju = vec![0.0; nx * nu];
         let so = sigma * self.obj_scale;
-        for k in 0..self.segments {
-            for i in 0..n {
+        for k in 0..self.segments() {
+            let a = self.alpha(k);
+            for i in 0..self.points(k) {
                 let b = self.node(k, i);
-                let w = self.basis.weights[i];
+                let w = self.bases[k].weights[i];
                 if with_values {
                     blk.iter_mut().for_each(|v| *v = 0.0);
                     col.iter_mut().for_each(|v| *v = 0.0);
@@ -872,19 +890,21 @@ impl<D: Dynamics> GpmTranscription<D> {
 
 impl<D: Dynamics> Nlp for GpmTranscription<D> {
     fn n(&self) -> usize {
-        self.segments * self.seg_stride() - self.nx() + usize::from(self.tf_free())
+        self.mesh.total() * self.nxu()
+            + (self.segments() - 1) * self.nx()
+            + usize::from(self.tf_free())
     }
     fn m_eq(&self) -> usize {
-        self.segments * (self.basis.n() + 1) * self.nx()
+        (self.mesh.total() + self.segments()) * self.nx()
     }
     fn m_ineq(&self) -> usize {
         self.node_obstacle_rows() + self.path_points.len()
     }
     fn bounds(&self, lb: &mut [f64], ub: &mut [f64]) {
-        let (nx, nu, n) = (self.nx(), self.nu(), self.basis.n());
+        let (nx, nu) = (self.nx(), self.nu());
         let p = &self.problem;
-        for k in 0..self.segments {
-            for i in 0..n {
+        for k in 0..self.segments() {
+            for i in 0..self.points(k) {
                 let b = self.node(k, i);
                 for s in 0..nx {
                     lb[b + s] = p.x_lb[s] / self.x_scale[s];
@@ -912,15 +932,15 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
     }
     fn gradient(&self, z: &[f64], g: &mut [f64]) {
         g.iter_mut().for_each(|v| *v = 0.0);
-        let (nx, n) = (self.nx(), self.basis.n());
-        let a = self.alpha();
+        let nx = self.nx();
         let tf = self.tf(z);
         let we = self.problem.w_energy * self.obj_scale;
         if we != 0.0 {
-            for k in 0..self.segments {
-                for i in 0..n {
+            for k in 0..self.segments() {
+                let a = self.alpha(k);
+                for i in 0..self.points(k) {
                     let b = self.node(k, i) + nx;
-                    let w = self.basis.weights[i];
+                    let w = self.bases[k].weights[i];
                     for c in 0..self.nu() {
                         g[b + c] = we * a * tf * w * z[b + c] * self.u_scale[c] * self.u_scale[c];
                     }
@@ -933,19 +953,24 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
         }
     }
     fn constraints(&self, z: &[f64], c_eq: &mut [f64], g_ineq: &mut [f64]) {
-        let (nx, n) = (self.nx(), self.basis.n());
+        let nx = self.nx();
         let (f, _, _) = self.node_derivs(z, false);
-        let a = self.alpha();
         let tf = self.tf(z);
         let mut s0 = vec![0.0; nx];
-        for k in 0..self.segments {
+        for k in 0..self.segments() {
+            let (n, a, basis, c) = (
+                self.points(k),
+                self.alpha(k),
+                &self.bases[k],
+                self.mesh.first(k),
+            );
             self.seg_start(z, k, &mut s0);
             for i in 0..n {
-                let p = k * n + i;
+                let p = c + i;
                 for s in 0..nx {
-                    let mut v = self.basis.d_at(i + 1, 0) * s0[s] / self.x_scale[s];
+                    let mut v = basis.d_at(i + 1, 0) * s0[s] / self.x_scale[s];
                     for j in 1..=n {
-                        v += self.basis.d_at(i + 1, j) * z[self.node(k, j - 1) + s];
+                        v += basis.d_at(i + 1, j) * z[self.node(k, j - 1) + s];
                     }
                     c_eq[self.row_col(k, i, s)] =
                         v - 0.5 * a * tf * f[p * nx + s] / self.x_scale[s];
@@ -958,7 +983,7 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
                 };
                 let mut q = 0.0;
                 for i in 0..n {
-                    q += self.basis.weights[i] * f[(k * n + i) * nx + s];
+                    q += basis.weights[i] * f[(c + i) * nx + s];
                 }
                 c_eq[self.row_quad(k, s)] = (e - s0[s] - 0.5 * a * tf * q) / self.x_scale[s];
             }
@@ -997,9 +1022,10 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
         });
     }
     fn hessian_structure(&self) -> HessianStructure {
-        let (nxu, n) = (self.nxu(), self.basis.n());
-        let mut blocks = Vec::with_capacity(self.segments * n);
-        for k in 0..self.segments {
+        let nxu = self.nxu();
+        let mut blocks = Vec::with_capacity(self.mesh.total());
+        for k in 0..self.segments() {
+            let n = self.points(k);
             if self.path_points.iter().any(|p| p.segment == k) {
                 // one block: every LG point of the segment and the start state's position
                 let mut blk: Vec<usize> = self
@@ -1067,23 +1093,18 @@ mod tests {
     /// multi-interval, free and fixed tf.
     #[test]
     fn derivatives_match_finite_differences() {
-        for (segs, ft) in [
-            (
-                1,
-                FinalTime::Free {
-                    lb_s: 1.0,
-                    ub_s: 500.0,
-                },
-            ),
-            (
-                3,
-                FinalTime::Free {
-                    lb_s: 1.0,
-                    ub_s: 500.0,
-                },
-            ),
-            (2, FinalTime::Fixed(60.0)),
+        let free = FinalTime::Free {
+            lb_s: 1.0,
+            ub_s: 500.0,
+        };
+        for (mesh, ft) in [
+            (vec![5], free),
+            (vec![5, 5, 5], free),
+            (vec![5, 4, 6], free),
+            (vec![5, 5], FinalTime::Fixed(60.0)),
+            (vec![4, 5], FinalTime::Fixed(60.0)),
         ] {
+            let segs = mesh.len();
             let problem = auv_problem(ft, 2.7e-3);
             // path points in the first segment (its start is the fixed X_start) and, with
             // several segments, in the last (its start is a variable)
@@ -1100,7 +1121,7 @@ mod tests {
                 });
             }
             let n_points = points.len();
-            let t = GpmTranscription::new(problem, segs, 5, 60.0, 200.0)
+            let t = GpmTranscription::new(problem, Mesh::new(mesh).unwrap(), 60.0, 200.0)
                 .unwrap()
                 .with_path_points(points)
                 .unwrap();
