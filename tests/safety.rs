@@ -5,8 +5,8 @@
 //! not, runs past the planner's wall-clock budget (with a slack for the checks around it).
 //!
 //! `cargo test --test safety` runs the CI set (40 fields, 160 plans, two worker threads:
-//! about 4 minutes on 2 cores); `cargo test --release --test safety -- --ignored` the larger
-//! one (200 fields, 24 minutes), which does not pass yet (README "Not yet").
+//! about 2 minutes on 2 cores); `cargo test --release --test safety -- --ignored` the larger
+//! one (200 fields, 800 plans, 10 minutes on 2 cores).
 
 use std::sync::Mutex;
 use std::time::Instant;
@@ -35,6 +35,9 @@ struct Campaign {
     /// Plans that ran past the budget.
     over_budget: Vec<String>,
     slowest_s: f64,
+    /// The smallest clearance of a PD-tracked run of a successful plan, m, and its label
+    /// (how close tracking comes to the margin; reported, not asserted).
+    closest_pd: Option<(f64, String)>,
 }
 
 /// Plans, certifies and (on success) PD-tracks one case.
@@ -79,6 +82,11 @@ fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, c: &mut Campaign) {
         ));
     }
     let pd = pipeline::track(sc, &reference, Mode::Pd).expect("track");
+    if let Some(m) = pd.metrics.min_clearance_overall_m()
+        && c.closest_pd.as_ref().is_none_or(|(best, _)| m < *best)
+    {
+        c.closest_pd = Some((m, label.clone()));
+    }
     if pd.metrics.n_collisions() > 0 {
         c.unsafe_successes.push(format!(
             "{label}: {} but the PD-tracked run collides {} times",
@@ -123,6 +131,11 @@ fn campaign(seeds: std::ops::Range<u64>) -> Campaign {
         c.failures.extend(p.failures);
         c.over_budget.extend(p.over_budget);
         c.slowest_s = c.slowest_s.max(p.slowest_s);
+        if let Some((m, l)) = p.closest_pd
+            && c.closest_pd.as_ref().is_none_or(|(best, _)| m < *best)
+        {
+            c.closest_pd = Some((m, l));
+        }
     }
     c.unsafe_successes.sort();
     c.failures.sort();
@@ -132,8 +145,9 @@ fn campaign(seeds: std::ops::Range<u64>) -> Campaign {
 
 fn assert_campaign(c: &Campaign) {
     eprintln!(
-        "safety campaign: {} plans, {} succeeded, slowest {:.1} s; failures: {:#?}",
-        c.plans, c.succeeded, c.slowest_s, c.failures
+        "safety campaign: {} plans, {} succeeded, slowest {:.1} s; closest PD-tracked run \
+         {:?} m; failures: {:#?}",
+        c.plans, c.succeeded, c.slowest_s, c.closest_pd, c.failures
     );
     assert!(
         c.unsafe_successes.is_empty(),
@@ -161,7 +175,7 @@ fn forty_random_fields_plan_safely() {
 }
 
 #[test]
-#[ignore = "200 fields, 800 plans: 24 minutes in release on 2 cores; fails yet (README)"]
+#[ignore = "200 fields, 800 plans: 10 minutes in release on 2 cores"]
 fn two_hundred_random_fields_plan_safely() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     assert_campaign(&campaign(0..200));
