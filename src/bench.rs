@@ -217,8 +217,12 @@ pub fn cases(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<Case>> {
         node_counts.push(("--obstacle-nodes", s.obstacle_nodes));
     }
     for &(option, n) in &node_counts {
-        if !(2..=400).contains(&n) {
-            return Err(invalid_input(format!("{option}: {n} is not in 2..=400")));
+        if !model::is_plan_nodes(n) {
+            return Err(invalid_input(format!(
+                "{option}: {n} is not in {}..={}",
+                model::MIN_NODES,
+                model::MAX_NODES
+            )));
         }
         let k = s.segments;
         if k > 0 && n / k < 2 {

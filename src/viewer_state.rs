@@ -36,7 +36,7 @@ pub use worker::{Answer, Notify, PlanJob, Poll};
 pub const DEFAULT_SCENARIO: &str = "scenarios/paper.toml";
 
 /// Fewest and most LG points the node control offers (the planner's own range).
-pub const NODES_RANGE: [usize; 2] = [2, 400];
+pub const NODES_RANGE: [usize; 2] = [model::MIN_NODES, model::MAX_NODES];
 
 /// What to plan: the choices of the viewer's controls.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -265,10 +265,28 @@ pub fn auto_segments(nodes: usize) -> usize {
     (nodes / auto_segment_points(nodes)).max(1)
 }
 
+/// Fewest LG points of a plan (`nodes`, `--nodes`, a segment of the mesh).
+pub const MIN_NODES: usize = 2;
+
+/// Most LG points of a plan: every layer (scenario, command line, transcription, viewer)
+/// checks against this one number. The rule strings below spell it out; a test keeps them
+/// in step.
+pub const MAX_NODES: usize = 400;
+
+/// Fewest LG points of an earlier planning stage (a coarse solve of 2 points has no room
+/// to move between start and goal).
+pub const MIN_STAGE_NODES: usize = 3;
+
+/// Whether `n` is a valid LG-point count of a plan: [`MIN_NODES`]..=[`MAX_NODES`].
+pub fn is_plan_nodes(n: usize) -> bool {
+    (MIN_NODES..=MAX_NODES).contains(&n)
+}
+
 /// Whether `n` is a valid LG-point count of an earlier planning stage
-/// (`planner.coarse_nodes`, `planner.intermediate_nodes`): 0 (off) or 3..=400.
+/// (`planner.coarse_nodes`, `planner.intermediate_nodes`): 0 (off) or
+/// [`MIN_STAGE_NODES`]..=[`MAX_NODES`].
 pub fn is_stage_nodes(n: usize) -> bool {
-    n == 0 || (3..=400).contains(&n)
+    n == 0 || (MIN_STAGE_NODES..=MAX_NODES).contains(&n)
 }
 
 /// The rule of [`is_stage_nodes`] as error messages state it.
@@ -291,8 +309,11 @@ fn segments_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error
     )
 }
 
+/// What a stage's node count must be, as the parser states it.
+const STAGE_NODES_WHOLE_RULE: &str = "a whole number of LG points: 0 (off) or 3..=400";
+
 fn stage_nodes_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
-    crate::de::whole(d, "a whole number of LG points: 0 (off) or 3..=400")
+    crate::de::whole(d, STAGE_NODES_WHOLE_RULE)
 }
 
 fn max_iter_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
@@ -705,7 +726,7 @@ impl Scenario {
                 ));
             }
         }
-        if !(2..=400).contains(&self.nodes) {
+        if !is_plan_nodes(self.nodes) {
             return Err(bad(
                 "nodes",
                 format!("expected {NODES_RULE}, got {}", self.nodes),
@@ -1039,6 +1060,19 @@ mod tests {
             Err(ScenarioError::Invalid { field, reason, .. }) => (field, reason),
             other => panic!("expected Invalid, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn the_node_rules_state_the_node_limits() {
+        let plan = format!("{MIN_NODES}..={MAX_NODES}");
+        let stage = format!("{MIN_STAGE_NODES}..={MAX_NODES}");
+        assert!(NODES_RULE.ends_with(&plan), "{NODES_RULE}");
+        assert!(STAGE_NODES_RULE.ends_with(&stage), "{STAGE_NODES_RULE}");
+        assert!(STAGE_NODES_WHOLE_RULE.ends_with(&stage));
+        assert!(is_plan_nodes(MAX_NODES) && !is_plan_nodes(MAX_NODES + 1));
+        assert!(is_plan_nodes(MIN_NODES) && !is_plan_nodes(MIN_NODES - 1));
+        assert!(is_stage_nodes(0) && is_stage_nodes(MIN_STAGE_NODES));
+        assert!(!is_stage_nodes(MIN_STAGE_NODES - 1) && !is_stage_nodes(MAX_NODES + 1));
     }
 
     #[test]

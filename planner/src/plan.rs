@@ -422,10 +422,14 @@ fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, Pla
     let w = (obj.w1, obj.w2);
     let formulation = opts.formulation.unwrap_or(sc.planner.formulation);
     let nodes = opts.nodes.unwrap_or(sc.nodes);
-    if !(2..=400).contains(&nodes) {
+    if !model::is_plan_nodes(nodes) {
         return Err(PlannerError::invalid(
             "nodes",
-            format!("must be in 2..=400, got {nodes}"),
+            format!(
+                "must be in {}..={}, got {nodes}",
+                model::MIN_NODES,
+                model::MAX_NODES
+            ),
         ));
     }
     let segments = match opts.segments.unwrap_or(sc.planner.segments) {

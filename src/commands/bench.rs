@@ -98,7 +98,7 @@ pub struct Args {
         long,
         value_name = "N,...",
         value_delimiter = ',',
-        value_parser = clap::value_parser!(u16).range(2..=400)
+        value_parser = clap::value_parser!(u16).range(model::MIN_NODES as i64..=model::MAX_NODES as i64)
     )]
     pub nodes: Option<Vec<u16>>,
 
@@ -117,7 +117,7 @@ pub struct Args {
         long,
         value_name = "N",
         default_value_t = 30,
-        value_parser = clap::value_parser!(u16).range(2..=400)
+        value_parser = clap::value_parser!(u16).range(model::MIN_NODES as i64..=model::MAX_NODES as i64)
     )]
     pub obstacle_nodes: u16,
 

@@ -70,7 +70,7 @@ pub struct Args {
     pub guess: Option<String>,
 
     /// Number of Legendre-Gauss points, 2..=400 (default: the scenario's `nodes`).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(2..=400))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(model::MIN_NODES as i64..=model::MAX_NODES as i64))]
     pub nodes: Option<u16>,
 
     /// Number of LG segments of the multi-interval transcription, 1..=N/2 (sizes differ by at

@@ -13,8 +13,8 @@
 
 use crate::error::PlannerError;
 
-/// LG points per segment: 2..=400.
-pub const SEGMENT_POINTS: std::ops::RangeInclusive<usize> = 2..=400;
+/// LG points per segment: [`model::MIN_NODES`]..=[`model::MAX_NODES`].
+pub const SEGMENT_POINTS: std::ops::RangeInclusive<usize> = model::MIN_NODES..=model::MAX_NODES;
 
 /// A mesh: the LG-point count of every segment.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -34,7 +34,11 @@ impl Mesh {
         if points.is_empty() || points.iter().any(|n| !SEGMENT_POINTS.contains(n)) {
             return Err(PlannerError::invalid(
                 "mesh",
-                format!("need >= 1 segment of 2..=400 LG points, got {points:?}"),
+                format!(
+                    "need >= 1 segment of {}..={} LG points, got {points:?}",
+                    model::MIN_NODES,
+                    model::MAX_NODES
+                ),
             ));
         }
         let mut first = Vec::with_capacity(points.len() + 1);
