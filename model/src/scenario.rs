@@ -183,9 +183,10 @@ pub struct PlannerSpec {
     /// bounds.
     pub thrust_reserve: f64,
     /// Number of LG segments of the multi-interval transcription; 1 is the paper's single
-    /// global polynomial, 0 (the default) picks K = ⌊nodes / 10⌋ (5 × 10 for N = 50; 5 from
-    /// N = 80 on: see [`auto_segments`]), which keeps the QP's KKT matrix sparse. When K
-    /// does not divide `nodes` the segments' sizes differ by one (73 = 3 × 11 + 4 × 10).
+    /// global polynomial, 0 (the default) lets the planner choose (`planner::gpm::mesh`:
+    /// K = ⌊nodes / 10⌋, 5 × 10 for N = 50, segments of 5 from N = 80 on), which keeps the
+    /// QP's KKT matrix sparse. When K does not divide `nodes` the segments' sizes differ by
+    /// one (73 = 3 × 11 + 4 × 10).
     #[serde(deserialize_with = "segments_de")]
     pub segments: usize,
     /// LG points of a first, single-segment solve from the initial guess whose solution then
@@ -222,47 +223,6 @@ pub struct PlannerSpec {
 impl crate::de::Table for PlannerSpec {
     const KEYS: &'static str = "formulation, margin_m, thrust_reserve, segments, coarse_nodes, \
         intermediate_nodes, max_iter, time_limit_s, tol, tf_bounds_s, drag_eps, guess_speed_mps";
-}
-
-/// Node count from which the automatic mesh uses segments of 5 LG points instead of 10.
-///
-/// Each segment's collocation rows couple all of its points, so the KKT matrix of every QP
-/// has a dense block of about 15 n rows per segment of n points, and a factorization costs
-/// about K (15 n)³ / 3 = 1125 N n² flops: halving n quarters it. Measured (docs/BENCHMARKS.md,
-/// "Segment size": paper and crossing scenarios, both formulations, both guesses, N = 80,
-/// 120, 200): from the spline guess segments of 5 planned faster in all 24 configurations
-/// (1.05-3.6×), from the linear guess in 18 of 24 (0.55-1.3×), every run a plan; J within
-/// 0.05 % for the joint objective, tf from 2.2 % above to 1.2 % below for minimum time. At
-/// 20-50 nodes minimum time with segments of 5 ended at worse local optima (tf 54.26 s
-/// against 53.26 s at N = 50), so the coarser meshes keep 10.
-pub const FINE_MESH_NODES: usize = 80;
-
-/// LG points per segment of the automatic mesh for `nodes` points: 10 below
-/// [`FINE_MESH_NODES`], 5 from there on.
-pub fn auto_segment_points(nodes: usize) -> usize {
-    if nodes >= FINE_MESH_NODES { 5 } else { 10 }
-}
-
-impl PlannerSpec {
-    /// The segment count for `nodes` LG points: `segments`, or for 0 [`auto_segments`].
-    pub fn segments_for(&self, nodes: usize) -> usize {
-        if self.segments > 0 {
-            self.segments
-        } else {
-            auto_segments(nodes)
-        }
-    }
-}
-
-/// The automatic mesh's segment count for `nodes` LG points: the most segments of at least
-/// [`auto_segment_points`] points, K = ⌊nodes / p⌋ (at least 1): 10 LG points per segment
-/// below [`FINE_MESH_NODES`] nodes (5 × 10 for 50), 5 from there on (16 × 5 for 80, 40 × 5
-/// for 200). The planner splits the nodes into K segments whose sizes differ by at most one
-/// (73 nodes: 3 × 11 + 4 × 10), so no node count is left as one dense polynomial: on the
-/// one-segment meshes the old divisor rule gave prime N (41, 43, 47, 53, ...) the plans were
-/// 3-6x slower (docs/BENCHMARKS.md, "Unequal segments").
-pub fn auto_segments(nodes: usize) -> usize {
-    (nodes / auto_segment_points(nodes)).max(1)
 }
 
 /// Fewest LG points of a plan (`nodes`, `--nodes`, a segment of the mesh).
@@ -1073,33 +1033,6 @@ mod tests {
         assert!(is_plan_nodes(MIN_NODES) && !is_plan_nodes(MIN_NODES - 1));
         assert!(is_stage_nodes(0) && is_stage_nodes(MIN_STAGE_NODES));
         assert!(!is_stage_nodes(MIN_STAGE_NODES - 1) && !is_stage_nodes(MAX_NODES + 1));
-    }
-
-    #[test]
-    fn automatic_segments_use_10_points_below_80_nodes_and_5_from_there_on() {
-        let spec = PlannerSpec::default();
-        for (nodes, k) in [
-            (2, 1),
-            (10, 1),
-            (19, 1),
-            (20, 2),
-            (43, 4),
-            (50, 5),
-            (73, 7),
-            (79, 7),
-            (80, 16),
-            (97, 19),
-            (120, 24),
-            (200, 40),
-            (400, 80),
-        ] {
-            assert_eq!(spec.segments_for(nodes), k, "{nodes} nodes");
-        }
-        let fixed = PlannerSpec {
-            segments: 4,
-            ..PlannerSpec::default()
-        };
-        assert_eq!(fixed.segments_for(200), 4, "an explicit count is kept");
     }
 
     #[test]

@@ -432,11 +432,7 @@ fn resolve<'a>(sc: &'a Scenario, opts: &PlanOptions) -> Result<Resolved<'a>, Pla
             ),
         ));
     }
-    let segments = match opts.segments.unwrap_or(sc.planner.segments) {
-        0 => sc.planner.segments_for(nodes),
-        k => k,
-    };
-    let mesh = Mesh::split(nodes, segments)?;
+    let mesh = Mesh::for_nodes(nodes, opts.segments.unwrap_or(sc.planner.segments))?;
     let mut settings = opts.sqp.clone().unwrap_or_else(|| sqp_settings_from(sc));
     // without an energy term the thrust enters the Lagrangian linearly: its reduced Hessian is
     // singular along singular arcs, and the inertia test's small shifts give long steps along
@@ -913,7 +909,7 @@ fn earlier_stage(
     let staged_guess = if staged {
         let o = PlanOptions {
             nodes: Some(intermediate),
-            segments: Some(model::auto_segments(intermediate)),
+            segments: Some(0),
             intermediate_nodes: Some(0),
             ..opts.clone()
         };

@@ -226,7 +226,7 @@ fn multi_interval_optimum_is_within_half_a_percent_of_the_single_interval_one() 
 }
 
 /// The automatic mesh uses segments of 5 LG points from 80 nodes on
-/// (`model::scenario::FINE_MESH_NODES`): at 80 nodes the joint plan has 16 segments, and its
+/// (`planner::gpm::mesh::FINE_MESH_NODES`): at 80 nodes the joint plan has 16 segments, and its
 /// optimum is within 0.5 % of the single-interval one at 50 nodes (started from IPOPT's
 /// solution, as above) and of the plan on 8 segments of 10; the minimum-time plan on 16
 /// segments converges to a tf no more than 0.5 % above the one on 8.

@@ -130,7 +130,7 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
         ),
     )?;
     // a checked scenario's segments are in 1..=nodes/2
-    let mesh = match planner::gpm::Mesh::split(sc.nodes, sc.planner.segments_for(sc.nodes)) {
+    let mesh = match planner::gpm::Mesh::for_nodes(sc.nodes, sc.planner.segments) {
         Ok(m) => m.describe(),
         Err(e) => e.to_string(),
     };

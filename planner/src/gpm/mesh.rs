@@ -16,6 +16,28 @@ use crate::error::PlannerError;
 /// LG points per segment: [`model::MIN_NODES`]..=[`model::MAX_NODES`].
 pub const SEGMENT_POINTS: std::ops::RangeInclusive<usize> = model::MIN_NODES..=model::MAX_NODES;
 
+/// Node count from which the automatic mesh uses segments of 5 LG points instead of 10.
+///
+/// A segment of n points is a dense KKT block of about 15 n rows, so a factorization costs
+/// about K (15 n)³ / 3 = 1125 N n² flops and halving n quarters it; below 80 nodes segments
+/// of 5 found worse minimum-time optima (docs/BENCHMARKS.md, "Segment size").
+pub const FINE_MESH_NODES: usize = 80;
+
+/// LG points per segment of the automatic mesh for `nodes` points: 10 below
+/// [`FINE_MESH_NODES`], 5 from there on.
+pub fn auto_segment_points(nodes: usize) -> usize {
+    if nodes >= FINE_MESH_NODES { 5 } else { 10 }
+}
+
+/// The automatic mesh's segment count for `nodes` LG points: the most segments of at least
+/// [`auto_segment_points`] points, K = ⌊nodes / p⌋ (at least 1): 5 × 10 for 50, 16 × 5 for
+/// 80, 40 × 5 for 200; [`Mesh::split`] makes their sizes differ by at most one (73 nodes:
+/// 3 × 11 + 4 × 10), so no node count is left as one dense polynomial (docs/BENCHMARKS.md,
+/// "Unequal segments").
+pub fn auto_segments(nodes: usize) -> usize {
+    (nodes / auto_segment_points(nodes)).max(1)
+}
+
 /// A mesh: the LG-point count of every segment.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Mesh {
@@ -28,7 +50,7 @@ impl Mesh {
     /// The mesh with these per-segment point counts.
     ///
     /// # Errors
-    /// [`PlannerError::Invalid`] without segments or with a segment outside
+    /// [`PlannerError::InvalidInput`] without segments or with a segment outside
     /// [`SEGMENT_POINTS`].
     pub fn new(points: Vec<usize>) -> Result<Self, PlannerError> {
         if points.is_empty() || points.iter().any(|n| !SEGMENT_POINTS.contains(n)) {
@@ -53,7 +75,7 @@ impl Mesh {
     /// larger ones first).
     ///
     /// # Errors
-    /// [`PlannerError::Invalid`] when a segment would have fewer than 2 or more than 400
+    /// [`PlannerError::InvalidInput`] when a segment would have fewer than 2 or more than 400
     /// points.
     pub fn split(nodes: usize, segments: usize) -> Result<Self, PlannerError> {
         if segments == 0 || nodes / segments < 2 {
@@ -64,6 +86,20 @@ impl Mesh {
         }
         let (q, r) = (nodes / segments, nodes % segments);
         Self::new((0..segments).map(|k| q + usize::from(k < r)).collect())
+    }
+
+    /// The mesh of `nodes` LG points in `segments` segments, 0 meaning [`auto_segments`]
+    /// (a scenario's `planner.segments`, `--segments`).
+    ///
+    /// # Errors
+    /// As [`Self::split`].
+    pub fn for_nodes(nodes: usize, segments: usize) -> Result<Self, PlannerError> {
+        let k = if segments == 0 {
+            auto_segments(nodes)
+        } else {
+            segments
+        };
+        Self::split(nodes, k)
     }
 
     /// Number of segments K.
@@ -191,6 +227,36 @@ mod tests {
         assert!(Mesh::split(7, 4).is_err());
         assert!(Mesh::split(7, 0).is_err());
         assert!(Mesh::new(vec![10, 1]).is_err());
+    }
+
+    #[test]
+    fn automatic_segments_use_10_points_below_80_nodes_and_5_from_there_on() {
+        for (nodes, k) in [
+            (2, 1),
+            (10, 1),
+            (19, 1),
+            (20, 2),
+            (43, 4),
+            (50, 5),
+            (73, 7),
+            (79, 7),
+            (80, 16),
+            (97, 19),
+            (120, 24),
+            (200, 40),
+            (400, 80),
+        ] {
+            assert_eq!(
+                Mesh::for_nodes(nodes, 0).unwrap().segments(),
+                k,
+                "{nodes} nodes"
+            );
+        }
+        assert_eq!(
+            Mesh::for_nodes(200, 4).unwrap().segments(),
+            4,
+            "an explicit count is kept"
+        );
     }
 
     #[test]
