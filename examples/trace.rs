@@ -4,6 +4,9 @@ use planner::{GuessChoice, PlanOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();
+    if a.len() < 4 {
+        return Err("usage: trace FILE.toml OBJECTIVE linear|spline [N]".into());
+    }
     let sc = model::Scenario::from_file(std::path::Path::new(&a[1]))?;
     let guess = if a[3] == "linear" {
         GuessChoice::Linear

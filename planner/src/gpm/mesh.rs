@@ -44,6 +44,8 @@ pub struct Mesh {
     points: Vec<usize>,
     /// c_k for k = 0..=K (c_K = N).
     first: Vec<usize>,
+    /// Every segment has the same number of points.
+    uniform: bool,
 }
 
 impl Mesh {
@@ -68,7 +70,12 @@ impl Mesh {
         for n in &points {
             first.push(first.last().copied().unwrap_or(0) + n);
         }
-        Ok(Self { points, first })
+        let uniform = points.iter().all(|&n| n == points[0]);
+        Ok(Self {
+            points,
+            first,
+            uniform,
+        })
     }
 
     /// `nodes` LG points cut into `segments` segments whose sizes differ by at most one (the
@@ -124,7 +131,7 @@ impl Mesh {
 
     /// Whether every segment has the same number of points.
     pub fn is_uniform(&self) -> bool {
-        self.points.iter().all(|&n| n == self.points[0])
+        self.uniform
     }
 
     /// The mesh in words: "5 segments of 10 LG points", "7 segments: 3 of 11 and 4 of 10 LG
