@@ -20,6 +20,7 @@ pub mod clearance;
 pub mod error;
 pub mod gpm;
 pub mod guess;
+pub mod ipm;
 pub mod linalg;
 pub mod nlp;
 pub mod plan;

@@ -1,0 +1,107 @@
+//! Settings of the interior-point solver ([`IpmSettings`]), with IPOPT's names and defaults
+//! where the algorithm is IPOPT's (Wächter and Biegler 2006; the IPOPT option reference).
+
+use std::time::Duration;
+
+use crate::sqp::SettingError;
+
+/// How the barrier parameter μ falls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MuStrategy {
+    /// Fiacco-McCormick: μ is kept until the barrier problem's error is below κ_ε μ, then
+    /// μ ← max(tol/10, min(κ_μ μ, μ^θ_μ)).
+    Monotone,
+    /// Mehrotra's predictor-corrector rule: each iteration an affine step (μ = 0) predicts
+    /// how far complementarity can fall, μ = σ·(mean complementarity) with σ = (μ_aff/μ)³,
+    /// and the corrector step uses it (Nocedal, Wächter and Waltz 2009 call it the "probing"
+    /// rule); falls back to the monotone rule when a step is poor.
+    Adaptive,
+}
+
+/// Interior-point settings: the limits at the top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IpmSettings {
+    /// Iteration limit (default 300).
+    pub max_iter: usize,
+    /// Wall-clock limit of the solve (default 60 s).
+    pub time_limit: Duration,
+    /// Tolerance of the scaled NLP error (IPOPT's `tol`, default 1e-8).
+    pub tol: f64,
+    /// Acceptable level of the scaled NLP error (`acceptable_tol`, default 1e-6).
+    pub acceptable_tol: f64,
+    /// Consecutive acceptable iterations that end the solve (`acceptable_iter`, default 15).
+    pub acceptable_iter: usize,
+    /// Initial barrier parameter (`mu_init`, default 0.1).
+    pub mu_init: f64,
+    /// The barrier update rule (default [`MuStrategy::Monotone`]).
+    pub mu_strategy: MuStrategy,
+    /// Smallest fraction-to-the-boundary parameter τ (`tau_min`, default 0.99).
+    pub tau_min: f64,
+    /// Least absolute distance of the start from a bound (`bound_push`, default 1e-2).
+    pub bound_push: f64,
+    /// Least relative distance of the start from a bound (`bound_frac`, default 1e-2).
+    pub bound_frac: f64,
+}
+
+impl Default for IpmSettings {
+    fn default() -> Self {
+        Self {
+            max_iter: 300,
+            time_limit: Duration::from_secs(60),
+            tol: 1e-8,
+            acceptable_tol: 1e-6,
+            acceptable_iter: 15,
+            mu_init: 0.1,
+            mu_strategy: MuStrategy::Monotone,
+            tau_min: 0.99,
+            bound_push: 1e-2,
+            bound_frac: 1e-2,
+        }
+    }
+}
+
+impl IpmSettings {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// `(field, reason)` of the first invalid setting.
+    pub fn validate(&self) -> Result<(), SettingError> {
+        if self.max_iter == 0 {
+            return Err(("max_iter", "must be >= 1".into()));
+        }
+        if self.time_limit.is_zero() {
+            return Err(("time_limit", "must be > 0".into()));
+        }
+        let positive = |name: &'static str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err((name, format!("must be finite and > 0, got {v}")))
+            }
+        };
+        positive("tol", self.tol)?;
+        positive("acceptable_tol", self.acceptable_tol)?;
+        positive("mu_init", self.mu_init)?;
+        positive("bound_push", self.bound_push)?;
+        positive("bound_frac", self.bound_frac)?;
+        if self.acceptable_tol < self.tol {
+            return Err((
+                "acceptable_tol",
+                format!("must be >= tol ({}), got {}", self.tol, self.acceptable_tol),
+            ));
+        }
+        if !(self.tau_min > 0.0 && self.tau_min < 1.0) {
+            return Err((
+                "tau_min",
+                format!("must be in (0, 1), got {}", self.tau_min),
+            ));
+        }
+        if self.bound_frac >= 0.5 {
+            return Err((
+                "bound_frac",
+                format!("must be < 0.5, got {}", self.bound_frac),
+            ));
+        }
+        Ok(())
+    }
+}
