@@ -1,4 +1,4 @@
-//! A primal-dual interior-point method for [`Nlp`](crate::nlp::Nlp) problems: IPOPT's
+//! A primal-dual interior-point method for [`Nlp`] problems: IPOPT's
 //! algorithm (Wächter and Biegler, Math. Prog. 106, 2006) with one KKT factorization per
 //! iteration.
 
