@@ -13,6 +13,9 @@
 //! is transcribed at N Legendre-Gauss points ([`gpm`]), solved by SQP ([`sqp`]) whose QP
 //! subproblems are solved by Clarabel ([`qp`]), starting from a linear or a spline initial
 //! guess ([`guess`]). [`plan()`] ties it together for a scenario.
+//!
+//! [`testing`] holds small NLPs with known solutions (Hock-Schittkowski, non-convex,
+//! infeasible) for the tests and benchmarks of the NLP solvers ([`sqp`], [`ipm`]).
 
 #![deny(clippy::float_cmp)]
 
@@ -28,6 +31,7 @@ pub mod qp;
 pub mod samples;
 
 pub mod sqp;
+pub mod testing;
 
 pub use error::PlannerError;
 pub use plan::{
