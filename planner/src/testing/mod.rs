@@ -17,9 +17,13 @@
 
 mod dense;
 mod hock_schittkowski;
+mod infeasible;
+mod nonconvex;
 
 pub use dense::{DenseNlp, Hessian, Jacobian};
 pub use hock_schittkowski::hock_schittkowski;
+pub use infeasible::infeasible;
+pub use nonconvex::nonconvex;
 
 use crate::nlp::Nlp;
 
@@ -111,5 +115,8 @@ pub fn max_violation(nlp: &(impl Nlp + ?Sized), z: &[f64]) -> f64 {
 
 /// [`hock_schittkowski()`], [`nonconvex()`] and [`infeasible()`] together.
 pub fn all() -> Vec<TestProblem> {
-    hock_schittkowski()
+    let mut problems = hock_schittkowski();
+    problems.extend(nonconvex());
+    problems.extend(infeasible());
+    problems
 }
