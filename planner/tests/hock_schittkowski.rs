@@ -523,10 +523,17 @@ fn sqp_known_failures() {
 /// The interior-point solver on every problem; it must also report the infeasible ones as
 /// `Infeasible`.
 #[test]
-#[ignore = "the interior-point solver is not built yet"]
 fn ipm_on_the_test_problems() {
-    check_solver("ipm", ipm_solve, true, &[]);
+    check_solver("ipm", ipm_solve, true, IPM_KNOWN_FAILURES);
 }
+
+/// Problems the interior-point solver does not solve to their stated accuracy, and why.
+const IPM_KNOWN_FAILURES: &[(&str, &str)] = &[(
+    "hs013",
+    "degenerate optimum without multipliers: the barrier iterates approach the cusp and \
+     the solve ends `acceptable` at f = 0.987 (violation ~3e-7, within acceptable_tol), \
+     outside the problem's 1e-2 band",
+)];
 
 /// `check_solver` fails a solver that returns a wrong point (so the solver tests can fail).
 #[test]

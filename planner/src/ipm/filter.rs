@@ -89,8 +89,7 @@ impl Filter {
                 Trial::Rejected
             };
         }
-        if theta_t <= (1.0 - GAMMA_THETA) * c.theta || phi_t <= c.phi - GAMMA_PHI * c.theta + eps
-        {
+        if theta_t <= (1.0 - GAMMA_THETA) * c.theta || phi_t <= c.phi - GAMMA_PHI * c.theta + eps {
             Trial::HType
         } else {
             Trial::Rejected
@@ -151,7 +150,11 @@ mod tests {
     #[test]
     fn alpha_min_is_positive_and_small() {
         let f = Filter::new(1.0);
-        for c in [current(1.0, 0.0, -1.0), current(0.0, 0.0, 1.0), current(1e-6, 0.0, -1e-3)] {
+        for c in [
+            current(1.0, 0.0, -1.0),
+            current(0.0, 0.0, 1.0),
+            current(1e-6, 0.0, -1e-3),
+        ] {
             let a = f.alpha_min(&c);
             assert!(a >= 0.0 && a <= GAMMA_ALPHA * GAMMA_THETA, "{a}");
         }

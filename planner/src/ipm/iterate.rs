@@ -128,7 +128,10 @@ impl Direction {
 /// The largest α ∈ (0, 1] with v + α dv ≥ (1 − τ) v for every pair (the fraction to the
 /// boundary; v > 0).
 fn max_step(v: impl Iterator<Item = (f64, f64)>, tau: f64) -> f64 {
-    v.fold(1.0_f64, |a, (x, d)| if d < 0.0 { a.min(-tau * x / d) } else { a })
+    v.fold(
+        1.0_f64,
+        |a, (x, d)| if d < 0.0 { a.min(-tau * x / d) } else { a },
+    )
 }
 
 impl Iterate {

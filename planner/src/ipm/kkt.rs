@@ -261,7 +261,10 @@ impl KktSystem {
             // residual = rhs − K x
             let mut residual = std::mem::take(&mut self.residual);
             residual.copy_from_slice(&self.rhs);
-            self.work.iter_mut().zip(b.iter()).for_each(|(w, &x)| *w = -x);
+            self.work
+                .iter_mut()
+                .zip(b.iter())
+                .for_each(|(w, &x)| *w = -x);
             self.mul_add(&self.work, &mut residual);
             let worst = residual.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             let solved = worst > 1e-12 * scale && self.factor.solve(&mut residual);

@@ -45,7 +45,10 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
                 return Err(SqpStatus::NumericalError);
             }
             let mut sol = vec![0.0; n + m];
-            sol[n..].iter_mut().zip(&self.ev.e).for_each(|(r, e)| *r = -e);
+            sol[n..]
+                .iter_mut()
+                .zip(&self.ev.e)
+                .for_each(|(r, e)| *r = -e);
             if !self.kkt.solve(&mut sol, 3) {
                 return Err(SqpStatus::NumericalError);
             }
@@ -77,7 +80,8 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
             if self.derivatives_ok().is_err() {
                 return Err(SqpStatus::NumericalError);
             }
-            if self.ev.theta <= KAPPA_RESTO * theta0 && self.filter.admits(self.ev.theta, self.ev.phi)
+            if self.ev.theta <= KAPPA_RESTO * theta0
+                && self.filter.admits(self.ev.theta, self.ev.phi)
             {
                 return Ok(());
             }

@@ -146,7 +146,10 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         };
         let mu = settings.mu_init;
         let ev = evaluate(nlp, &b, &it.x, &it.s, mu).ok_or_else(|| {
-            PlannerError::invalid("initial point", "the problem functions are not finite there")
+            PlannerError::invalid(
+                "initial point",
+                "the problem functions are not finite there",
+            )
         })?;
         let filter = Filter::new(ev.theta);
         let mut solver = Self {
@@ -202,7 +205,8 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         let zero = vec![0.0; self.hess.len()];
         let mut row_diag = vec![0.0; m];
         row_diag[self.me..].iter_mut().for_each(|d| *d = -1.0);
-        self.kkt.assemble(&zero, &self.jac, &vec![1.0; n], &row_diag);
+        self.kkt
+            .assemble(&zero, &self.jac, &vec![1.0; n], &row_diag);
         if self.kkt.factor_corrected(self.mu).is_err() {
             return;
         }
@@ -240,9 +244,18 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
                 *r = 0.0;
             }
         }
-        let rs = it.y[self.me..].iter().zip(&it.v).map(|(y, v)| (y - v).abs());
+        let rs = it.y[self.me..]
+            .iter()
+            .zip(&it.v)
+            .map(|(y, v)| (y - v).abs());
         let dual = rs.fold(inf_norm(&rd), f64::max);
-        let z_sum: f64 = it.zl.iter().chain(&it.zu).chain(&it.v).map(|z| z.abs()).sum();
+        let z_sum: f64 = it
+            .zl
+            .iter()
+            .chain(&it.zu)
+            .chain(&it.v)
+            .map(|z| z.abs())
+            .sum();
         let z_count = it.zl.len() + it.zu.len() + it.v.len();
         let y_sum: f64 = it.y.iter().map(|y| y.abs()).sum();
         let count = (z_count + it.y.len()).max(1);
@@ -296,7 +309,8 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
             self.mu = mu_min.max((KAPPA_MU * self.mu).min(self.mu.powf(THETA_MU)));
             self.tau = self.settings.tau_min.max(1.0 - self.mu);
             self.filter.reset();
-            self.ev.phi = self.ev.f + self.mu * super::iterate::log_barrier(&self.it.x, &self.it.s, &self.b);
+            self.ev.phi =
+                self.ev.f + self.mu * super::iterate::log_barrier(&self.it.x, &self.it.s, &self.b);
         }
     }
 
@@ -304,10 +318,22 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
     pub(super) fn diagonals(&self) -> (Vec<f64>, Vec<f64>) {
         let n = self.it.x.len();
         let mut sigma = vec![0.0; n];
-        for ((k, &i), w) in self.b.lower.iter().enumerate().zip(self.it.slack_lower(&self.b)) {
+        for ((k, &i), w) in self
+            .b
+            .lower
+            .iter()
+            .enumerate()
+            .zip(self.it.slack_lower(&self.b))
+        {
             sigma[i] += self.it.zl[k] / w;
         }
-        for ((k, &i), w) in self.b.upper.iter().enumerate().zip(self.it.slack_upper(&self.b)) {
+        for ((k, &i), w) in self
+            .b
+            .upper
+            .iter()
+            .enumerate()
+            .zip(self.it.slack_upper(&self.b))
+        {
             sigma[i] += self.it.zu[k] / w;
         }
         let mut rows = vec![0.0; self.me + self.mi];
@@ -414,9 +440,7 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
     /// One iteration after the termination test: the direction, the line search (or the
     /// restoration) and the update. Err(status) stops the solve.
     fn iterate(&mut self) -> Result<IterRecord, SqpStatus> {
-        let (d, rx) = self
-            .newton_direction()
-            .ok_or(SqpStatus::NumericalError)?;
+        let (d, rx) = self.newton_direction().ok_or(SqpStatus::NumericalError)?;
         let shift = self.kkt.delta_w;
         self.kkt.note_no_shift();
         let cur = Current {
@@ -554,7 +578,13 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
             if let Some(ev) = ev {
                 let trial = self.filter.test(cur, ev.theta, ev.phi, alpha);
                 if trial != Trial::Rejected {
-                    return Some(Accepted { d: d.clone(), alpha, ev, trial, soc: false });
+                    return Some(Accepted {
+                        d: d.clone(),
+                        alpha,
+                        ev,
+                        trial,
+                        soc: false,
+                    });
                 }
                 if first && ev.theta >= cur.theta {
                     if let Some(acc) = self.second_order_correction(d, rx, cur, alpha, &ev) {
