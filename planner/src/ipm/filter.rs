@@ -77,7 +77,7 @@ impl Filter {
     /// The test of the trial point (θ_t, φ_t) at step length α (`alpha_test`: the α of the
     /// switching and Armijo tests, which for a second-order correction is the first trial's).
     pub fn test(&self, c: &Current, theta_t: f64, phi_t: f64, alpha_test: f64) -> Trial {
-        if !(theta_t.is_finite() && phi_t.is_finite()) || !self.admits(theta_t, phi_t) {
+        if !(theta_t.is_finite() && phi_t.is_finite() && self.admits(theta_t, phi_t)) {
             return Trial::Rejected;
         }
         // round-off relaxation of the comparisons of φ (as IPOPT)
@@ -156,7 +156,7 @@ mod tests {
             current(1e-6, 0.0, -1e-3),
         ] {
             let a = f.alpha_min(&c);
-            assert!(a >= 0.0 && a <= GAMMA_ALPHA * GAMMA_THETA, "{a}");
+            assert!((0.0..=GAMMA_ALPHA * GAMMA_THETA).contains(&a), "{a}");
         }
     }
 }

@@ -35,7 +35,8 @@ impl Bounds {
                     lb[i], ub[i]
                 ));
             }
-            if lb[i] == ub[i] {
+            // lb = ub exactly: a fixed variable
+            if lb[i] >= ub[i] {
                 fixed[i] = true;
                 continue;
             }

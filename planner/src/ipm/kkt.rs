@@ -21,7 +21,6 @@ use super::ldlt_shim::{Inertia, Ordering, SupernodalLdlt};
 pub(super) struct KktSystem {
     /// Variables and constraint rows (equalities then inequalities).
     pub n: usize,
-    pub me: usize,
     pub m: usize,
     pattern: CscPattern,
     /// Stored slot of each Hessian entry, of each Jacobian entry, of each diagonal.
@@ -69,12 +68,10 @@ pub(super) enum KktFailure {
 }
 
 impl KktSystem {
-    /// The pattern of the KKT matrix of `n` variables, `me` equalities and `m − me`
-    /// inequalities with the given Hessian (upper triangle) and Jacobian patterns; `order`
+    /// The pattern of the KKT matrix of `n` variables and `m` constraint rows with the given Hessian (upper triangle) and Jacobian patterns; `order`
     /// the elimination order (None: AMD). None when the symbolic analysis fails.
     pub fn new(
         n: usize,
-        me: usize,
         m: usize,
         hess: &[(usize, usize)],
         jac: &[(usize, usize)],
@@ -94,7 +91,6 @@ impl KktSystem {
         let factor = SupernodalLdlt::new(&pattern, ordering)?;
         Some(Self {
             n,
-            me,
             m,
             nz: vec![0.0; pattern.nnz()],
             pattern,

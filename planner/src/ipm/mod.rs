@@ -22,7 +22,7 @@ mod restoration;
 mod settings;
 mod solver;
 
-pub use settings::{IpmSettings, MuStrategy};
+pub use settings::IpmSettings;
 
 use crate::error::PlannerError;
 use crate::nlp::Nlp;

@@ -63,11 +63,11 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
             while alpha > 1e-12 {
                 let (x, s) = self.it.primal_trial(&d, alpha);
                 self.stats.n_fun_eval += 1;
-                if let Some(ev) = evaluate(self.nlp, &self.b, &x, &s, self.mu) {
-                    if ev.theta <= (1.0 - 1e-4 * alpha) * theta {
-                        accepted = Some((alpha, ev));
-                        break;
-                    }
+                if let Some(ev) = evaluate(self.nlp, &self.b, &x, &s, self.mu)
+                    && ev.theta <= (1.0 - 1e-4 * alpha) * theta
+                {
+                    accepted = Some((alpha, ev));
+                    break;
                 }
                 alpha /= 2.0;
             }

@@ -5,19 +5,6 @@ use std::time::Duration;
 
 use crate::sqp::SettingError;
 
-/// How the barrier parameter μ falls.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MuStrategy {
-    /// Fiacco-McCormick: μ is kept until the barrier problem's error is below κ_ε μ, then
-    /// μ ← max(tol/10, min(κ_μ μ, μ^θ_μ)).
-    Monotone,
-    /// Mehrotra's predictor-corrector rule: each iteration an affine step (μ = 0) predicts
-    /// how far complementarity can fall, μ = σ·(mean complementarity) with σ = (μ_aff/μ)³,
-    /// and the corrector step uses it (Nocedal, Wächter and Waltz 2009 call it the "probing"
-    /// rule); falls back to the monotone rule when a step is poor.
-    Adaptive,
-}
-
 /// Interior-point settings: the limits at the top.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IpmSettings {
@@ -33,8 +20,6 @@ pub struct IpmSettings {
     pub acceptable_iter: usize,
     /// Initial barrier parameter (`mu_init`, default 0.1).
     pub mu_init: f64,
-    /// The barrier update rule (default [`MuStrategy::Monotone`]).
-    pub mu_strategy: MuStrategy,
     /// Smallest fraction-to-the-boundary parameter τ (`tau_min`, default 0.99).
     pub tau_min: f64,
     /// Least absolute distance of the start from a bound (`bound_push`, default 1e-2).
@@ -52,7 +37,6 @@ impl Default for IpmSettings {
             acceptable_tol: 1e-6,
             acceptable_iter: 15,
             mu_init: 0.1,
-            mu_strategy: MuStrategy::Monotone,
             tau_min: 0.99,
             bound_push: 1e-2,
             bound_frac: 1e-2,

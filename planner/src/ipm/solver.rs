@@ -81,13 +81,6 @@ pub(super) fn jt_mul_add(pattern: &[(usize, usize)], jac: &[f64], y: &[f64], out
     }
 }
 
-/// J x added to `out` (m).
-pub(super) fn j_mul_add(pattern: &[(usize, usize)], jac: &[f64], x: &[f64], out: &mut [f64]) {
-    for (&(r, j), &v) in pattern.iter().zip(jac) {
-        out[r] += v * x[j];
-    }
-}
-
 fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |a, x| a.max(x.abs()))
 }
@@ -113,7 +106,6 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         let hess_pattern = nlp.hessian_pattern();
         let kkt = KktSystem::new(
             n,
-            me,
             me + mi,
             &hess_pattern,
             &jac_pattern,
@@ -501,9 +493,7 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
             if let Some(status) = self.termination(&e0) {
                 return status;
             }
-            if self.settings.mu_strategy == super::settings::MuStrategy::Monotone {
-                self.update_barrier();
-            }
+            self.update_barrier();
             match self.iterate() {
                 Ok(rec) => self.history.push(rec),
                 Err(status) => return status,
@@ -586,10 +576,11 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
                         soc: false,
                     });
                 }
-                if first && ev.theta >= cur.theta {
-                    if let Some(acc) = self.second_order_correction(d, rx, cur, alpha, &ev) {
-                        return Some(acc);
-                    }
+                if first
+                    && ev.theta >= cur.theta
+                    && let Some(acc) = self.second_order_correction(d, rx, cur, alpha, &ev)
+                {
+                    return Some(acc);
                 }
             }
             first = false;
