@@ -40,8 +40,9 @@ pub(super) struct KktSystem {
     pub delta_c: f64,
     /// The last accepted δw of an earlier iteration (0 when none was needed).
     delta_w_last: f64,
-    /// Factorizations done (counter for the statistics).
+    /// Factorizations done and their time, s (for the statistics).
     pub factorizations: u64,
+    pub factor_time_s: f64,
     work: Vec<f64>,
     residual: Vec<f64>,
     rhs: Vec<f64>,
@@ -104,6 +105,7 @@ impl KktSystem {
             delta_c: 0.0,
             delta_w_last: 0.0,
             factorizations: 0,
+            factor_time_s: 0.0,
             work: vec![0.0; dim],
             residual: vec![0.0; dim],
             rhs: vec![0.0; dim],
@@ -154,7 +156,10 @@ impl KktSystem {
         self.delta_w = dw;
         self.delta_c = dc;
         self.factorizations += 1;
-        self.factor.factor(&self.nz)
+        let t = std::time::Instant::now();
+        let inertia = self.factor.factor(&self.nz);
+        self.factor_time_s += t.elapsed().as_secs_f64();
+        inertia
     }
 
     /// The diagonal term added at position `i` with shifts (dw, dc).

@@ -41,15 +41,15 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
             let zeta = self.mu.sqrt();
             sigma.iter_mut().for_each(|s| *s += zeta);
             self.kkt.assemble(&zero_hess, &self.jac, &sigma, &rows);
-            if self.kkt.factor_corrected(self.mu).is_err() {
-                return Err(SqpStatus::NumericalError);
-            }
+            let t = std::time::Instant::now();
             let mut sol = vec![0.0; n + m];
             sol[n..]
                 .iter_mut()
                 .zip(&self.ev.e)
                 .for_each(|(r, e)| *r = -e);
-            if !self.kkt.solve(&mut sol, 3) {
+            let solved = self.kkt.factor_corrected(self.mu).is_ok() && self.kkt.solve(&mut sol, 3);
+            self.stats.qp_solve_time_s += t.elapsed().as_secs_f64();
+            if !solved {
                 return Err(SqpStatus::NumericalError);
             }
             let mut d = super::iterate::Direction::zeros(&self.it);

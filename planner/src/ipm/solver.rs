@@ -199,7 +199,10 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         row_diag[self.me..].iter_mut().for_each(|d| *d = -1.0);
         self.kkt
             .assemble(&zero, &self.jac, &vec![1.0; n], &row_diag);
-        if self.kkt.factor_corrected(self.mu).is_err() {
+        let t = Instant::now();
+        let factored = self.kkt.factor_corrected(self.mu).is_ok();
+        self.stats.qp_solve_time_s += t.elapsed().as_secs_f64();
+        if !factored {
             return;
         }
         let mut rhs = vec![0.0; n + m];
@@ -527,6 +530,7 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         }
         let e = self.errors(0.0);
         self.stats.n_kkt_factorizations = self.kkt.factorizations;
+        self.stats.kkt_factor_time_s = self.kkt.factor_time_s;
         self.stats.total_time_s = self.start.elapsed().as_secs_f64();
         SqpResult {
             status,

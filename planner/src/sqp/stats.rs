@@ -126,6 +126,10 @@ pub struct SqpStats {
     /// QPs, s; it is also counted in `qp_setup_time_s` and `qp_solve_time_s`, so
     /// `line_search_time_s - line_search_qp_time_s` is the line search's own time.
     pub line_search_qp_time_s: f64,
+    /// Interior-point solver: the part of `qp_solve_time_s` in numeric KKT factorizations
+    /// (inertia correction's included), s; the rest of it is the solves (0 for the SQP,
+    /// whose factorizations are inside its QP solves).
+    pub kkt_factor_time_s: f64,
     /// Total wall time, s.
     pub total_time_s: f64,
 }
