@@ -22,6 +22,12 @@ const INVALID: &[(&str, &str, &str)] = &[
         "must be 1 to 64 characters of [a-z0-9_-] (it names output directories), \
          got \"Broken Scenario\"",
     ),
+    (
+        "bad_solver",
+        "planner.solver",
+        "expected one of \"sqp\" (sequential quadratic programming), \"ipm\" (interior \
+         point), got the string \"bogus\"",
+    ),
     ("bound_inf", "bounds.x[1]", "must be a finite number"),
     ("bounds_inverted", "bounds.y", "must be < upper bound"),
     (

@@ -422,3 +422,64 @@ pub(crate) fn whole<'de, D: Deserializer<'de>>(
 ) -> Result<usize, D::Error> {
     d.deserialize_any(Whole { rule })
 }
+
+/// Visitor of [`name_of`].
+struct NameOf<T> {
+    rule: &'static str,
+    parse: fn(&str) -> Option<T>,
+}
+
+impl<T> NameOf<T> {
+    fn fail(&self, what: &str) -> String {
+        format!("expected {}, got {what}", self.rule)
+    }
+}
+
+impl<'de, T> Visitor<'de> for NameOf<T> {
+    type Value = T;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.rule)
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<T, E> {
+        (self.parse)(v).ok_or_else(|| E::custom(self.fail(&got(de::Unexpected::Str(v)))))
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<T, E> {
+        Err(E::custom(self.fail(&format!("the number {v}"))))
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<T, E> {
+        Err(E::custom(self.fail(&format!("the number {v}"))))
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<T, E> {
+        Err(E::custom(self.fail(&format!("the number {v:?}"))))
+    }
+
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<T, E> {
+        Err(E::custom(self.fail(&v.to_string())))
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, _: A) -> Result<T, A::Error> {
+        Err(de::Error::custom(self.fail("an array")))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, _: A) -> Result<T, A::Error> {
+        Err(de::Error::custom(self.fail("a table")))
+    }
+}
+
+/// Reads one of a fixed set of names (a string that `parse` knows); `rule` lists the names
+/// for the error message (`expected one of "sqp", "ipm", got the string "bogus"`).
+///
+/// # Errors
+/// A string `parse` does not know, or a value that is not a string.
+pub(crate) fn name_of<'de, D: Deserializer<'de>, T>(
+    d: D,
+    rule: &'static str,
+    parse: fn(&str) -> Option<T>,
+) -> Result<T, D::Error> {
+    d.deserialize_any(NameOf { rule, parse })
+}

@@ -35,6 +35,6 @@ pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
 pub use scenario::{
     Bounds, Formulation, GuessKind, Hull, MAX_NODES, MIN_NODES, Objective, PlannerSpec,
-    STAGE_NODES_RULE, Scenario, SimSpec, TrackerSpec, is_plan_nodes, is_stage_nodes,
+    STAGE_NODES_RULE, Scenario, SimSpec, SolverKind, TrackerSpec, is_plan_nodes, is_stage_nodes,
 };
 pub use trajectory::Trajectory;

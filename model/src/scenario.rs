@@ -57,6 +57,42 @@ impl Formulation {
     }
 }
 
+/// Which NLP solver plans (`planner.solver`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SolverKind {
+    /// The default for now: sequential quadratic programming with Clarabel QPs
+    /// (`planner::sqp`).
+    #[default]
+    Sqp,
+    /// The primal-dual interior-point method (`planner::ipm`).
+    Ipm,
+}
+
+impl SolverKind {
+    /// Every solver, in the order error messages and help texts list them.
+    pub const ALL: [SolverKind; 2] = [SolverKind::Sqp, SolverKind::Ipm];
+
+    /// Lowercase name as used in files, on the command line and in reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SolverKind::Sqp => "sqp",
+            SolverKind::Ipm => "ipm",
+        }
+    }
+
+    /// The solver of a name ([`SolverKind::as_str`]), if there is one.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.as_str() == name)
+    }
+}
+
+impl std::fmt::Display for SolverKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// State bounds and thrust bounds (`[bounds]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -204,12 +240,16 @@ pub struct PlannerSpec {
     /// from the coarse stage.
     #[serde(deserialize_with = "stage_nodes_de")]
     pub intermediate_nodes: usize,
-    /// SQP iteration limit (default 300).
+    /// The NLP solver of every solve of the plan: `"sqp"` (the default for now) or `"ipm"`
+    /// (the interior-point method). `max_iter`, `time_limit_s` and `tol` apply to either.
+    #[serde(deserialize_with = "solver_de")]
+    pub solver: SolverKind,
+    /// Iteration limit of each solve (SQP or interior-point iterations; default 300).
     #[serde(deserialize_with = "max_iter_de")]
     pub max_iter: usize,
     /// Wall-clock limit of the whole plan (every stage, round and fallback), s (default 20).
     pub time_limit_s: f64,
-    /// Scaled KKT tolerance (default 1e-7).
+    /// Scaled KKT tolerance (the interior-point method: its scaled NLP error; default 1e-7).
     pub tol: f64,
     /// Bounds on the final time, s (default [1, 10000]).
     #[serde(deserialize_with = "crate::de::range")]
@@ -222,7 +262,8 @@ pub struct PlannerSpec {
 
 impl crate::de::Table for PlannerSpec {
     const KEYS: &'static str = "formulation, margin_m, thrust_reserve, segments, coarse_nodes, \
-        intermediate_nodes, max_iter, time_limit_s, tol, tf_bounds_s, drag_eps, guess_speed_mps";
+        intermediate_nodes, solver, max_iter, time_limit_s, tol, tf_bounds_s, drag_eps, \
+        guess_speed_mps";
 }
 
 /// Fewest LG points of a plan (`nodes`, `--nodes`, a segment of the mesh).
@@ -276,6 +317,15 @@ fn stage_nodes_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Er
     crate::de::whole(d, STAGE_NODES_WHOLE_RULE)
 }
 
+/// What `planner.solver` must be, as the parser states it.
+const SOLVER_RULE: &str = "one of \"sqp\" (sequential quadratic programming), \"ipm\" \
+    (interior point)";
+
+/// `planner.solver`: a solver's name, else an error listing the names.
+fn solver_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<SolverKind, D::Error> {
+    crate::de::name_of(d, SOLVER_RULE, SolverKind::parse)
+}
+
 fn max_iter_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
     crate::de::whole(d, "a whole number of SQP iterations in 1..=100000")
 }
@@ -289,6 +339,7 @@ impl Default for PlannerSpec {
             segments: 0,
             coarse_nodes: 10,
             intermediate_nodes: 50,
+            solver: SolverKind::Sqp,
             max_iter: 300,
             time_limit_s: 20.0,
             tol: 1e-7,
@@ -1449,6 +1500,30 @@ mod tests {
                 e.reason().is_some_and(|r| r.contains(fragment)),
                 "{field}: {e} lacks {fragment:?}"
             );
+        }
+    }
+
+    #[test]
+    fn the_solver_is_one_of_its_names() {
+        assert_eq!(Scenario::paper().planner.solver, SolverKind::Sqp);
+        for kind in SolverKind::ALL {
+            let text = format!("{PAPER_TOML}\n[planner]\nsolver = \"{kind}\"\n");
+            let sc = parse(&text).unwrap_or_else(|e| panic!("{kind}: {e}"));
+            assert_eq!(sc.planner.solver, kind);
+            assert_eq!(SolverKind::parse(kind.as_str()), Some(kind));
+        }
+        for (value, got) in [
+            ("\"bogus\"", "the string \"bogus\""),
+            ("\"SQP\"", "the string \"SQP\""),
+            ("1", "the number 1"),
+            ("[\"sqp\"]", "an array"),
+        ] {
+            let text = format!("{PAPER_TOML}\n[planner]\nsolver = {value}\n");
+            let e = parse(&text).expect_err(value);
+            assert_eq!(e.field(), Some("planner.solver"), "{e}");
+            let want = format!("expected {SOLVER_RULE}, got {got}");
+            assert_eq!(e.reason(), Some(want.as_str()), "{e}");
+            assert!(e.to_string().contains("t.toml"), "{e}");
         }
     }
 
