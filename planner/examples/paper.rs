@@ -115,6 +115,8 @@ fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
         segments: args.get(4).map(|v| parse("segments", v)).transpose()?,
         coarse_nodes: env("COARSE")?,
         intermediate_nodes: env("INTER")?,
+        // the scenario's (sqp unless it says otherwise); the settings above are the SQP's
+        solver: None,
         sqp: Some(s),
     };
     Ok((sc, opts))

@@ -1,17 +1,20 @@
 //! Planning a scenario end to end. [`plan()`] runs these stages in order:
 //!
 //! 1. Resolve (`resolve.rs`): the options over the scenario's defaults (objective,
-//!    formulation, mesh by [`Mesh::for_nodes`](crate::gpm::Mesh::for_nodes), SQP settings by
-//!    [`sqp_settings_from`], the clearance reserved for the vehicle) and the initial guess
-//!    (linear, spline or a file).
+//!    formulation, mesh by [`Mesh::for_nodes`](crate::gpm::Mesh::for_nodes), the solver
+//!    (`planner.solver`, [`PlanOptions::solver`]) with its settings by [`sqp_settings_from`]
+//!    and [`ipm_settings_from`], the clearance reserved for the vehicle) and the initial
+//!    guess (linear, spline or a file).
 //! 2. Earlier stage (`stages.rs`): a cheaper plan whose solution is the guess of the plan's
 //!    own solve ([`Plan::warm_start`]): with an energy term on at least 4×
 //!    `intermediate_nodes` points, the plan on `intermediate_nodes` points (the mesh
 //!    sequence); otherwise, or when that fails, the coarse plan on one segment of
 //!    `coarse_nodes` points (with an energy term or from the linear guess).
 //! 3. Rounds (`rounds.rs`): a transcription (`setup.rs`: the obstacles inflated, the GPM on
-//!    the mesh, path points, the initial point from the guess or from the round before), an
-//!    SQP solve, the continuous solution and the proof of its clearance (`clearance.rs`);
+//!    the mesh, path points, the initial point from the guess or from the round before), a
+//!    solve by the plan's solver ([`solve_nlp`], `solve.rs`: the SQP or the interior-point
+//!    method, in the time the plan has left), the continuous solution and the proof of its
+//!    clearance (`clearance.rs`);
 //!    in the safe formulation round after round until the path is proved clear (below).
 //! 4. Fallback (safe formulation, linear guess): a plan that does not succeed within half
 //!    the time limit, or whose coarse stage cannot clear its path, is planned again from the
@@ -43,23 +46,25 @@ mod clearance;
 mod resolve;
 mod rounds;
 mod setup;
+mod solve;
 mod stages;
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use model::{Formulation, Scenario, Trajectory};
+use model::{Formulation, Scenario, SolverKind, Trajectory};
 
 use crate::error::PlannerError;
 use crate::gpm::ContinuousSolution;
 use crate::sqp::{IterRecord, SqpSettings, SqpStats, SqpStatus};
 
 pub use clearance::{PATH_POINT_EXTRA_M, PROOF_TOL_M, SAFE_TOL_M};
-use resolve::guess_choice;
-pub use resolve::{planning_thrust_bounds, sqp_settings_from};
+use resolve::{guess_choice, plan_time_limit};
+pub use resolve::{ipm_settings_from, planning_thrust_bounds, sqp_settings_from};
 pub use rounds::SAFE_ROUNDS_MAX;
 use rounds::plan_rounds;
 pub use setup::{PlanSetup, initial_node_values, plan_setup};
+pub use solve::solve_nlp;
 
 /// Which initial guess to start from.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,7 +106,9 @@ pub struct PlanOptions {
     pub intermediate_nodes: Option<usize>,
     /// Formulation (default: `planner.formulation`).
     pub formulation: Option<Formulation>,
-    /// SQP settings (default: from `[planner]`).
+    /// The NLP solver of every solve (default: `planner.solver`).
+    pub solver: Option<SolverKind>,
+    /// SQP settings (default: from `[planner]`); read when the solver is the SQP.
     pub sqp: Option<SqpSettings>,
 }
 
@@ -112,7 +119,7 @@ pub struct SafeRound {
     pub path_points: usize,
     /// Status of the solve.
     pub status: SqpStatus,
-    /// SQP iterations.
+    /// Iterations of the solve (SQP or interior-point).
     pub iterations: usize,
     /// Minimum clearance over the continuous path after the solve, m.
     pub min_clearance_path_m: f64,
@@ -210,6 +217,8 @@ pub struct Plan {
     pub guess: String,
     /// Formulation used.
     pub formulation: Formulation,
+    /// The NLP solver of every solve of the plan.
+    pub solver: SolverKind,
     /// Total LG points.
     pub nodes: usize,
     /// Segments.
@@ -218,7 +227,7 @@ pub struct Plan {
     pub warm_start: WarmStart,
     /// Final status: the last solve's, or [`PlanStatus::Unsafe`].
     pub status: PlanStatus,
-    /// SQP iterations, summed over every solve of the plan: the earlier stages (failed ones
+    /// Solver iterations (SQP or interior-point), summed over every solve of the plan: the earlier stages (failed ones
     /// included) and all rounds.
     pub iterations: usize,
     /// The part of `iterations` spent before the first round on the plan's mesh: the coarse
@@ -315,10 +324,7 @@ pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
     // path; then the rest goes to a plan from the spline guess (a path around the inflated
     // obstacles). Measured on the 40 fields of tests/safety.rs: without the early end, 17 of
     // the 80 plans from the linear guess ran 10-22 s, most of it before the fallback.
-    let limit = opts
-        .sqp
-        .as_ref()
-        .map_or_else(|| sqp_settings_from(sc).time_limit, |s| s.time_limit);
+    let limit = plan_time_limit(sc, opts);
     let first = plan_rounds(sc, opts, SAFE_ROUNDS_MAX, Some(t_start + limit / 2), true)?;
     if first.status.is_success() {
         return Ok(first);

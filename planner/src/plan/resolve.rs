@@ -1,14 +1,15 @@
-//! A plan's options resolved against its scenario: objective, formulation, mesh, SQP
-//! settings, the clearance reserved for the vehicle, and the initial guess built.
+//! A plan's options resolved against its scenario: objective, formulation, mesh, solver and
+//! its settings, the clearance reserved for the vehicle, and the initial guess built.
 
 use std::time::Duration;
 
-use model::{Formulation, Scenario};
+use model::{Formulation, Scenario, SolverKind};
 
 use super::{GuessChoice, PlanOptions};
 use crate::error::PlannerError;
 use crate::gpm::Mesh;
 use crate::guess::{self, Guess};
+use crate::ipm::IpmSettings;
 use crate::sqp::{InertiaTest, SqpSettings, TerminationSettings};
 
 /// The SQP settings of a scenario: its `[planner]` limits and tolerance over the solver's
@@ -23,6 +24,39 @@ pub fn sqp_settings_from(sc: &Scenario) -> SqpSettings {
             ..Default::default()
         },
         ..Default::default()
+    }
+}
+
+/// The interior-point settings of a scenario: its `[planner]` iteration limit, time limit
+/// and tolerance over the solver's defaults (what [`plan`](super::plan()) uses with
+/// `planner.solver = "ipm"` or [`PlanOptions::solver`] `Some(SolverKind::Ipm)`). The
+/// acceptable level is the default one, or `planner.tol` where that is looser (the solver
+/// requires `acceptable_tol >= tol`; a scenario's `tol` may be up to 1).
+pub fn ipm_settings_from(sc: &Scenario) -> IpmSettings {
+    let d = IpmSettings::default();
+    IpmSettings {
+        max_iter: sc.planner.max_iter,
+        time_limit: Duration::from_secs_f64(sc.planner.time_limit_s),
+        tol: sc.planner.tol,
+        acceptable_tol: d.acceptable_tol.max(sc.planner.tol),
+        ..d
+    }
+}
+
+/// The solver `opts` choose, or the scenario's `planner.solver`.
+pub(super) fn solver_choice(sc: &Scenario, opts: &PlanOptions) -> SolverKind {
+    opts.solver.unwrap_or(sc.planner.solver)
+}
+
+/// The time limit of a whole plan: its solver's (the SQP's from [`PlanOptions::sqp`] where
+/// given, else `planner.time_limit_s`).
+pub(super) fn plan_time_limit(sc: &Scenario, opts: &PlanOptions) -> Duration {
+    match solver_choice(sc, opts) {
+        SolverKind::Sqp => opts
+            .sqp
+            .as_ref()
+            .map_or_else(|| sqp_settings_from(sc).time_limit, |s| s.time_limit),
+        SolverKind::Ipm => ipm_settings_from(sc).time_limit,
     }
 }
 
@@ -47,7 +81,11 @@ pub(super) struct Resolved<'a> {
     pub(super) formulation: Formulation,
     pub(super) nodes: usize,
     pub(super) mesh: Mesh,
+    pub(super) solver: SolverKind,
     pub(super) settings: SqpSettings,
+    pub(super) ipm_settings: IpmSettings,
+    /// The time limit of the whole plan ([`plan_time_limit`]).
+    pub(super) time_limit: Duration,
     pub(super) vehicle_radius: f64,
     pub(super) margin: f64,
     pub(super) clearance: f64,
@@ -112,6 +150,9 @@ pub(super) fn resolve<'a>(
             InertiaTest::PositiveDefinite
         };
     }
+    let solver = solver_choice(sc, opts);
+    let ipm_settings = ipm_settings_from(sc);
+    let time_limit = plan_time_limit(sc, opts);
     let (vehicle_radius, margin) = match formulation {
         Formulation::Safe => (sc.hull.circumradius_m(), sc.planner.margin_m),
         Formulation::Paper => (0.0, 0.0),
@@ -130,7 +171,10 @@ pub(super) fn resolve<'a>(
         formulation,
         nodes,
         mesh,
+        solver,
         settings,
+        ipm_settings,
+        time_limit,
         vehicle_radius,
         margin,
         clearance,

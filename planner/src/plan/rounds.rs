@@ -6,11 +6,12 @@
 
 use std::time::{Duration, Instant};
 
-use model::{Formulation, Scenario};
+use model::{Formulation, Scenario, SolverKind};
 
 use super::clearance::{Clearances, min_path_clearance, new_path_points, proved_clear, scan_path};
 use super::resolve::{Resolved, resolve};
 use super::setup::transcribe;
+use super::solve::solve_nlp;
 use super::stages::{Start, earlier_stage};
 use super::{Plan, PlanOptions, PlanStatus, SafeRound, WarmStart};
 use crate::clearance::PathScan;
@@ -18,7 +19,7 @@ use crate::error::PlannerError;
 use crate::gpm::{AuvDynamics, ContinuousSolution, GpmTranscription, PathPoint};
 use crate::guess::Guess;
 use crate::nlp::Nlp;
-use crate::sqp::{self, SqpResult, SqpSettings};
+use crate::sqp::SqpResult;
 
 /// Solves of the safe formulation's loop in a plan, the first included.
 pub const SAFE_ROUNDS_MAX: usize = 6;
@@ -37,7 +38,7 @@ pub(super) fn plan_rounds(
 ) -> Result<Plan, PlannerError> {
     let t_start = Instant::now();
     let r = resolve(sc, opts)?;
-    let deadline = deadline.unwrap_or(t_start + r.settings.time_limit);
+    let deadline = deadline.unwrap_or(t_start + r.time_limit);
     let (g, warm_start, earlier_iterations) =
         match earlier_stage(sc, opts, &r, deadline, need_clear_coarse)? {
             Start::From(g, warm_start, iterations) => (g, warm_start, iterations),
@@ -76,6 +77,7 @@ pub(super) fn plan_rounds(
                 weights: r.w,
                 guess: g.label.clone(),
                 formulation: r.formulation,
+                solver: r.solver,
                 nodes: r.nodes,
                 segments: r.mesh.segments(),
                 warm_start,
@@ -135,13 +137,18 @@ fn solve_round(
         (w.y_eq.as_slice(), w.y_ineq.as_slice())
     });
     // the rest of the plan's time (at least a millisecond: the solver then stops at once)
-    let round_settings = SqpSettings {
-        time_limit: deadline
-            .saturating_duration_since(Instant::now())
-            .max(Duration::from_millis(1)),
-        ..r.settings.clone()
-    };
-    let res = sqp::solve_warm(&tr, &z0, y0, &round_settings)?;
+    let time_limit = deadline
+        .saturating_duration_since(Instant::now())
+        .max(Duration::from_millis(1));
+    let res = solve_nlp(
+        r.solver,
+        &tr,
+        &z0,
+        y0,
+        &r.settings,
+        &r.ipm_settings,
+        time_limit,
+    )?;
     let values = tr.unpack(&res.z);
     let sol = ContinuousSolution::new(&values)
         .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
@@ -162,6 +169,7 @@ struct PlanHeader {
     weights: (f64, f64),
     guess: String,
     formulation: Formulation,
+    solver: SolverKind,
     nodes: usize,
     segments: usize,
     warm_start: WarmStart,
@@ -187,6 +195,7 @@ fn finish_plan(sc: &Scenario, round: Round, h: PlanHeader, rounds: Vec<SafeRound
         weights: h.weights,
         guess: h.guess,
         formulation: h.formulation,
+        solver: h.solver,
         nodes: h.nodes,
         segments: h.segments,
         warm_start: h.warm_start,

@@ -3,7 +3,7 @@
 //! from a guess or taken from a warm start. [`transcribe`] is the one place that builds it:
 //! for [`plan_setup`], [`initial_node_values`] and every round of every stage.
 
-use model::{DragForm, Ellipse, Formulation, Scenario, Trajectory};
+use model::{DragForm, Ellipse, Formulation, Scenario, SolverKind, Trajectory};
 
 use super::resolve::{Resolved, planning_thrust_bounds, resolve};
 use super::{PlanOptions, node_rows};
@@ -12,6 +12,7 @@ use crate::gpm::{
     AuvDynamics, ContinuousSolution, FinalTime, GpmTranscription, NodeValues, OcpProblem, PathPoint,
 };
 use crate::guess::Guess;
+use crate::ipm::IpmSettings;
 use crate::sqp::SqpSettings;
 
 /// The transcription of a solve of the plan `r` and its initial point (scaled decision
@@ -48,11 +49,14 @@ pub(super) fn transcribe(
     Ok((tr, z0))
 }
 
-/// What [`plan`] hands the SQP solver for its first full solve, for benchmarks and tests
-/// that time the parts of a plan (`planner/benches/parts.rs`): the transcription with the
+/// What [`plan`] hands its solver for its first full solve, for benchmarks and tests that
+/// time the parts of a plan (`planner/benches/parts.rs`): the transcription with the
 /// obstacles inflated by the formulation's clearance, the initial point packed from the
-/// initial guess, and the SQP settings. The coarse warm start (objectives with w2 > 0) is
-/// not run: `z0` comes from the guess itself.
+/// initial guess, the solver and the settings of both solvers ([`solve_nlp`] takes them
+/// all). The coarse warm start (objectives with w2 > 0) is not run: `z0` comes from the
+/// guess itself.
+///
+/// [`solve_nlp`]: super::solve_nlp
 ///
 /// [`plan`]: super::plan()
 #[derive(Debug, Clone)]
@@ -61,8 +65,12 @@ pub struct PlanSetup {
     pub transcription: GpmTranscription<AuvDynamics>,
     /// The initial point (scaled decision vector).
     pub z0: Vec<f64>,
+    /// The solver of the plan.
+    pub solver: SolverKind,
     /// The SQP settings of the plan.
     pub settings: SqpSettings,
+    /// The interior-point settings of the plan.
+    pub ipm_settings: IpmSettings,
 }
 
 /// The [`PlanSetup`] of a plan with these options.
@@ -77,7 +85,9 @@ pub fn plan_setup(sc: &Scenario, opts: &PlanOptions) -> Result<PlanSetup, Planne
     Ok(PlanSetup {
         transcription,
         z0,
+        solver: r.solver,
         settings: r.settings,
+        ipm_settings: r.ipm_settings,
     })
 }
 
@@ -201,8 +211,18 @@ mod tests {
     fn plan_setup_is_what_plan_solves() {
         let (sc, opts) = min_time_10();
         let s = plan_setup(&sc, &opts).expect("setup");
-        let res = sqp::solve(&s.transcription, &s.z0, &s.settings).expect("solve");
+        let res = crate::plan::solve_nlp(
+            s.solver,
+            &s.transcription,
+            &s.z0,
+            None,
+            &s.settings,
+            &s.ipm_settings,
+            s.settings.time_limit,
+        )
+        .expect("solve");
         let p = plan(&sc, &opts).expect("plan");
+        assert_eq!(p.solver, SolverKind::Sqp);
         assert_eq!(PlanStatus::Solver(res.status), p.status);
         assert_eq!(res.stats.n_iter, p.stats.n_iter);
         assert_eq!(res.stats.n_qp, p.stats.n_qp);
