@@ -9,7 +9,7 @@ use crate::{
 
 /// The exact header of bench.csv.
 const BENCH_CSV_HEADER: &str = "sweep,scenario,obstacles,nodes,segments,objective,guess,\
-formulation,runs,failed,status,solve_time_median_s,solve_time_min_s,solve_time_max_s,\
+formulation,solver,runs,failed,status,solve_time_median_s,solve_time_min_s,solve_time_max_s,\
 sqp_iterations,last_solve_sqp_iterations,qp_solves,qp_ip_iterations,qp_by_active_set,\
 active_set_factorizations,active_set_updates,pd_tests,deriv_time_s,qp_setup_time_s,qp_solve_time_s,line_search_time_s,\
 other_sqp_time_s,outside_sqp_time_s,tf_s,cost";
@@ -76,6 +76,7 @@ fn bench_writes_markdown_and_csv_tables() {
         assert_eq!(row["objective"], "joint");
         assert_eq!(row["guess"], "spline");
         assert_eq!(row["formulation"], "paper");
+        assert_eq!(row["solver"], "sqp");
         assert_eq!(row["runs"], "1");
         assert_eq!(row["failed"], "0");
         assert!(is_success(&row["status"]), "{row:?}");
@@ -205,6 +206,7 @@ fn bench_fails_with_3_when_a_plan_does_not_converge_and_still_writes_the_tables(
     }
     let md = std::fs::read_to_string(out.join("bench.md")).expect("bench.md");
     assert!(md.contains("| **max_iterations** |"), "{md}");
+    assert!(md.contains("solver sqp, formulation paper"), "{md}");
     assert!(md.contains("SQP max_iter 1"), "{md}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -221,6 +223,7 @@ fn bench_rejects_bad_arguments_with_2_naming_the_option() {
         (&["--guesses", "straight"][..], "--guesses"),
         (&["--repeats", "0"][..], "--repeats"),
         (&["--max-iter", "0"][..], "--max-iter"),
+        (&["--solver", "bogus"][..], "--solver <SOLVER>"),
     ] {
         let (code, stdout, stderr) = tiny_bench(&out, extra);
         assert_eq!(code, Some(2), "{extra:?}: {stdout}{stderr}");
@@ -246,6 +249,7 @@ fn bench_help_lists_the_sweep_options() {
         "--guesses",
         "--objectives",
         "--formulation",
+        "--solver",
         "--segments",
         "--repeats",
         "--max-iter",

@@ -145,12 +145,12 @@ pub fn paper_variant(nodes: usize, extra: &str) -> String {
 pub const TRAJECTORY_HEADER: &str = "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_n,tv_n,tr_nm";
 
 /// The exact header of `auv plan`'s summary.csv.
-pub const PLAN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,nodes,segments,\
+pub const PLAN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,solver,nodes,segments,\
 warm_start,warm_start_nodes,status,iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\
 min_clearance_path_m,max_violation";
 
 /// The exact header of `auv run`'s and `auv paper`'s summary.csv.
-pub const RUN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,nodes,segments,\
+pub const RUN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,solver,nodes,segments,\
 warm_start,warm_start_nodes,status,iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\
 min_clearance_path_m,max_violation,tracker,terminal_pos_err_m,terminal_heading_err_rad,\
 rms_cross_track_m,max_cross_track_m,min_clearance_sim_m,collisions,energy_used";

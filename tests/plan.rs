@@ -82,6 +82,8 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
         ("objective", "min-time"),
         ("guess", "spline"),
         ("formulation", "paper"),
+        // the default solver: paper.toml sets no planner.solver, no --solver given
+        ("solver", "sqp"),
         ("nodes", "10"),
         // the automatic mesh: one segment below 20 points
         ("segments", "1"),
@@ -297,6 +299,10 @@ fn bad_plan_input_exits_2_naming_the_culprit_and_writes_nothing() {
             vec!["--formulation", "exact"],
         ),
         (
+            vec!["--solver", "bogus"],
+            vec!["--solver", "bogus", "[possible values: sqp, ipm]"],
+        ),
+        (
             vec!["--guess", &missing_guess],
             vec![&missing_guess, "cannot read"],
         ),
@@ -357,6 +363,7 @@ fn plan_help_documents_outputs_and_default_directory() {
         "--guess <linear|spline|FILE.csv>",
         "--nodes <N>",
         "--formulation <FORMULATION>",
+        "--solver <SOLVER>",
         "--out <DIR>",
         "reports/plan/<scenario>/<objective>",
         "plan.csv",

@@ -1,7 +1,7 @@
 //! The configurations of a run: every sweep point × objective × guess, checked and generated
 //! before anything is planned.
 
-use model::{Formulation, GuessKind, Scenario};
+use model::{Formulation, GuessKind, Scenario, SolverKind};
 use planner::{GuessChoice, PlanOptions};
 
 use super::obstacles;
@@ -23,6 +23,8 @@ pub struct Case {
     pub guess: GuessKind,
     /// Obstacle formulation.
     pub formulation: Formulation,
+    /// NLP solver (the same for the whole run).
+    pub solver: SolverKind,
     /// The options passed to the planner.
     pub options: PlanOptions,
 }
@@ -162,7 +164,13 @@ fn scenarios(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<(Sweep, S
 }
 
 /// The planner's options of one configuration.
-fn options(objective: &str, guess: GuessKind, nodes: usize, s: &BenchSettings) -> PlanOptions {
+fn options(
+    objective: &str,
+    guess: GuessKind,
+    nodes: usize,
+    solver: SolverKind,
+    s: &BenchSettings,
+) -> PlanOptions {
     PlanOptions {
         objective: Some(objective.to_string()),
         guess: Some(match guess {
@@ -172,13 +180,15 @@ fn options(objective: &str, guess: GuessKind, nodes: usize, s: &BenchSettings) -
         nodes: Some(nodes),
         segments: (s.segments > 0).then_some(s.segments),
         formulation: Some(s.formulation),
+        solver: Some(solver),
         ..Default::default()
     }
 }
 
 /// The configurations of a run, in run order: the node sweep (N × objective × guess), then
-/// the obstacle sweep (count × objective × guess). Every argument is checked and every
-/// scenario generated here, before anything is planned.
+/// the obstacle sweep (count × objective × guess), all with one solver (`s.solver`, else
+/// the base scenario's). Every argument is checked and every scenario generated here,
+/// before anything is planned.
 ///
 /// # Errors
 /// Invalid input naming the option: an empty run, a repeated list entry, a node count out
@@ -188,6 +198,7 @@ fn options(objective: &str, guess: GuessKind, nodes: usize, s: &BenchSettings) -
 pub fn cases(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<Case>> {
     check(s)?;
     let objectives = objectives(base, s)?;
+    let solver = s.solver.unwrap_or(base.planner.solver);
     let mut base = base.clone();
     if let Some(m) = s.max_iter {
         base.planner.max_iter = m;
@@ -203,7 +214,8 @@ pub fn cases(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<Case>> {
                     objective: objective.clone(),
                     guess,
                     formulation: s.formulation,
-                    options: options(objective, guess, nodes, s),
+                    solver,
+                    options: options(objective, guess, nodes, solver, s),
                 });
             }
         }
@@ -238,6 +250,20 @@ mod tests {
         assert!(
             cs.iter()
                 .all(|c| c.options.formulation == Some(Formulation::Paper))
+        );
+        // one solver for the whole run: the scenario's, or the one asked for
+        assert!(
+            cs.iter()
+                .all(|c| c.solver == SolverKind::Sqp && c.options.solver == Some(SolverKind::Sqp))
+        );
+        let ipm = BenchSettings {
+            solver: Some(SolverKind::Ipm),
+            ..settings
+        };
+        let cs = cases(&Scenario::paper(), &ipm).expect("cases");
+        assert!(
+            cs.iter()
+                .all(|c| c.solver == SolverKind::Ipm && c.options.solver == Some(SolverKind::Ipm))
         );
     }
 

@@ -32,7 +32,7 @@ fn split(row: &Row, k: usize) -> String {
 }
 
 /// The columns of `bench.csv`.
-pub const COLUMNS: [Column<Row>; 30] = [
+pub const COLUMNS: [Column<Row>; 31] = [
     Column {
         name: "sweep",
         unit: "",
@@ -80,6 +80,13 @@ pub const COLUMNS: [Column<Row>; 30] = [
         unit: "",
         doc: "obstacle formulation, `paper` or `safe`",
         cell: |r| r.case.formulation.as_str().to_string(),
+    },
+    Column {
+        name: "solver",
+        unit: "",
+        doc: "NLP solver of every plan of the run, `sqp` or `ipm` (`--solver`, else the base \
+              scenario's `planner.solver`)",
+        cell: |r| r.case.solver.as_str().to_string(),
     },
     Column {
         name: "runs",

@@ -352,9 +352,11 @@ pub fn tables(rows: &[Row], settings: &BenchSettings) -> String {
 
 /// The planner settings line of the header.
 fn planner_line(settings: &BenchSettings, base: &Scenario) -> String {
+    let solver = settings.solver.unwrap_or(base.planner.solver);
     format!(
-        "- planner: formulation {}, segments {}, SQP max_iter {}, time limit {} s per solve, \
-         tol {:e}, coarse_nodes {}, intermediate_nodes {}; {} run(s) per configuration",
+        "- planner: solver {}, formulation {}, segments {}, {} max_iter {}, time limit {} s per \
+         solve, tol {:e}, coarse_nodes {}, intermediate_nodes {}; {} run(s) per configuration",
+        solver.as_str(),
         settings.formulation.as_str(),
         if settings.segments > 0 {
             settings.segments.to_string()
@@ -363,6 +365,7 @@ fn planner_line(settings: &BenchSettings, base: &Scenario) -> String {
         } else {
             "automatic (K = N/10 rounded down; N/5 from N = 80)".to_string()
         },
+        solver.as_str().to_uppercase(),
         settings.max_iter.unwrap_or(base.planner.max_iter),
         base.planner.time_limit_s,
         base.planner.tol,

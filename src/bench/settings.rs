@@ -1,6 +1,6 @@
 //! What a benchmark runs: the sweeps and their settings.
 
-use model::{Formulation, GuessKind};
+use model::{Formulation, GuessKind, SolverKind};
 
 /// Which sweep a configuration belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,6 +38,8 @@ pub struct BenchSettings {
     pub objectives: Vec<String>,
     /// Obstacle formulation of every plan.
     pub formulation: Formulation,
+    /// NLP solver of every plan; `None` takes the base scenario's `planner.solver`.
+    pub solver: Option<SolverKind>,
     /// LG segments K; 0 takes the scenario's `planner.segments` (0 there: automatic).
     pub segments: usize,
     /// Plans per configuration (≥ 1).
@@ -64,7 +66,7 @@ impl BenchSettings {
 impl Default for BenchSettings {
     /// The full default sweep: N = 10, 20, 30, 50, 80, 120, 200; 4, 8, 16, 32, 64 obstacles
     /// at N = 30, seed 1; both guesses, every objective, the paper formulation, automatic
-    /// segments, 5 repeats, the scenario's iteration limit.
+    /// segments, 5 repeats, the scenario's solver and iteration limit.
     fn default() -> Self {
         Self {
             nodes: Self::DEFAULT_NODES.to_vec(),
@@ -74,6 +76,7 @@ impl Default for BenchSettings {
             guesses: vec![GuessKind::Linear, GuessKind::Spline],
             objectives: Vec::new(),
             formulation: Formulation::Paper,
+            solver: None,
             segments: 0,
             repeats: Self::DEFAULT_REPEATS,
             max_iter: None,

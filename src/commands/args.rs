@@ -1,9 +1,9 @@
-//! Command-line pieces shared by `plan`, `run` and `paper`.
+//! Command-line pieces shared by `plan`, `run`, `paper` and `bench`.
 
 use std::path::{Path, PathBuf};
 
 use auv::error::invalid_input;
-use model::{Formulation, Scenario};
+use model::{Formulation, Scenario, SolverKind};
 use planner::GuessChoice;
 
 /// `--formulation` values.
@@ -20,6 +20,24 @@ impl From<FormulationArg> for Formulation {
         match f {
             FormulationArg::Paper => Formulation::Paper,
             FormulationArg::Safe => Formulation::Safe,
+        }
+    }
+}
+
+/// `--solver` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverArg {
+    /// Sequential quadratic programming with Clarabel QPs.
+    Sqp,
+    /// The primal-dual interior-point method (not built yet: a plan with it fails).
+    Ipm,
+}
+
+impl From<SolverArg> for SolverKind {
+    fn from(s: SolverArg) -> Self {
+        match s {
+            SolverArg::Sqp => SolverKind::Sqp,
+            SolverArg::Ipm => SolverKind::Ipm,
         }
     }
 }

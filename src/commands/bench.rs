@@ -11,7 +11,7 @@ use auv::error::invalid_input;
 use auv::{output, table};
 use model::{GuessKind, Scenario};
 
-use super::args::{self, FormulationArg};
+use super::args::{self, FormulationArg, SolverArg};
 use crate::exit::{self, Status};
 
 /// `--guesses` values.
@@ -122,6 +122,11 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "paper")]
     pub formulation: FormulationArg,
 
+    /// NLP solver of every plan of the run [default: the base scenario's
+    /// planner.solver, sqp unless it says otherwise].
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
+
     /// LG segments K, with N/K >= 2 for every N (sizes differ by at most one); 0 = the
     /// scenario's choice (automatic: K = N/10 rounded down below N = 80, N/5 from 80 on).
     #[arg(long, value_name = "K", default_value_t = 0)]
@@ -213,6 +218,7 @@ impl Args {
             guesses: self.guesses.iter().map(|&g| g.into()).collect(),
             objectives: self.objectives.clone().unwrap_or_default(),
             formulation: self.formulation.into(),
+            solver: self.solver.map(Into::into),
             segments: usize::from(self.segments),
             repeats: match self.repeats {
                 Some(r) => usize::from(r),

@@ -16,7 +16,7 @@ use crate::exit::{self, Status};
         Each file is read, parsed and checked (unknown or missing keys, array lengths, finite \
         numbers, bounds, obstacles, objectives, start and goal clear of obstacles). For every \
         valid file a short summary is printed on stdout: area, obstacles, objectives with \
-        their weights, nodes, the straight start-goal distance and which obstacles block the \
+        their weights, nodes, mesh, solver, the straight start-goal distance and which obstacles block the \
         straight line. Every invalid file is reported on stderr as\n\n    \
         error: <file>: <field>: <reason>\n\n\
         and checking goes on with the next file.",
@@ -135,6 +135,18 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
         Err(e) => e.to_string(),
     };
     row(out, "mesh", mesh)?;
+    let p = &sc.planner;
+    row(
+        out,
+        "solver",
+        format_args!(
+            "{} (max_iter {}, time limit {} s, tol {:e})",
+            p.solver.as_str(),
+            p.max_iter,
+            p.time_limit_s,
+            p.tol
+        ),
+    )?;
     row(
         out,
         "straight line",
@@ -259,6 +271,13 @@ mod tests {
             s.contains("mesh:            5 segments of 10 LG points\n"),
             "{s}"
         );
+        assert!(
+            s.contains("solver:          sqp (max_iter 300, time limit 20 s, tol 1e-7)\n"),
+            "{s}"
+        );
+        let mut ipm = Scenario::paper();
+        ipm.planner.solver = model::SolverKind::Ipm;
+        assert!(summary(&ipm).contains("solver:          ipm (max_iter 300"));
     }
 
     #[test]

@@ -8,7 +8,7 @@ use auv::report::{summary, trajectory};
 use auv::{output, pipeline, report, table};
 use planner::PlanOptions;
 
-use super::args::{self, FormulationArg};
+use super::args::{self, FormulationArg, SolverArg};
 use crate::exit::{self, Status};
 
 /// Arguments of `auv plan`.
@@ -66,6 +66,11 @@ pub struct Args {
     /// Obstacle formulation (default: the scenario's `planner.formulation`).
     #[arg(long, value_enum)]
     pub formulation: Option<FormulationArg>,
+
+    /// NLP solver of every solve of the plan (default: the scenario's `planner.solver`,
+    /// sqp unless it says otherwise).
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
 
     /// Write the initial guess at the transcription's nodes to this CSV (columns and rows
     /// as plan.csv: start, every LG point, goal) instead of planning: the point the solve
@@ -171,6 +176,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         coarse_nodes: a.coarse_nodes,
         intermediate_nodes: a.intermediate_nodes,
         formulation: a.formulation.map(Into::into),
+        solver: a.solver.map(Into::into),
         ..Default::default()
     };
     if let Some(file) = &a.guess_out {

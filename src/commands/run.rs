@@ -14,7 +14,7 @@ use auv::table;
 use model::Scenario;
 use planner::PlanOptions;
 
-use super::args;
+use super::args::{self, SolverArg};
 use crate::exit::{self, Status};
 
 /// Arguments of `auv run`.
@@ -40,6 +40,11 @@ pub struct Args {
     /// plan.csv (default: each scenario's `initial_guess`).
     #[arg(long, value_name = "linear|spline|FILE.csv")]
     pub guess: Option<String>,
+
+    /// NLP solver of every plan (default: each scenario's `planner.solver`, sqp unless it
+    /// says otherwise).
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
 
     /// Output directory [default: reports/run].
     #[arg(long, value_name = "DIR", default_value = "reports/run")]
@@ -144,6 +149,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         let opts = PlanOptions {
             objective: Some(objective.clone()),
             guess: guess.clone(),
+            solver: a.solver.map(Into::into),
             ..Default::default()
         };
         let case = pipeline::run_case(sc, &opts, &mut |stage| progress.stage(&name, stage))?;

@@ -130,11 +130,12 @@ pub fn plan_text(plan: &Plan) -> String {
     ];
     let _ = writeln!(
         s,
-        "{} / {}: guess {}, formulation {}, {} nodes in {} segment{}",
+        "{} / {}: guess {}, formulation {}, solver {}, {} nodes in {} segment{}",
         plan.scenario,
         plan.objective,
         plan.guess,
         plan.formulation.as_str(),
+        plan.solver.as_str(),
         plan.nodes,
         plan.segments,
         if plan.segments == 1 { "" } else { "s" }

@@ -54,7 +54,7 @@ impl<'a> SummaryRow<'a> {
 }
 
 /// The columns of a plan, the whole of `auv plan`'s summary.
-pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 18] {
+pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 19] {
     [
         Column {
             name: "scenario",
@@ -81,6 +81,14 @@ pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 18] {
             doc: "obstacle formulation: `safe` (hull kept clear on the continuous path) or \
                   `paper` (point vehicle, obstacles at the nodes only)",
             cell: |r| r.plan.formulation.as_str().to_string(),
+        },
+        Column {
+            name: "solver",
+            unit: "",
+            doc: "NLP solver of every solve of the plan: `sqp` (sequential quadratic \
+                  programming) or `ipm` (interior point); `--solver`, else the scenario's \
+                  `planner.solver`",
+            cell: |r| r.plan.solver.as_str().to_string(),
         },
         Column {
             name: "nodes",
