@@ -14,6 +14,7 @@ mod plan;
 mod plan_mesh;
 mod run;
 mod scenarios;
+mod solver;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
