@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Side-by-side comparison of the planner's SQP with IPOPT on the same GPM NLP.
+"""Side-by-side comparison of the planner's solver with IPOPT on the same GPM NLP.
 
 A development script (never needed by the tests or CI); see bench/README.md.
 
@@ -11,7 +11,8 @@ For every (objective, guess, N, K) it
      in CasADi: the same variables, the same scaling, the same constraints, the same cost,
      and solves it with IPOPT (exact Hessian, MUMPS, tol 1e-8) from that point,
   3. runs `auv plan SCEN --guess FILE ...` from the very same point (first: with K = 0 its
-     summary.csv gives the planner's automatic segment count, which step 2 uses),
+     summary.csv gives the planner's automatic segment count, which step 2 uses), with the
+     planner's NLP solver `--solver sqp|ipm` (default: the scenario's `planner.solver`),
 repeats both R times and writes a markdown table of medians; and where the planner's default
 path from the named guess runs an earlier stage (summary.csv's warm_start), that path too.
 
@@ -70,8 +71,8 @@ VEHICLE_DEFAULTS = dict(
     Nr=-50.0, Xuu=-100.0, Yvv=-200.0, Nrr=-100.0,
 )
 PLANNER_DEFAULTS = dict(
-    formulation="safe", margin_m=0.05, max_iter=300,
-    time_limit_s=60.0, tol=1e-7, tf_bounds_s=[1.0, 10000.0], drag_eps=0.0,
+    formulation="safe", solver="sqp", margin_m=0.05, max_iter=300,
+    time_limit_s=20.0, tol=1e-7, tf_bounds_s=[1.0, 10000.0], drag_eps=0.0,
     guess_speed_mps=0.5,
 )
 HULL_DEFAULTS = dict(length_m=1.0, width_m=0.4)
@@ -550,13 +551,19 @@ class OurRun:
     segments: int
     warm_start: str
     warm_start_nodes: str
+    # the NLP solver that planned (summary.csv's `solver`; "?" from a binary without it)
+    solver: str
 
 
-def run_ours(auv, scen, objective, guess, nodes, segments, formulation, out: Path):
+def run_ours(auv, scen, objective, guess, nodes, segments, formulation, solver, out: Path):
+    """`auv plan` from `guess`; `solver` is passed as `--solver` unless None (then the
+    scenario's `planner.solver` plans)."""
     cmd = [
         "plan", str(scen), "--objective", objective, "--guess", str(guess), "--nodes",
         str(nodes), "--segments", str(segments), "--formulation", formulation, "--out", str(out),
     ]
+    if solver is not None:
+        cmd += ["--solver", solver]
     p = run_auv(auv, cmd)
     if p.returncode not in (0, 3):
         sys.exit(f"auv {' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}{p.stderr}")
@@ -572,6 +579,7 @@ def run_ours(auv, scen, objective, guess, nodes, segments, formulation, out: Pat
         segments=int(row["segments"]),
         warm_start=row["warm_start"],
         warm_start_nodes=row["warm_start_nodes"],
+        solver=row.get("solver", "?"),
     )
 
 
@@ -619,6 +627,9 @@ def main(argv=None) -> int:
     ap.add_argument("--formulation", default="paper", choices=["paper", "safe"],
                     help="paper: obstacles as given; safe: inflated by hull circumradius + margin, "
                     "one IPOPT solve (ours may re-inflate and re-solve) (default %(default)s)")
+    ap.add_argument("--solver", choices=["sqp", "ipm"], default=None,
+                    help="the planner's NLP solver, passed to every `auv plan` of ours as --solver "
+                    "(default: the scenario's planner.solver, sqp unless it sets one)")
     ap.add_argument("--repeats", type=int, default=5, help="solves per case, both solvers (default %(default)s)")
     ap.add_argument("--auv", type=Path, default=default_auv(), help="release binary (default $CARGO_TARGET_DIR/release/auv or target/release/auv)")
     ap.add_argument("--out", type=Path, default=REPO / "bench" / "results.md", help="markdown report (default bench/results.md)")
@@ -648,6 +659,8 @@ def main(argv=None) -> int:
     nodes_list = [int(s) for s in a.nodes.split(",") if s]
     seg_list = [int(s) for s in a.segments.split(",") if s]
     obstacles, clearance = formulation_obstacles(sc, a.formulation)
+    # the solver ours runs: the flag, else the scenario's (checked against summary.csv)
+    solver = a.solver or sc.planner["solver"]
     load_start = load_average()
     tmp = Path(tempfile.mkdtemp(prefix="ipopt-compare-"))
     rows, coarse_rows, checks = [], [], []
@@ -669,9 +682,13 @@ def main(argv=None) -> int:
                     ours = []
                     if not a.no_ours:
                         ours = [
-                            run_ours(a.auv, scen, objective, gfile, N, K0, a.formulation, tmp / f"ours-{tag}-{r}")
+                            run_ours(a.auv, scen, objective, gfile, N, K0, a.formulation, a.solver,
+                                     tmp / f"ours-{tag}-{r}")
                             for r in range(a.repeats)
                         ]
+                    wrong = sorted({r.solver for r in ours} - {solver, "?"})
+                    if wrong:
+                        sys.exit(f"{tag}: our runs used the solver {', '.join(wrong)}, not {solver}")
                     K = ours[0].segments if ours else K0
                     if any(r.segments != K for r in ours):
                         sys.exit(f"{tag}: our runs used different segment counts")
@@ -695,12 +712,12 @@ def main(argv=None) -> int:
                     # mesh sequence's plan), which the exported guess's run above skips
                     if a.no_ours or a.no_coarse_rows or guess not in ("linear", "spline"):
                         continue
-                    first = run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
+                    first = run_ours(a.auv, scen, objective, guess, N, K, a.formulation, a.solver,
                                      tmp / f"default-{tag}-0")
                     if first.warm_start == "none":
                         continue
                     oc = [first] + [
-                        run_ours(a.auv, scen, objective, guess, N, K, a.formulation,
+                        run_ours(a.auv, scen, objective, guess, N, K, a.formulation, a.solver,
                                  tmp / f"default-{tag}-{r}")
                         for r in range(1, a.repeats)
                     ]
@@ -717,7 +734,7 @@ def main(argv=None) -> int:
     else:
         shutil.rmtree(tmp, ignore_errors=True)
     cmd = "OPENBLAS_NUM_THREADS=1 python3 " + " ".join(shlex.quote(x) for x in [sys.argv[0], *(argv if argv is not None else sys.argv[1:])])
-    text = report(sc.name, a, rows, coarse_rows, checks, cmd, clearance, load_start)
+    text = report(sc.name, a, solver, rows, coarse_rows, checks, cmd, clearance, load_start)
     a.out.parent.mkdir(parents=True, exist_ok=True)
     if a.append and a.out.exists():
         text = a.out.read_text() + "\n---\n\n" + text
@@ -799,7 +816,7 @@ def summary_line(name, row) -> str:
     s = (f"{name} {row['objective']} {row['guess']} N={row['N']} K={row['K']}: IPOPT "
          f"{median([r.wall_s for r in ip]):.3f} s {ip[0].iters} it tf {ip[0].tf:.4f} J {ip[0].J:.4f} {ip[0].status}")
     if ours:
-        s += (f" | ours {median([r.wall_s for r in ours]):.3f} s {ours[0].iters} it tf {ours[0].tf:.4f} "
+        s += (f" | ours ({ours[0].solver}) {median([r.wall_s for r in ours]):.3f} s {ours[0].iters} it tf {ours[0].tf:.4f} "
               f"J {ours[0].J:.4f} {ours[0].status}")
     return s
 
@@ -822,16 +839,22 @@ def load_average() -> str:
         return "?"
 
 
-def report(name, a, rows, coarse_rows, checks, cmd, clearance, load_start) -> str:
+SOLVER_NAMES = {"sqp": "SQP", "ipm": "interior-point method"}
+
+
+def report(name, a, solver, rows, coarse_rows, checks, cmd, clearance, load_start) -> str:
     now = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    where = "--solver" if a.solver else "the scenario's planner.solver"
     out = [
-        f"# IPOPT vs the planner's SQP on the same GPM NLP ({name})",
+        f"# IPOPT vs the planner's {SOLVER_NAMES.get(solver, solver)} on the same GPM NLP ({name})",
         "",
         f"- date: {now}",
         f"- machine: {machine()}; load average (1 / 5 / 15 min) {load_start} at the start, "
         f"{load_average()} at the end (the run itself keeps one core busy)",
         f"- commit: {git_commit()}; CasADi {ca.__version__}, IPOPT via CasADi (MUMPS, exact Hessian), "
         f"tol {a.tol:g}, obstacle form `{a.obstacle_form}`, scaling `{a.scaling}`, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}",
+        f"- ours: `auv plan` with solver `{solver}` ({where}; the `solver` column of its "
+        "summary.csv agrees)" + (" (not run: --no-ours)" if a.no_ours else ""),
         f"- formulation: {a.formulation}" + (f" (obstacles inflated by {clearance:.4f} m, one solve; "
                                             "ours may re-inflate and re-solve)" if a.formulation == "safe" else ""),
         f"- repeats: {a.repeats} (medians of the times; iterations, tf, J and status of all repeats "
@@ -843,7 +866,7 @@ def report(name, a, rows, coarse_rows, checks, cmd, clearance, load_start) -> st
         "IPOPT time = `t_wall_total` of `solver.stats()` (the CasADi build is the separate "
         "`build` column); ours = `solve_time_s` of summary.csv (whole plan: guess, solve, "
         "clearance check). ratio = IPOPT time / our time, whatever the statuses (ours stops at the "
-        "scenario's `planner.time_limit_s`, 60 s by default: `max_time`).",
+        "scenario's `planner.time_limit_s`, 20 s by default: `max_time`).",
         "",
         "| scenario | objective | guess | N | K | tf0 (s) | IPOPT time (s) | build (s) | IPOPT it | IPOPT tf (s) | IPOPT J | IPOPT status "
         "| our time (s) | our it | our tf (s) | our J | our status | ratio |",
