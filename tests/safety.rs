@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use auv::fields::random_field;
 use auv::pipeline;
-use model::Scenario;
+use model::{Scenario, SolverKind};
 use planner::plan::SAFE_TOL_M;
 use planner::{GuessChoice, PlanOptions};
 use tracker::Mode;
@@ -41,11 +41,15 @@ struct Campaign {
 }
 
 /// Plans, certifies and (on success) PD-tracks one case.
-fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, c: &mut Campaign) {
-    let label = format!("{} {objective} {guess:?} N={}", sc.name, sc.nodes);
+fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, solver: SolverKind, c: &mut Campaign) {
+    let label = format!(
+        "{} {objective} {guess:?} N={} {solver:?}",
+        sc.name, sc.nodes
+    );
     let opts = PlanOptions {
         objective: Some(objective.into()),
         guess: Some(guess),
+        solver: Some(solver),
         ..Default::default()
     };
     let t0 = Instant::now();
@@ -98,7 +102,7 @@ fn fly(sc: &Scenario, objective: &str, guess: GuessChoice, c: &mut Campaign) {
 
 /// The campaign over `seeds`, the fields shared out over two threads (the outcome of a plan
 /// does not depend on the thread; the lists are sorted).
-fn campaign(seeds: std::ops::Range<u64>) -> Campaign {
+fn campaign(seeds: std::ops::Range<u64>, solver: SolverKind) -> Campaign {
     let workers: u64 = 2;
     let parts: Vec<Campaign> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..workers)
@@ -110,7 +114,7 @@ fn campaign(seeds: std::ops::Range<u64>) -> Campaign {
                         let sc = random_field(seed);
                         for objective in ["min-time", "joint"] {
                             for guess in [GuessChoice::Linear, GuessChoice::Spline] {
-                                fly(&sc, objective, guess, &mut c);
+                                fly(&sc, objective, guess, solver, &mut c);
                             }
                         }
                     }
@@ -143,7 +147,9 @@ fn campaign(seeds: std::ops::Range<u64>) -> Campaign {
     c
 }
 
-fn assert_campaign(c: &Campaign) {
+/// The campaign's verdict: nothing unsafe reported safe, nothing past the budget, and at
+/// least `percent` % of the plans succeeded.
+fn assert_campaign(c: &Campaign, percent: usize) {
     eprintln!(
         "safety campaign: {} plans, {} succeeded, slowest {:.1} s; closest PD-tracked run \
          {:?} m; failures: {:#?}",
@@ -160,7 +166,7 @@ fn assert_campaign(c: &Campaign) {
         c.over_budget
     );
     assert!(
-        c.succeeded * 100 >= 97 * c.plans,
+        c.succeeded * 100 >= percent * c.plans,
         "only {} of {} plans succeeded: {:#?}",
         c.succeeded,
         c.plans,
@@ -169,16 +175,29 @@ fn assert_campaign(c: &Campaign) {
 }
 
 #[test]
-fn forty_random_fields_plan_safely() {
+fn forty_random_fields_plan_safely_by_sqp() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    assert_campaign(&campaign(0..40));
+    assert_campaign(&campaign(0..40, SolverKind::Sqp), 97);
+}
+
+#[test]
+fn forty_random_fields_plan_safely_by_interior_point() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    assert_campaign(&campaign(0..40, SolverKind::Ipm), 99);
 }
 
 #[test]
 #[ignore = "200 fields, 800 plans: 10 minutes in release on 2 cores"]
-fn two_hundred_random_fields_plan_safely() {
+fn two_hundred_random_fields_plan_safely_by_sqp() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    assert_campaign(&campaign(0..200));
+    assert_campaign(&campaign(0..200, SolverKind::Sqp), 97);
+}
+
+#[test]
+#[ignore = "200 fields, 800 plans: 3-10 minutes in release on 2 cores"]
+fn two_hundred_random_fields_plan_safely_by_interior_point() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    assert_campaign(&campaign(0..200, SolverKind::Ipm), 99);
 }
 
 /// The two fields of the original report (in `tests/cases/`): joint plans from the linear
@@ -195,13 +214,15 @@ fn reported_fields_are_safe_or_say_so() {
             .join("tests/cases")
             .join(file);
         let sc = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
-        let mut c = Campaign::default();
-        fly(&sc, "joint", GuessChoice::Linear, &mut c);
-        assert!(
-            c.unsafe_successes.is_empty(),
-            "{file}: {:#?}",
-            c.unsafe_successes
-        );
-        assert_eq!(c.succeeded, 1, "{file}: {:#?}", c.failures);
+        for solver in [SolverKind::Sqp, SolverKind::Ipm] {
+            let mut c = Campaign::default();
+            fly(&sc, "joint", GuessChoice::Linear, solver, &mut c);
+            assert!(
+                c.unsafe_successes.is_empty(),
+                "{file}: {:#?}",
+                c.unsafe_successes
+            );
+            assert_eq!(c.succeeded, 1, "{file}: {:#?}", c.failures);
+        }
     }
 }

@@ -1,17 +1,10 @@
 //! `planner.solver` and `--solver`: which NLP solver plans, on `auv plan`, `auv run` and
-//! `auv bench`. The interior-point solver is not built yet: every command asked to use it
-//! fails cleanly (exit 2, the error says so, nothing written). Each plan is the paper
-//! scenario at 10 nodes in the paper formulation (well under a second).
+//! `auv bench`: each command plans with the solver asked for, and its CSVs say which. Each
+//! plan is the paper scenario at 10 nodes in the paper formulation (well under a second).
 
 use std::path::Path;
 
 use crate::{assert_no_panic, auv, is_success, outcome, paper_variant, read_csv, scratch_dir};
-
-/// What a plan with the interior-point solver ends with while it is not built.
-///
-/// FLIP when the IPM lands: the tests below that use it then expect a plan (exit 0 or 3,
-/// `solver` column `ipm`) instead of this error.
-const IPM_NOT_BUILT: &str = "invalid solver: the interior-point solver is not built yet";
 
 fn path_str(p: &Path) -> String {
     p.to_string_lossy().into_owned()
@@ -29,43 +22,39 @@ fn scenario(dir: &Path, solver: Option<&str>) -> String {
     path_str(&file)
 }
 
-/// Runs `auv` and checks that it failed as the interior-point solver does today.
-fn assert_ipm_not_built(args: &[&str], out: &Path) {
+/// Runs `auv` and checks that it planned with `solver`: exit 0, every summary.csv row names
+/// it and succeeded.
+fn assert_planned_by(args: &[&str], out: &Path, solver: &str) {
     let (code, stdout, stderr) = outcome(&auv(args));
     assert_no_panic(&stdout, &stderr);
-    assert_eq!(code, Some(2), "auv {args:?}:\n{stdout}{stderr}");
-    assert!(
-        stderr.contains(&format!(
-            "error: planning scenario \"paper\", objective \"min-time\": {IPM_NOT_BUILT}"
-        )),
-        "auv {args:?}: stderr lacks the solver's error:\n{stderr}"
-    );
-    assert!(!out.exists(), "auv {args:?} wrote {}", out.display());
-    // nor left a staged directory next to it
-    let parent = out.parent().expect("a parent");
-    let left: Vec<String> = std::fs::read_dir(parent)
-        .expect("list the scratch directory")
-        .map(|e| {
-            e.expect("an entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
-        .filter(|n| n.starts_with('.'))
-        .collect();
-    assert!(left.is_empty(), "auv {args:?} left {left:?}");
+    assert_eq!(code, Some(0), "auv {args:?}:\n{stdout}{stderr}");
+    let summary = if out.join("summary.csv").exists() {
+        out.join("summary.csv")
+    } else {
+        out.join("bench.csv")
+    };
+    let (header, rows) = read_csv(&summary);
+    assert!(header.iter().any(|c| c == "solver"), "{header:?}");
+    assert!(!rows.is_empty(), "auv {args:?}: no rows");
+    for row in &rows {
+        assert_eq!(row["solver"], solver, "auv {args:?}: {row:?}");
+        if let Some(status) = row.get("status") {
+            assert!(is_success(status), "auv {args:?}: {row:?}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(out);
 }
 
 #[test]
-fn the_interior_point_solver_is_not_built_yet_and_fails_cleanly() {
+fn the_interior_point_solver_plans_runs_and_benches() {
     let dir = scratch_dir("solver-ipm");
     let sc = scenario(&dir, None);
     let out = dir.join("out");
     let o = path_str(&out);
     let plan = ["plan", &sc, "--objective", "min-time", "--out", &o];
-    assert_ipm_not_built(&[&plan[..], &["--solver", "ipm"]].concat(), &out);
+    assert_planned_by(&[&plan[..], &["--solver", "ipm"]].concat(), &out, "ipm");
     let run = ["run", &sc, "--objective", "min-time", "--out", &o];
-    assert_ipm_not_built(&[&run[..], &["--solver", "ipm"]].concat(), &out);
+    assert_planned_by(&[&run[..], &["--solver", "ipm"]].concat(), &out, "ipm");
     let bench = [
         "bench",
         &sc,
@@ -81,12 +70,13 @@ fn the_interior_point_solver_is_not_built_yet_and_fails_cleanly() {
         "--out",
         &o,
     ];
-    assert_ipm_not_built(&[&bench[..], &["--solver", "ipm"]].concat(), &out);
+    assert_planned_by(&[&bench[..], &["--solver", "ipm"]].concat(), &out, "ipm");
     // the scenario's planner.solver, without the flag
     let ipm = scenario(&dir, Some("ipm"));
-    assert_ipm_not_built(
+    assert_planned_by(
         &["plan", &ipm, "--objective", "min-time", "--out", &o],
         &out,
+        "ipm",
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

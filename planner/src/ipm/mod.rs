@@ -22,7 +22,7 @@ mod restoration;
 mod settings;
 mod solver;
 
-pub use settings::IpmSettings;
+pub use settings::{IpmSettings, WarmStart};
 
 use crate::error::PlannerError;
 use crate::nlp::Nlp;

@@ -26,6 +26,29 @@ pub struct IpmSettings {
     pub bound_push: f64,
     /// Least relative distance of the start from a bound (`bound_frac`, default 1e-2).
     pub bound_frac: f64,
+    /// A start with multipliers ([`WarmStart`]).
+    pub warm_start: WarmStart,
+}
+
+/// The start from a solution with its multipliers (a round of the safe formulation
+/// warm-started from the round before): a small barrier parameter and bound push, so that
+/// the solve stays near the solution (IPOPT's `warm_start_init_point` with its
+/// `warm_start_bound_push` and a user `mu_init`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WarmStart {
+    /// The barrier parameter at the start (default 1e-6).
+    pub mu_init: f64,
+    /// The least distance of the start from a bound, absolute and relative (default 1e-3).
+    pub bound_push: f64,
+}
+
+impl Default for WarmStart {
+    fn default() -> Self {
+        Self {
+            mu_init: 1e-6,
+            bound_push: 1e-3,
+        }
+    }
 }
 
 impl Default for IpmSettings {
@@ -40,6 +63,7 @@ impl Default for IpmSettings {
             tau_min: 0.99,
             bound_push: 1e-2,
             bound_frac: 1e-2,
+            warm_start: WarmStart::default(),
         }
     }
 }
@@ -68,6 +92,14 @@ impl IpmSettings {
         positive("mu_init", self.mu_init)?;
         positive("bound_push", self.bound_push)?;
         positive("bound_frac", self.bound_frac)?;
+        positive("warm_start.mu_init", self.warm_start.mu_init)?;
+        positive("warm_start.bound_push", self.warm_start.bound_push)?;
+        if self.warm_start.bound_push >= 0.5 {
+            return Err((
+                "warm_start.bound_push",
+                format!("must be < 0.5, got {}", self.warm_start.bound_push),
+            ));
+        }
         if self.acceptable_tol < self.tol {
             return Err((
                 "acceptable_tol",

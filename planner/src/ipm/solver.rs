@@ -101,7 +101,14 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(PlannerError::invalid("initial point", "is not finite"));
         }
-        b.push_inside(&mut x, settings.bound_push, settings.bound_frac);
+        let warm = y0.is_some_and(|(ye, yi)| ye.len() == me && yi.len() == mi);
+        let (mu, push, frac) = if warm {
+            let w = settings.warm_start;
+            (w.mu_init, w.bound_push, w.bound_push)
+        } else {
+            (settings.mu_init, settings.bound_push, settings.bound_frac)
+        };
+        b.push_inside(&mut x, push, frac);
         let jac_pattern = nlp.jacobian_pattern();
         let hess_pattern = nlp.hessian_pattern();
         let kkt = KktSystem::new(
@@ -118,17 +125,16 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
             let (ce, g) = c.split_at_mut(me);
             nlp.constraints(&x, ce, g);
         }
-        let s: Vec<f64> = c[me..]
-            .iter()
-            .map(|&g| (-g).max(settings.bound_push))
-            .collect();
+        let s: Vec<f64> = c[me..].iter().map(|&g| (-g).max(push)).collect();
         let y = match y0 {
             Some((ye, yi)) if ye.len() == me && yi.len() == mi => {
                 ye.iter().chain(yi).copied().collect()
             }
             _ => vec![0.0; me + mi],
         };
-        let it = Iterate {
+        // bound multipliers: 1 (IPOPT's `bound_mult_init_val`), or on a warm start at
+        // complementarity μ, the slacks' at least the inequalities' multipliers
+        let mut it = Iterate {
             zl: vec![1.0; b.lower.len()],
             zu: vec![1.0; b.upper.len()],
             v: vec![1.0; mi],
@@ -136,7 +142,15 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
             s,
             y,
         };
-        let mu = settings.mu_init;
+        if warm {
+            it.zl = it.slack_lower(&b).map(|w| mu / w).collect();
+            it.zu = it.slack_upper(&b).map(|w| mu / w).collect();
+            it.v =
+                it.s.iter()
+                    .zip(&it.y[me..])
+                    .map(|(s, y)| y.max(mu / s))
+                    .collect();
+        }
         let ev = evaluate(nlp, &b, &it.x, &it.s, mu).ok_or_else(|| {
             PlannerError::invalid(
                 "initial point",

@@ -75,27 +75,40 @@ mod tests {
     fn the_interior_point_method_is_dispatched_to() {
         let (sc, opts) = min_time_10();
         let s = plan_setup(&sc, &opts).expect("setup");
-        // (flip when the IPM lands: then it solves)
-        let err = solve_nlp(
+        let by_ipm = solve_nlp(
             SolverKind::Ipm,
             &s.transcription,
             &s.z0,
             None,
             &s.settings,
             &s.ipm_settings,
-            Duration::from_secs(1),
+            Duration::from_secs(20),
         )
-        .expect_err("the interior-point solver is not built yet");
-        assert_eq!(
-            err,
-            PlannerError::invalid("solver", "the interior-point solver is not built yet")
-        );
-        // and so is every solve of a plan that asks for it
+        .expect("solve");
+        assert!(by_ipm.status.is_success(), "{}", by_ipm.status);
+        // the interior-point history: μ in the penalty column, no QP iterations; the SQP
+        // from the same start takes other steps
+        assert!(by_ipm.history.iter().all(|r| r.qp_iterations == 0));
+        assert!(by_ipm.stats.n_kkt_factorizations >= by_ipm.stats.n_iter as u64);
+        let by_sqp = solve_nlp(
+            SolverKind::Sqp,
+            &s.transcription,
+            &s.z0,
+            None,
+            &s.settings,
+            &s.ipm_settings,
+            Duration::from_secs(20),
+        )
+        .expect("solve");
+        assert_ne!(by_ipm.z, by_sqp.z);
+        // and a plan that asks for it is solved by it
         let ipm = PlanOptions {
             solver: Some(SolverKind::Ipm),
             ..opts
         };
-        assert_eq!(plan(&sc, &ipm).map(|p| p.status), Err(err));
+        let p = plan(&sc, &ipm).expect("plan");
+        assert_eq!(p.solver, SolverKind::Ipm);
+        assert!(p.status.is_success(), "{}", p.status);
     }
 
     #[test]
