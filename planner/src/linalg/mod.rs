@@ -15,6 +15,7 @@ mod lu;
 mod pd_test;
 mod sparse;
 mod supernodal;
+mod symbolic;
 
 pub use eigen::jacobi_eigen;
 pub use lu::{lu_factor, lu_solve};

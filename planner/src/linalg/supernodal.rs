@@ -26,33 +26,21 @@
 //! instructions on the same iterates. The same panels for the active-set shortcut's KKT
 //! matrix, whose supernodes are nearly all single columns, were slower than QDLDL there.
 
+#[cfg(test)]
 use clarabel::algebra::CscMatrix;
+#[cfg(test)]
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
 
 use super::sparse::CscPattern;
+use super::symbolic::Symbolic;
 
 /// The factorization (see the module documentation).
 #[derive(Debug, Clone)]
 pub struct SupernodalCholesky {
-    /// First column of each supernode, then n.
-    first: Vec<usize>,
-    /// Rows of each supernode (its own columns first, then the rows below, ascending), by
-    /// `rows_ptr`.
-    rows_ptr: Vec<usize>,
-    rows: Vec<usize>,
-    /// Start of each supernode's panel in `values` (column-major, leading dimension its row
-    /// count).
-    panel_ptr: Vec<usize>,
+    /// The ordering, the supernodes and their panels, the updates, the slot map.
+    sym: Symbolic,
+    /// The panels (column-major, by `sym.panel_ptr`).
     values: Vec<f64>,
-    /// Place in `values` of each stored entry of the input pattern.
-    slot: Vec<usize>,
-    /// The supernodes that update each supernode with the position in their rows of their
-    /// first row in it, by `update_ptr`.
-    update_ptr: Vec<usize>,
-    updates: Vec<(usize, usize)>,
-    /// Ordering: `perm[new] = old` (for the tests' solves).
-    #[cfg(test)]
-    perm: Vec<usize>,
     /// Work: position of each row in the current supernode's rows.
     position: Vec<usize>,
     /// Work: one update's dense product.
@@ -66,103 +54,12 @@ impl SupernodalCholesky {
     /// The symbolic analysis of a square pattern that stores the upper triangle (every
     /// diagonal entry present). None when QDLDL rejects the pattern.
     pub fn new(pattern: &CscPattern) -> Option<Self> {
-        let n = pattern.n;
-        if pattern.m != n {
-            return None;
-        }
-        let logical = QDLDLFactorisation::new(
-            &CscMatrix::new(
-                n,
-                n,
-                pattern.colptr.clone(),
-                pattern.rowval.clone(),
-                vec![1.0; pattern.nnz()],
-            ),
-            Some(QDLDLSettings {
-                logical: true,
-                ..QDLDLSettings::default()
-            }),
-        )
-        .ok()?;
-        let perm = logical.perm.clone();
-        let l = &logical.L;
-        let col_rows = |j: usize| &l.rowval[l.colptr[j]..l.colptr[j + 1]];
-        // fundamental supernodes: column j + 1 joins column j's when j's rows are j + 1 and
-        // then exactly j + 1's rows
-        let mut first = vec![0];
-        for j in 0..n.saturating_sub(1) {
-            let (a, b) = (col_rows(j), col_rows(j + 1));
-            let nested = a.first() == Some(&(j + 1)) && a[1..] == *b;
-            if !nested {
-                first.push(j + 1);
-            }
-        }
-        if n > 0 {
-            first.push(n);
-        }
-        let nodes = first.len() - 1;
-        let mut column_node = vec![0; n];
-        let (mut rows_ptr, mut rows, mut panel_ptr) = (vec![0], Vec::new(), vec![0]);
-        for s in 0..nodes {
-            let (f, e) = (first[s], first[s + 1]);
-            column_node[f..e].iter_mut().for_each(|c| *c = s);
-            rows.push(f);
-            rows.extend_from_slice(col_rows(f));
-            rows_ptr.push(rows.len());
-            let height = rows_ptr[s + 1] - rows_ptr[s];
-            panel_ptr.push(panel_ptr[s] + height * (e - f));
-        }
-        // who updates whom: the rows of d below its own columns, grouped by supernode
-        let mut lists: Vec<Vec<(usize, usize)>> = vec![Vec::new(); nodes];
-        let mut product_len = 0;
-        for d in 0..nodes {
-            let rd = &rows[rows_ptr[d]..rows_ptr[d + 1]];
-            let width = first[d + 1] - first[d];
-            let mut p = width;
-            while p < rd.len() {
-                let t = column_node[rd[p]];
-                let end = p + rd[p..].partition_point(|&r| r < first[t + 1]);
-                product_len = product_len.max((rd.len() - p) * (end - p));
-                lists[t].push((d, p));
-                p = end;
-            }
-        }
-        let mut update_ptr = vec![0];
-        let mut updates = Vec::new();
-        for list in lists {
-            updates.extend(list);
-            update_ptr.push(updates.len());
-        }
-        // where each input entry goes: (i, j) upper, i ≤ j, is (max, min) of the permuted
-        // indices in the lower triangle
-        let mut inverse = vec![0; n];
-        for (new, &old) in perm.iter().enumerate() {
-            inverse[old] = new;
-        }
-        let mut slot = vec![0; pattern.nnz()];
-        for j in 0..n {
-            for q in pattern.colptr[j]..pattern.colptr[j + 1] {
-                let (a, b) = (inverse[pattern.rowval[q]], inverse[j]);
-                let (row, col) = (a.max(b), a.min(b));
-                let s = column_node[col];
-                let rs = &rows[rows_ptr[s]..rows_ptr[s + 1]];
-                let pos = rs.binary_search(&row).ok()?;
-                slot[q] = panel_ptr[s] + (col - first[s]) * rs.len() + pos;
-            }
-        }
+        let sym = Symbolic::new(pattern, None)?;
         Some(Self {
-            values: vec![0.0; panel_ptr[nodes]],
-            first,
-            rows_ptr,
-            rows,
-            panel_ptr,
-            slot,
-            update_ptr,
-            updates,
-            #[cfg(test)]
-            perm,
-            position: vec![0; n],
-            product: vec![0.0; product_len],
+            values: vec![0.0; sym.panel_ptr[sym.nodes()]],
+            position: vec![0; pattern.n],
+            product: vec![0.0; sym.product_len],
+            sym,
             #[cfg(test)]
             factored: false,
         })
@@ -176,26 +73,26 @@ impl SupernodalCholesky {
         {
             self.factored = false;
         }
-        if nz.len() != self.slot.len() {
+        if nz.len() != self.sym.slot.len() {
             return false;
         }
         self.values.iter_mut().for_each(|v| *v = 0.0);
-        for (&s, &v) in self.slot.iter().zip(nz) {
+        for (&s, &v) in self.sym.slot.iter().zip(nz) {
             self.values[s] += v;
         }
-        for s in 0..self.first.len() - 1 {
-            let (f, width) = (self.first[s], self.first[s + 1] - self.first[s]);
-            let rs = &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]];
+        for s in 0..self.sym.nodes() {
+            let (f, width) = (self.sym.first[s], self.sym.width(s));
+            let rs = self.sym.rows_of(s);
             let height = rs.len();
             for (p, &r) in rs.iter().enumerate() {
                 self.position[r] = p;
             }
-            let (done, rest) = self.values.split_at_mut(self.panel_ptr[s]);
+            let (done, rest) = self.values.split_at_mut(self.sym.panel_ptr[s]);
             let panel = &mut rest[..height * width];
-            for &(d, p1) in &self.updates[self.update_ptr[s]..self.update_ptr[s + 1]] {
-                let rd = &self.rows[self.rows_ptr[d]..self.rows_ptr[d + 1]];
-                let (hd, wd) = (rd.len(), self.first[d + 1] - self.first[d]);
-                let ld = &done[self.panel_ptr[d]..self.panel_ptr[d] + hd * wd];
+            for &(d, p1) in &self.sym.updates[self.sym.update_ptr[s]..self.sym.update_ptr[s + 1]] {
+                let rd = self.sym.rows_of(d);
+                let (hd, wd) = (rd.len(), self.sym.width(d));
+                let ld = &done[self.sym.panel_ptr[d]..self.sym.panel_ptr[d] + hd * wd];
                 let below = &rd[p1..];
                 let (rw, cw) = (below.len(), below.partition_point(|&r| r < f + width));
                 if wd == 1 {
@@ -264,27 +161,27 @@ impl SupernodalCholesky {
     /// Supernodes.
     #[cfg(test)]
     fn supernodes(&self) -> usize {
-        self.first.len() - 1
+        self.sym.nodes()
     }
 
     /// Solves A x = b in place with the last successful factorization (the tests' check of
     /// the factor); false (b untouched) when there is none or the length is wrong.
     #[cfg(test)]
     fn solve(&self, b: &mut [f64]) -> bool {
-        if !self.factored || b.len() != self.perm.len() {
+        if !self.factored || b.len() != self.sym.perm.len() {
             return false;
         }
         let y = &mut vec![0.0; b.len()];
-        for (new, &old) in self.perm.iter().enumerate() {
+        for (new, &old) in self.sym.perm.iter().enumerate() {
             y[new] = b[old];
         }
-        let nodes = self.first.len() - 1;
+        let nodes = self.sym.nodes();
         // L y = b, supernode by supernode
         for s in 0..nodes {
-            let (f, width) = (self.first[s], self.first[s + 1] - self.first[s]);
-            let rs = &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]];
+            let (f, width) = (self.sym.first[s], self.sym.width(s));
+            let rs = self.sym.rows_of(s);
             let height = rs.len();
-            let panel = &self.values[self.panel_ptr[s]..self.panel_ptr[s] + height * width];
+            let panel = &self.values[self.sym.panel_ptr[s]..self.sym.panel_ptr[s] + height * width];
             for k in 0..width {
                 let col = &panel[k * height..(k + 1) * height];
                 let yk = y[f + k] / col[k];
@@ -296,10 +193,10 @@ impl SupernodalCholesky {
         }
         // Lᵀ x = y, backwards
         for s in (0..nodes).rev() {
-            let (f, width) = (self.first[s], self.first[s + 1] - self.first[s]);
-            let rs = &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]];
+            let (f, width) = (self.sym.first[s], self.sym.width(s));
+            let rs = self.sym.rows_of(s);
             let height = rs.len();
-            let panel = &self.values[self.panel_ptr[s]..self.panel_ptr[s] + height * width];
+            let panel = &self.values[self.sym.panel_ptr[s]..self.sym.panel_ptr[s] + height * width];
             for k in (0..width).rev() {
                 let col = &panel[k * height..(k + 1) * height];
                 let dot: f64 = rs[k + 1..]
@@ -310,7 +207,7 @@ impl SupernodalCholesky {
                 y[f + k] = (y[f + k] - dot) / col[k];
             }
         }
-        for (new, &old) in self.perm.iter().enumerate() {
+        for (new, &old) in self.sym.perm.iter().enumerate() {
             b[old] = y[new];
         }
         true
@@ -319,7 +216,7 @@ impl SupernodalCholesky {
     /// The supernode of column `j` of the permuted matrix.
     #[cfg(test)]
     fn node_of(&self, j: usize) -> usize {
-        self.first.partition_point(|&f| f <= j) - 1
+        self.sym.first.partition_point(|&f| f <= j) - 1
     }
 }
 
@@ -433,7 +330,7 @@ mod tests {
         // every column belongs to the supernode whose range holds it
         for j in 0..150 {
             let s = chol.node_of(j);
-            assert!(chol.first[s] <= j && j < chol.first[s + 1]);
+            assert!(chol.sym.first[s] <= j && j < chol.sym.first[s + 1]);
         }
     }
 
