@@ -54,7 +54,7 @@ impl SupernodalCholesky {
     /// The symbolic analysis of a square pattern that stores the upper triangle (every
     /// diagonal entry present). None when QDLDL rejects the pattern.
     pub fn new(pattern: &CscPattern) -> Option<Self> {
-        let sym = Symbolic::new(pattern, None)?;
+        let sym = Symbolic::new(pattern, None, false)?;
         Some(Self {
             values: vec![0.0; sym.panel_ptr[sym.nodes()]],
             position: vec![0; pattern.n],

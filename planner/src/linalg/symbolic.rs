@@ -1,7 +1,8 @@
 //! The symbolic analysis shared by the supernodal factorizations ([`SupernodalCholesky`],
 //! [`SupernodalLdlt`]): the elimination order, the pattern of L (QDLDL's logical
-//! factorization of the same pattern), its fundamental supernodes as dense column-major
-//! panels, which earlier supernodes update each one, and where each input entry goes.
+//! factorization of the same pattern), its supernodes (fundamental, or relaxed) as dense
+//! column-major panels, which earlier supernodes update each one, and where each input
+//! entry goes.
 //!
 //! [`SupernodalCholesky`]: super::SupernodalCholesky
 //! [`SupernodalLdlt`]: super::SupernodalLdlt
@@ -29,18 +30,22 @@ pub(super) struct Symbolic {
     /// first row in it, by `update_ptr`.
     pub update_ptr: Vec<usize>,
     pub updates: Vec<(usize, usize)>,
-    /// Ordering: `perm[new] = old` (for the tests' solves).
-    #[cfg(test)]
+    /// Ordering: `perm[new] = old`.
     pub perm: Vec<usize>,
-    /// The largest update: rows × target columns (of its dense product).
+    /// The largest update: rows × target columns (of its dense product), and target columns
+    /// × source columns (of its source columns scaled by D, for the LDLᵀ); the most rows of
+    /// a supernode.
     pub product_len: usize,
+    pub scaled_len: usize,
+    pub height_max: usize,
 }
 
 impl Symbolic {
     /// The analysis of a square pattern that stores the upper triangle, in the order `perm`
     /// (`perm[new] = old`, a permutation of 0..n the caller has checked) or QDLDL's AMD
-    /// order. None when QDLDL rejects the pattern.
-    pub fn new(pattern: &CscPattern, perm: Option<Vec<usize>>) -> Option<Self> {
+    /// order, with fundamental supernodes or, when `relax`, relaxed ones (see
+    /// [`few_zeros`]). None when QDLDL rejects the pattern.
+    pub fn new(pattern: &CscPattern, perm: Option<Vec<usize>>, relax: bool) -> Option<Self> {
         let n = pattern.n;
         if pattern.m != n {
             return None;
@@ -64,13 +69,19 @@ impl Symbolic {
         let l = &logical.L;
         let col_rows = |j: usize| &l.rowval[l.colptr[j]..l.colptr[j + 1]];
         // fundamental supernodes: column j + 1 joins column j's when j's rows are j + 1 and
-        // then exactly j + 1's rows
+        // then exactly j + 1's rows; relaxed, also when j + 1 is j's parent (so j's rows
+        // below j + 1 are some of j + 1's) and the zeros stored are few enough
         let mut first = vec![0];
+        let mut entries = 0;
         for j in 0..n.saturating_sub(1) {
             let (a, b) = (col_rows(j), col_rows(j + 1));
-            let nested = a.first() == Some(&(j + 1)) && a[1..] == *b;
-            if !nested {
+            let f = first[first.len() - 1];
+            entries += a.len() + 1;
+            let chain = a.first() == Some(&(j + 1));
+            let nested = chain && a[1..] == *b;
+            if !(nested || relax && chain && few_zeros(j + 2 - f, b.len(), entries + b.len() + 1)) {
                 first.push(j + 1);
+                entries = 0;
             }
         }
         if n > 0 {
@@ -82,15 +93,15 @@ impl Symbolic {
         for s in 0..nodes {
             let (f, e) = (first[s], first[s + 1]);
             column_node[f..e].iter_mut().for_each(|c| *c = s);
-            rows.push(f);
-            rows.extend_from_slice(col_rows(f));
+            rows.extend(f..e);
+            rows.extend_from_slice(col_rows(e - 1));
             rows_ptr.push(rows.len());
             let height = rows_ptr[s + 1] - rows_ptr[s];
             panel_ptr.push(panel_ptr[s] + height * (e - f));
         }
         // who updates whom: the rows of d below its own columns, grouped by supernode
         let mut lists: Vec<Vec<(usize, usize)>> = vec![Vec::new(); nodes];
-        let mut product_len = 0;
+        let (mut product_len, mut scaled_len) = (0, 0);
         for d in 0..nodes {
             let rd = &rows[rows_ptr[d]..rows_ptr[d + 1]];
             let width = first[d + 1] - first[d];
@@ -99,6 +110,7 @@ impl Symbolic {
                 let t = column_node[rd[p]];
                 let end = p + rd[p..].partition_point(|&r| r < first[t + 1]);
                 product_len = product_len.max((rd.len() - p) * (end - p));
+                scaled_len = scaled_len.max((end - p) * width);
                 lists[t].push((d, p));
                 p = end;
             }
@@ -128,15 +140,19 @@ impl Symbolic {
         }
         Some(Self {
             first,
-            rows_ptr,
             rows,
             panel_ptr,
             slot,
             update_ptr,
             updates,
-            #[cfg(test)]
             perm,
             product_len,
+            scaled_len,
+            height_max: (0..nodes)
+                .map(|s| rows_ptr[s + 1] - rows_ptr[s])
+                .max()
+                .unwrap_or(0),
+            rows_ptr,
         })
     }
 
@@ -154,4 +170,26 @@ impl Symbolic {
     pub fn rows_of(&self, s: usize) -> &[usize] {
         &self.rows[self.rows_ptr[s]..self.rows_ptr[s + 1]]
     }
+
+    /// Entries of L strictly below the diagonal that the panels store.
+    pub fn factor_nnz(&self) -> usize {
+        (0..self.nodes())
+            .map(|s| {
+                let (h, w) = (self.rows_ptr[s + 1] - self.rows_ptr[s], self.width(s));
+                h * w - w * (w + 1) / 2
+            })
+            .sum()
+    }
+}
+
+/// Whether a relaxed supernode of `width` columns, the last with `below` rows below it, that
+/// holds `entries` entries of L (diagonal included) stores few enough zeros: CHOLMOD's
+/// default rule (any of up to 4 columns, up to 16 with less than 80 % zeros, up to 48 with
+/// less than 10 %, any with less than 5 %). Its panel has `width + below` rows; the zeros
+/// it stores cost multiply-adds, while wider panels turn the scattered updates of narrow
+/// ones into dense products.
+fn few_zeros(width: usize, below: usize, entries: usize) -> bool {
+    let stored = width * (width + below) - width * (width - 1) / 2;
+    let zeros = (stored - entries) as f64 / stored as f64;
+    width <= 4 || (width <= 16 && zeros < 0.8) || (width <= 48 && zeros < 0.1) || zeros < 0.05
 }
