@@ -154,7 +154,7 @@ pub struct SupernodalLdlt {
     values: Vec<f64>,
     /// Work: position of each row in the current supernode's rows.
     position: Vec<usize>,
-    /// Work: one column of an update's product.
+    /// Work: two columns of an update's product.
     column: Vec<f64>,
     /// Work: an update's source rows in the target's columns, scaled by D (by target
     /// column: `scaled[j wd + k] = L_d(p1 + j, k) d_k`).
@@ -179,7 +179,7 @@ impl SupernodalLdlt {
             diag,
             values: vec![0.0; sym.panel_ptr[sym.nodes()]],
             position: vec![0; pattern.n],
-            column: vec![0.0; sym.height_max],
+            column: vec![0.0; 2 * sym.height_max],
             scaled: vec![0.0; sym.scaled_len],
             pivot_tol: Self::DEFAULT_PIVOT_TOL,
             factored: false,
@@ -347,22 +347,87 @@ fn subtract_update(t: &mut Target<'_>, src: &Source<'_>, column: &mut [f64], sca
             scaled[j * wd + k] = x * dk;
         }
     }
-    // rows p1.. of d consecutive in the target: the products go straight into its panel
+    // rows p1.. of d consecutive in the target: the products go straight into its panel;
+    // target columns two at a time (j's rows from p1 + j, j + 1's from one further)
     let p_first = t.position[below[0]];
     let contiguous = t.position[below[rw - 1]] - p_first == rw - 1;
-    for j in 0..cw {
-        let c = (below[j] - t.f) * t.height;
-        let a = &scaled[j * wd..(j + 1) * wd];
+    let (work0, work1) = column.split_at_mut(column.len() / 2);
+    let mut j = 0;
+    while j < cw {
+        let pair = j + 1 < cw;
+        let c0 = (below[j] - t.f) * t.height;
+        let a0 = &scaled[j * wd..(j + 1) * wd];
+        let len = rw - j;
         if contiguous {
-            let start = c + p_first + j;
-            subtract_columns(&mut t.panel[start..start + rw - j], ld, hd, p1 + j, a);
-        } else {
-            let out = &mut column[..rw - j];
-            out.iter_mut().for_each(|v| *v = 0.0);
-            subtract_columns(out, ld, hd, p1 + j, a);
-            for (&r, &v) in below[j..].iter().zip(out.iter()) {
-                t.panel[c + t.position[r]] += v;
+            let s0 = c0 + p_first + j;
+            if pair {
+                let s1 = (below[j + 1] - t.f) * t.height + p_first + j + 1;
+                let (lo, hi) = t.panel.split_at_mut(s1);
+                let a1 = &scaled[(j + 1) * wd..(j + 2) * wd];
+                let (out0, out1) = (&mut lo[s0..s0 + len], &mut hi[..len - 1]);
+                subtract_columns2(out0, out1, ld, hd, p1 + j, a0, a1);
+            } else {
+                subtract_columns(&mut t.panel[s0..s0 + len], ld, hd, p1 + j, a0);
             }
+        } else {
+            let out0 = &mut work0[..len];
+            out0.iter_mut().for_each(|v| *v = 0.0);
+            if pair {
+                let out1 = &mut work1[..len - 1];
+                out1.iter_mut().for_each(|v| *v = 0.0);
+                let a1 = &scaled[(j + 1) * wd..(j + 2) * wd];
+                subtract_columns2(out0, out1, ld, hd, p1 + j, a0, a1);
+                let c1 = (below[j + 1] - t.f) * t.height;
+                for (&r, &v) in below[j + 1..].iter().zip(out1.iter()) {
+                    t.panel[c1 + t.position[r]] += v;
+                }
+            } else {
+                subtract_columns(out0, ld, hd, p1 + j, a0);
+            }
+            for (&r, &v) in below[j..].iter().zip(out0.iter()) {
+                t.panel[c0 + t.position[r]] += v;
+            }
+        }
+        j += if pair { 2 } else { 1 };
+    }
+}
+
+/// The products of two target columns at once: out0 −= Σ_k L_d(row.., k) a0_k and
+/// out1 −= Σ_k L_d(row + 1.., k) a1_k (out0 one longer), four source columns at a time, so
+/// each load of L_d serves both.
+fn subtract_columns2(
+    out0: &mut [f64],
+    out1: &mut [f64],
+    ld: &[f64],
+    hd: usize,
+    row: usize,
+    a0: &[f64],
+    a1: &[f64],
+) {
+    let (first, out0) = out0.split_at_mut(1);
+    let col = |k: usize| &ld[k * hd + row + 1..(k + 1) * hd];
+    first[0] -= a0
+        .iter()
+        .enumerate()
+        .map(|(k, &a)| ld[k * hd + row] * a)
+        .sum::<f64>();
+    let mut k = 0;
+    while k + 4 <= a0.len() {
+        let (c0, c1, c2, c3) = (col(k), col(k + 1), col(k + 2), col(k + 3));
+        let (p0, p1, p2, p3) = (a0[k], a0[k + 1], a0[k + 2], a0[k + 3]);
+        let (q0, q1, q2, q3) = (a1[k], a1[k + 1], a1[k + 2], a1[k + 3]);
+        let outs = out0.iter_mut().zip(out1.iter_mut());
+        for (((((o0, o1), &x0), &x1), &x2), &x3) in outs.zip(c0).zip(c1).zip(c2).zip(c3) {
+            *o0 -= x0 * p0 + x1 * p1 + x2 * p2 + x3 * p3;
+            *o1 -= x0 * q0 + x1 * q1 + x2 * q2 + x3 * q3;
+        }
+        k += 4;
+    }
+    for k in k..a0.len() {
+        let (p, q) = (a0[k], a1[k]);
+        for ((o0, o1), &x) in out0.iter_mut().zip(out1.iter_mut()).zip(col(k)) {
+            *o0 -= x * p;
+            *o1 -= x * q;
         }
     }
 }
@@ -388,9 +453,10 @@ fn subtract_columns(out: &mut [f64], ld: &[f64], hd: usize, row: usize, a: &[f64
 }
 
 /// Dense LDLᵀ of a panel (height × width, column-major, its top square the diagonal
-/// block), left-looking by column: column j less its earlier columns' products (four at a
-/// time, as the updates), then its pivot checked and counted and L's column scaled. D ends
-/// on the diagonal, L below it; `w` is work of at least `width`.
+/// block), left-looking by pairs of columns: columns j and j + 1 less the products of the
+/// columns before j (the updates' kernel), then pivot j, column j's product into column
+/// j + 1, pivot j + 1. Each pivot is checked and counted, L's column scaled by it. D ends
+/// on the diagonal, L below it; `w` is work of at least twice `width`.
 fn factor_panel(
     panel: &mut [f64],
     height: usize,
@@ -399,28 +465,62 @@ fn factor_panel(
     w: &mut [f64],
     inertia: &mut Inertia,
 ) -> Result<(), Stop> {
-    for j in 0..width {
+    let (w0, w1) = w.split_at_mut(w.len() / 2);
+    let mut j = 0;
+    while j < width {
         let (left, right) = panel.split_at_mut(j * height);
-        // w_k = L(j, k) d_k
-        for (k, wk) in w[..j].iter_mut().enumerate() {
-            *wk = left[k * height + j] * left[k * height + k];
+        let (col0, rest) = right.split_at_mut(height);
+        if j + 1 == width {
+            // w_k = L(j, k) d_k
+            for (k, wk) in w0[..j].iter_mut().enumerate() {
+                *wk = left[k * height + j] * left[k * height + k];
+            }
+            subtract_columns(&mut col0[j..], left, height, j, &w0[..j]);
+            pivot(&mut col0[j..], tol, inertia)?;
+            break;
         }
-        let col = &mut right[j..height];
-        subtract_columns(col, left, height, j, &w[..j]);
-        let d = col[0];
-        if !d.is_finite() {
-            return Err(Stop::NonFinite);
+        let col1 = &mut rest[..height];
+        for k in 0..j {
+            let dk = left[k * height + k];
+            w0[k] = left[k * height + j] * dk;
+            w1[k] = left[k * height + j + 1] * dk;
         }
-        if d.abs() <= tol {
-            return Err(Stop::Zero);
+        subtract_columns2(
+            &mut col0[j..],
+            &mut col1[j + 1..],
+            left,
+            height,
+            j,
+            &w0[..j],
+            &w1[..j],
+        );
+        // column j + 1 −= L(j + 1.., j) c, c = L(j + 1, j) d_j (column j before scaling)
+        let c = col0[j + 1];
+        pivot(&mut col0[j..], tol, inertia)?;
+        for (t, &x) in col1[j + 1..].iter_mut().zip(&col0[j + 1..]) {
+            *t -= x * c;
         }
-        if d > 0.0 {
-            inertia.positive += 1;
-        } else {
-            inertia.negative += 1;
-        }
-        col[1..].iter_mut().for_each(|v| *v /= d);
+        pivot(&mut col1[j + 1..], tol, inertia)?;
+        j += 2;
     }
+    Ok(())
+}
+
+/// Checks and counts the pivot `col[0]` and scales the column below it by it.
+fn pivot(col: &mut [f64], tol: f64, inertia: &mut Inertia) -> Result<(), Stop> {
+    let d = col[0];
+    if !d.is_finite() {
+        return Err(Stop::NonFinite);
+    }
+    if d.abs() <= tol {
+        return Err(Stop::Zero);
+    }
+    if d > 0.0 {
+        inertia.positive += 1;
+    } else {
+        inertia.negative += 1;
+    }
+    col[1..].iter_mut().for_each(|v| *v /= d);
     Ok(())
 }
 
