@@ -19,6 +19,15 @@
 //!   with the shift the search found (P positive definite), `fail` with that shift taken off
 //!   the diagonal again (not positive definite: the planner's test stops at the first
 //!   non-positive pivot, QDLDL's factorization runs to the end).
+//! - `ldlt/{supernodal,qdldl}/{amd,block}/Kx10`: one numeric LDLᵀ factorization (with the
+//!   inertia) of a transcription-shaped KKT matrix [H + δI, Jᵀ; J, −εI] of K = 5 and 20
+//!   segments of 10 nodes, 9 variables and 6 constraint rows per node and the final time
+//!   last (H a dense block per node plus the final time's row and column; each row on its
+//!   node's variables, on one state at every node of its segment and at the previous
+//!   segment's last node, and on the final time; random values, ε = 10⁻⁸): the planner's
+//!   [`planner::linalg::SupernodalLdlt`] and QDLDL's refactorization
+//!   ([`planner::linalg::QdldlLdlt`]), each in AMD order and in the block order (segment by
+//!   segment its variables then its rows, the final time last).
 //! - `sqp/joint_spline/N20`: one whole SQP solve of the paper's joint objective at 20 LG
 //!   points (2 × 10) from the spline guess ([`planner::plan_setup`]: no coarse warm start).
 //!
@@ -199,6 +208,126 @@ fn pd_test(c: &mut Criterion) {
     g.finish();
 }
 
+/// The transcription-shaped KKT matrix of `segments` × `nodes` nodes (see the module
+/// documentation): its upper-triangle pattern, the stored values, the block order and the
+/// dimensions (n_H, m).
+fn transcription_kkt(
+    segments: usize,
+    nodes: usize,
+) -> (
+    planner::linalg::CscPattern,
+    Vec<f64>,
+    Vec<usize>,
+    usize,
+    usize,
+) {
+    let (nvar, ncon, nstate) = (9, 6, 6);
+    let nh = segments * nodes * nvar + 1;
+    let m = segments * nodes * ncon;
+    let (tf, n) = (nh - 1, nh + m);
+    let var = |k: usize, i: usize, v: usize| (k * nodes + i) * nvar + v;
+    let row = |k: usize, i: usize, c: usize| nh + (k * nodes + i) * ncon + c;
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut rand = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    // (upper row, column, value), and each variable's off-diagonal sum for its diagonal
+    let mut entries = Vec::new();
+    let mut off = vec![0.0; nh];
+    let push = |i: usize, j: usize, v: f64, entries: &mut Vec<(usize, usize, f64)>| {
+        entries.push((i.min(j), i.max(j), v));
+    };
+    for k in 0..segments {
+        for i in 0..nodes {
+            for v in 0..nvar {
+                for w in 0..v {
+                    let x = rand();
+                    off[var(k, i, v)] += x.abs();
+                    off[var(k, i, w)] += x.abs();
+                    push(var(k, i, w), var(k, i, v), x, &mut entries);
+                }
+                let x = 0.1 * rand();
+                off[var(k, i, v)] += x.abs();
+                off[tf] += x.abs();
+                push(var(k, i, v), tf, x, &mut entries);
+            }
+            for c in 0..ncon {
+                let r = row(k, i, c);
+                for v in 0..nvar {
+                    push(var(k, i, v), r, rand(), &mut entries);
+                }
+                let s = c % nstate;
+                for i2 in (0..nodes).filter(|&i2| i2 != i) {
+                    push(var(k, i2, s), r, rand(), &mut entries);
+                }
+                if k > 0 {
+                    push(var(k - 1, nodes - 1, s), r, rand(), &mut entries);
+                }
+                push(tf, r, rand(), &mut entries);
+                push(r, r, -1e-8, &mut entries);
+            }
+        }
+    }
+    for (j, o) in off.iter().enumerate() {
+        push(j, j, o + 0.5, &mut entries);
+    }
+    let coords: Vec<(usize, usize)> = entries.iter().map(|&(i, j, _)| (i, j)).collect();
+    let pattern = planner::linalg::CscPattern::new(n, n, &coords);
+    let vals: Vec<f64> = entries.iter().map(|e| e.2).collect();
+    let mut nz = vec![0.0; pattern.nnz()];
+    pattern.scatter(&vals, &mut nz);
+    let mut order = Vec::with_capacity(n);
+    for k in 0..segments {
+        for i in 0..nodes {
+            order.extend((0..nvar).map(|v| var(k, i, v)));
+        }
+        for i in 0..nodes {
+            order.extend((0..ncon).map(|c| row(k, i, c)));
+        }
+    }
+    order.push(tf);
+    (pattern, nz, order, nh, m)
+}
+
+fn ldlt(c: &mut Criterion) {
+    use planner::linalg::{Inertia, Ordering, QdldlLdlt, SupernodalLdlt};
+    let mut g = c.benchmark_group("ldlt");
+    for segments in [5, 20] {
+        let (pattern, nz, order, nh, m) = transcription_kkt(segments, 10);
+        let expected = Inertia {
+            positive: nh,
+            negative: m,
+            zero: 0,
+        };
+        let mesh = format!("{segments}x10");
+        for (name, ordering) in [("amd", Ordering::Amd), ("block", Ordering::Given(order))] {
+            let mut ours = SupernodalLdlt::new(&pattern, ordering.clone()).unwrap();
+            let mut qdldl = QdldlLdlt::new(&pattern, ordering).unwrap();
+            assert_eq!(ours.factor(&nz), Some(expected), "{mesh} {name}");
+            assert_eq!(qdldl.factor(&nz), Some(expected), "{mesh} {name}");
+            eprintln!(
+                "ldlt {mesh} {name}: {} x {}, {} stored entries, {} entries of L, {} \
+                 supernodes",
+                pattern.n,
+                pattern.n,
+                pattern.nnz(),
+                ours.factor_nnz(),
+                ours.supernodes()
+            );
+            g.bench_function(format!("supernodal/{name}/{mesh}"), |b| {
+                b.iter(|| black_box(ours.factor(black_box(&nz))));
+            });
+            g.bench_function(format!("qdldl/{name}/{mesh}"), |b| {
+                b.iter(|| black_box(qdldl.factor(black_box(&nz))));
+            });
+        }
+    }
+    g.finish();
+}
+
 fn sqp_solve(c: &mut Criterion) {
     let s = paper_setup("joint", 20, 2);
     let res = sqp::solve(&s.transcription, &s.z0, &s.settings).expect("solve");
@@ -221,6 +350,6 @@ criterion_group! {
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    targets = basis, transcription, qp, pd_test, sqp_solve
+    targets = basis, transcription, qp, pd_test, ldlt, sqp_solve
 }
 criterion_main!(parts);
