@@ -187,9 +187,10 @@ impl SupernodalLdlt {
         })
     }
 
-    /// Sets the relative zero-pivot tolerance (default [`Self::DEFAULT_PIVOT_TOL`]).
+    /// Sets the relative zero-pivot tolerance (default [`Self::DEFAULT_PIVOT_TOL`]); a
+    /// negative or NaN one is 0 (an exact zero pivot still stops the factorization).
     pub fn set_pivot_tol(&mut self, pivot_tol: f64) {
-        self.pivot_tol = pivot_tol;
+        self.pivot_tol = pivot_tol.max(0.0);
     }
 
     /// Numeric factorization A = P L D Lᵀ Pᵀ (L unit lower, D diagonal: 1×1 pivots, no
@@ -575,9 +576,10 @@ impl QdldlLdlt {
         })
     }
 
-    /// Sets the relative zero-pivot tolerance (default [`Self::DEFAULT_PIVOT_TOL`]).
+    /// Sets the relative zero-pivot tolerance (default [`Self::DEFAULT_PIVOT_TOL`]); a
+    /// negative or NaN one is 0 (an exact zero pivot still stops the factorization).
     pub fn set_pivot_tol(&mut self, pivot_tol: f64) {
-        self.pivot_tol = pivot_tol;
+        self.pivot_tol = pivot_tol.max(0.0);
     }
 
     /// Numeric factorization, as [`SupernodalLdlt::factor`].
@@ -585,6 +587,11 @@ impl QdldlLdlt {
         self.factored = false;
         if nz.len() != self.all.len() || nz.iter().any(|v| !v.is_finite()) {
             return None;
+        }
+        if self.diag.is_empty() {
+            // 0 × 0 (QDLDL's refactorization would index D[0])
+            self.factored = true;
+            return Some(Inertia::default());
         }
         let tol = threshold(nz, &self.diag, self.pivot_tol);
         self.fact.update_values(&self.all, nz);
@@ -1297,6 +1304,17 @@ mod tests {
             }
         );
         assert!(!ours.solve(&mut [1.0, 1.0]));
+        // a negative or NaN tolerance is 0: an exact zero pivot still stops
+        let singular = Sym::from_dense(2, vec![0.0, 0.0, 0.0, 1.0]);
+        let given = Ordering::Given(vec![0, 1]);
+        let mut ours = SupernodalLdlt::new(&singular.pattern, given.clone()).expect("symbolic");
+        let mut qdldl = QdldlLdlt::new(&singular.pattern, given).expect("QDLDL");
+        for tol in [-1.0, f64::NAN] {
+            ours.set_pivot_tol(tol);
+            qdldl.set_pivot_tol(tol);
+            assert_eq!(ours.factor(&singular.nz).map(|i| i.zero), Some(2));
+            assert_eq!(qdldl.factor(&singular.nz).map(|i| i.zero), Some(2));
+        }
     }
 
     #[test]
@@ -1478,5 +1496,16 @@ mod tests {
             exact <= panels && panels * 3 <= exact * 4,
             "{panels} vs {exact}"
         );
+    }
+
+    #[test]
+    fn an_empty_matrix_has_no_pivots() {
+        let pattern = CscPattern::new(0, 0, &[]);
+        let mut ours = SupernodalLdlt::new(&pattern, Ordering::Amd).expect("symbolic");
+        let mut qdldl = QdldlLdlt::new(&pattern, Ordering::Given(vec![])).expect("QDLDL");
+        assert_eq!(ours.factor(&[]), Some(Inertia::default()));
+        assert_eq!(qdldl.factor(&[]), Some(Inertia::default()));
+        assert!(ours.solve(&mut []) && qdldl.solve(&mut []));
+        assert_eq!((ours.factor_nnz(), ours.supernodes()), (0, 0));
     }
 }
