@@ -268,3 +268,85 @@ pub(super) fn evaluate<P: Nlp + ?Sized>(
     let phi = f + mu * log_barrier(x, s, b);
     Some(Eval { f, e, phi, theta })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bounds(lb: Vec<f64>, ub: Vec<f64>) -> Bounds {
+        let n = lb.len();
+        let fixed: Vec<bool> = (0..n).map(|i| lb[i] >= ub[i]).collect();
+        Bounds {
+            lower: (0..n).filter(|&i| !fixed[i] && lb[i].is_finite()).collect(),
+            upper: (0..n).filter(|&i| !fixed[i] && ub[i].is_finite()).collect(),
+            lb,
+            ub,
+            fixed,
+        }
+    }
+
+    #[test]
+    fn the_start_is_pushed_inside_the_bounds() {
+        let b = bounds(
+            vec![0.0, 0.0, f64::NEG_INFINITY, 2.0, 0.0],
+            vec![10.0, 1e-3, 5.0, 2.0, f64::INFINITY],
+        );
+        let mut x = vec![-1.0, 0.5, 7.0, 9.0, 3.0];
+        b.push_inside(&mut x, 1e-2, 1e-2);
+        // κ1 max(1, |b|) from a wide interval's bound; κ2 of a narrow one's width
+        assert!((x[0] - 1e-2).abs() < 1e-15, "{}", x[0]);
+        assert!((x[1] - (1e-3 - 1e-5)).abs() < 1e-15, "{}", x[1]);
+        assert!((x[2] - (5.0 - 5e-2)).abs() < 1e-15, "{}", x[2]);
+        // fixed at its value; an interior point stays
+        assert_eq!(x[3].to_bits(), 2.0_f64.to_bits());
+        assert_eq!(x[4].to_bits(), 3.0_f64.to_bits());
+    }
+
+    #[test]
+    fn the_fraction_to_the_boundary_keeps_a_margin() {
+        let b = bounds(vec![0.0, f64::NEG_INFINITY], vec![f64::INFINITY, 1.0]);
+        let it = Iterate {
+            x: vec![1.0, 0.0],
+            s: vec![2.0],
+            y: vec![0.0],
+            zl: vec![1.0],
+            zu: vec![1.0],
+            v: vec![1.0],
+        };
+        let mut d = Direction::zeros(&it);
+        // x0 would reach its bound at α = 0.5, the slack at α = 0.25
+        d.dx = vec![-2.0, 0.5];
+        d.ds = vec![-8.0];
+        let tau = 0.99;
+        let a = it.max_primal_step(&b, &d, tau);
+        assert!((a - tau * 0.25).abs() < 1e-15, "{a}");
+        let (x, s) = it.primal_trial(&d, a);
+        assert!(x[0] > 0.0 && s[0] > 0.0 && x[1] < 1.0);
+        // the duals: zu would vanish at α = 0.1
+        d.dzu = vec![-10.0];
+        assert!((it.max_dual_step(&d, tau) - tau * 0.1).abs() < 1e-15);
+        // a step away from every bound is not limited
+        let d = Direction::zeros(&it);
+        assert_eq!(it.max_primal_step(&b, &d, tau).to_bits(), 1.0_f64.to_bits());
+    }
+
+    #[test]
+    fn the_barrier_is_infinite_outside_the_interior() {
+        let b = bounds(vec![0.0], vec![2.0]);
+        let inside = log_barrier(&[1.0], &[1.0], &b);
+        assert!(inside.abs() < 1e-15, "{inside}");
+        assert!(log_barrier(&[0.0], &[1.0], &b).is_infinite());
+        assert!(log_barrier(&[1.0], &[0.0], &b).is_infinite());
+        // the multiplier safeguard keeps z within [μ/(κΣ w), κΣ μ/w]
+        let mut it = Iterate {
+            x: vec![1.0],
+            s: vec![],
+            y: vec![],
+            zl: vec![1e20],
+            zu: vec![0.0],
+            v: vec![],
+        };
+        it.safeguard(&b, 1e-2);
+        assert!((it.zl[0] - 1e8).abs() < 1e-6 && (it.zu[0] - 1e-12).abs() < 1e-24);
+    }
+}

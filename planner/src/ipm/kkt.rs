@@ -13,9 +13,7 @@
 //! matrix is singular) and the solve with iterative refinement against the assembled
 //! matrix.
 
-use crate::linalg::CscPattern;
-
-use super::ldlt_shim::{Inertia, Ordering, SupernodalLdlt};
+use crate::linalg::{CscPattern, Inertia, Ordering, SupernodalLdlt};
 
 /// The fixed structure of the KKT matrix and its values.
 pub(super) struct KktSystem {
@@ -58,6 +56,8 @@ const KAPPA_C: f64 = 0.25;
 /// with 1×1 pivots in a fixed order a zero diagonal entry met first would be a zero pivot
 /// of a nonsingular matrix; the solves are refined against the matrix without it.
 const STATIC_REG: f64 = 1e-8;
+/// Pivots at most this fraction of the largest diagonal entry (at least 1) count as zero.
+const PIVOT_TOL: f64 = 0.0;
 
 /// Why a factorization of the KKT matrix was not obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,7 +89,8 @@ impl KktSystem {
         let (j, d) = rest.split_at(jac.len());
         let (hess_slot, jac_slot, diag_slot) = (h.to_vec(), j.to_vec(), d.to_vec());
         let ordering = order.map_or(Ordering::Amd, Ordering::Given);
-        let factor = SupernodalLdlt::new(&pattern, ordering)?;
+        let mut factor = SupernodalLdlt::new(&pattern, ordering)?;
+        factor.set_pivot_tol(PIVOT_TOL);
         Some(Self {
             n,
             m,
@@ -278,5 +279,60 @@ impl KktSystem {
             }
         }
         b.iter().all(|v| v.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// min ½ xᵀ H x s.t. x0 + x1 = 0 with H = diag(h0, h1): the KKT matrix
+    /// [H, a; aᵀ, 0] has inertia (2, 1, 0) exactly when the reduced Hessian h0 + h1 > 0.
+    fn system() -> KktSystem {
+        let hess = [(0, 0), (1, 1)];
+        let jac = [(0, 0), (0, 1)];
+        KktSystem::new(2, 1, &hess, &jac, vec![false; 2], None).expect("symbolic")
+    }
+
+    #[test]
+    fn no_shift_when_the_reduced_hessian_is_positive() {
+        let mut k = system();
+        // indefinite H, positive on the null space of the constraint
+        k.assemble(&[3.0, -1.0], &[1.0, 1.0], &[0.0, 0.0], &[0.0]);
+        k.factor_corrected(1e-2).expect("factor");
+        assert_eq!(k.delta_w.to_bits(), 0.0_f64.to_bits());
+        // the solve of H x + a y = (1, 0), x0 + x1 = 0: x = (½, −½), y = −½
+        let mut b = vec![1.0, 0.0, 0.0];
+        assert!(k.solve(&mut b, 3));
+        let (x0, x1, y) = (b[0], b[1], b[2]);
+        assert!((x0 + x1).abs() < 1e-12);
+        assert!((3.0 * x0 + y - 1.0).abs() < 1e-9 && (-x1 + y).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_shift_makes_the_reduced_hessian_positive() {
+        let mut k = system();
+        // h0 + h1 = −1: the smallest accepted δw makes h0 + h1 + 2δw > 0
+        k.assemble(&[1.0, -2.0], &[1.0, 1.0], &[0.0, 0.0], &[0.0]);
+        k.factor_corrected(1e-2).expect("factor");
+        assert!(k.delta_w > 0.5, "{}", k.delta_w);
+        // again, from a third of the last shift (IPOPT's rule): accepted again above ½
+        k.assemble(&[1.0, -2.0], &[1.0, 1.0], &[0.0, 0.0], &[0.0]);
+        k.factor_corrected(1e-2).expect("factor");
+        assert!(k.delta_w > 0.5, "{}", k.delta_w);
+    }
+
+    #[test]
+    fn fixed_variables_do_not_move() {
+        let hess = [(0, 0), (0, 1), (1, 1)];
+        let jac = [(0, 0), (0, 1)];
+        let mut k = KktSystem::new(2, 1, &hess, &jac, vec![true, false], None).expect("symbolic");
+        k.assemble(&[2.0, 0.5, 1.0], &[1.0, 1.0], &[0.0, 0.0], &[0.0]);
+        k.factor_corrected(1e-2).expect("factor");
+        let mut b = vec![0.0, 1.0, 2.0];
+        assert!(k.solve(&mut b, 3));
+        assert!(b[0].abs() < 1e-12, "the fixed variable moved {}", b[0]);
+        // x1 = 2 from the constraint row
+        assert!((b[1] - 2.0).abs() < 1e-9, "{}", b[1]);
     }
 }

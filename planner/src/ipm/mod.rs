@@ -17,7 +17,6 @@
 mod filter;
 mod iterate;
 mod kkt;
-mod ldlt_shim;
 mod restoration;
 mod settings;
 mod solver;

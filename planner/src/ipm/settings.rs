@@ -18,7 +18,8 @@ pub struct IpmSettings {
     pub acceptable_tol: f64,
     /// Consecutive acceptable iterations that end the solve (`acceptable_iter`, default 15).
     pub acceptable_iter: usize,
-    /// Initial barrier parameter (`mu_init`, default 0.1).
+    /// Initial barrier parameter (`mu_init`, default 1e-2; IPOPT's is 0.1: measured
+    /// in docs/SOLVER.md, "Interior point").
     pub mu_init: f64,
     /// Smallest fraction-to-the-boundary parameter τ (`tau_min`, default 0.99).
     pub tau_min: f64,
@@ -59,7 +60,7 @@ impl Default for IpmSettings {
             tol: 1e-8,
             acceptable_tol: 1e-6,
             acceptable_iter: 15,
-            mu_init: 0.1,
+            mu_init: 1e-2,
             tau_min: 0.99,
             bound_push: 1e-2,
             bound_frac: 1e-2,
