@@ -11,8 +11,9 @@
 //! ```
 //!
 //! is transcribed at N Legendre-Gauss points ([`gpm`]), solved by SQP ([`sqp`]) whose QP
-//! subproblems are solved by Clarabel ([`qp`]), starting from a linear or a spline initial
-//! guess ([`guess`]). [`plan()`] ties it together for a scenario.
+//! subproblems are solved by Clarabel ([`qp`]) or by the primal-dual interior-point method
+//! ([`ipm`]), starting from a linear or a spline initial guess ([`guess`]). [`plan()`] ties it
+//! together for a scenario; [`testing`] holds NLP test problems with known optima.
 //!
 //! [`testing`] holds small NLPs with known solutions (Hock-Schittkowski, non-convex,
 //! infeasible) for the tests and benchmarks of the NLP solvers ([`sqp`], [`ipm`]).

@@ -32,7 +32,7 @@ fn split(row: &Row, k: usize) -> String {
 }
 
 /// The columns of `bench.csv`.
-pub const COLUMNS: [Column<Row>; 31] = [
+pub const COLUMNS: [Column<Row>; 32] = [
     Column {
         name: "sweep",
         unit: "",
@@ -187,14 +187,22 @@ pub const COLUMNS: [Column<Row>; 31] = [
     Column {
         name: "qp_setup_time_s",
         unit: "s",
-        doc: "QP assembly and Clarabel setup/update",
+        doc: "QP assembly and Clarabel setup/update (interior-point solver: KKT assembly)",
         cell: |r| split(r, 1),
     },
     Column {
         name: "qp_solve_time_s",
         unit: "s",
-        doc: "Clarabel's interior-point iterations",
+        doc: "Clarabel's interior-point iterations (interior-point solver: the KKT \
+              factorizations and solves)",
         cell: |r| split(r, 2),
+    },
+    Column {
+        name: "kkt_factor_time_s",
+        unit: "s",
+        doc: "interior-point solver: the part of qp_solve_time_s in numeric KKT \
+              factorizations (0 for the SQP)",
+        cell: |r| rep(r, |m| cell(m.stats.kkt_factor_time_s)),
     },
     Column {
         name: "line_search_time_s",
