@@ -21,7 +21,7 @@ pub(super) struct Bounds {
 }
 
 impl Bounds {
-    /// The bounds of `nlp`; None when a bound is NaN or lb > ub.
+    /// The bounds of `nlp`; Err (the reason) when a bound is NaN, lb > ub or lb = +∞.
     pub fn of<P: Nlp + ?Sized>(nlp: &P) -> Result<Self, String> {
         let n = nlp.n();
         let (mut lb, mut ub) = (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n]);

@@ -596,7 +596,7 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
                 }
                 if first
                     && ev.theta >= cur.theta
-                    && let Some(acc) = self.second_order_correction(d, rx, cur, alpha, &ev)
+                    && let Some(acc) = self.second_order_correction(rx, cur, alpha, &ev)
                 {
                     return Some(acc);
                 }
@@ -612,13 +612,11 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
     /// values α e_k + e(trial), accumulated.
     fn second_order_correction(
         &mut self,
-        d: &Direction,
         rx: &[f64],
         cur: &Current,
         alpha: f64,
         ev: &Eval,
     ) -> Option<Accepted> {
-        let _ = d;
         let mut c_soc: Vec<f64> = self
             .ev
             .e
