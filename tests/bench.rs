@@ -11,7 +11,7 @@ use crate::{
 const BENCH_CSV_HEADER: &str = "sweep,scenario,obstacles,nodes,segments,objective,guess,\
 formulation,solver,runs,failed,status,solve_time_median_s,solve_time_min_s,solve_time_max_s,\
 sqp_iterations,last_solve_sqp_iterations,qp_solves,qp_ip_iterations,qp_by_active_set,\
-active_set_factorizations,active_set_updates,pd_tests,deriv_time_s,qp_setup_time_s,qp_solve_time_s,line_search_time_s,\
+active_set_factorizations,active_set_updates,pd_tests,deriv_time_s,qp_setup_time_s,qp_solve_time_s,kkt_factor_time_s,line_search_time_s,\
 other_sqp_time_s,outside_sqp_time_s,tf_s,cost";
 
 /// `auv bench` on the smallest configuration: N = 10 and 4 obstacles at N = 10, one run of
@@ -119,6 +119,8 @@ fn bench_writes_markdown_and_csv_tables() {
         .map(|c| num(row, c))
         .sum();
         assert!((split - t).abs() <= 1e-6 + 1e-6 * t, "split {split} vs {t}");
+        // the SQP's factorizations are inside its QP solves: the interior point's column is 0
+        assert!(num(row, "kkt_factor_time_s") <= 0.0, "{row:?}");
         assert!(num(row, "tf_s") > 0.0);
         assert!(num(row, "cost") >= num(row, "tf_s"), "J = tf + w2·energy");
     }

@@ -41,6 +41,11 @@ fn assert_planned_by(args: &[&str], out: &Path, solver: &str) {
         if let Some(status) = row.get("status") {
             assert!(is_success(status), "auv {args:?}: {row:?}");
         }
+        // bench.csv: the interior point's factorizations are timed apart
+        if let Some(t) = row.get("kkt_factor_time_s") {
+            let t: f64 = t.parse().expect("a number");
+            assert!(t > 0.0, "auv {args:?}: {row:?}");
+        }
     }
     let _ = std::fs::remove_dir_all(out);
 }
