@@ -41,6 +41,10 @@ pub struct WarmStart {
     pub mu_init: f64,
     /// The least distance of the start from a bound, absolute and relative (default 1e-3).
     pub bound_push: f64,
+    /// The largest constraint violation of a start that is warm-started; a start further
+    /// from feasibility (new rows far from satisfied) starts cold with its multipliers
+    /// (default 0.1, scaled units).
+    pub max_violation: f64,
 }
 
 impl Default for WarmStart {
@@ -48,6 +52,7 @@ impl Default for WarmStart {
         Self {
             mu_init: 1e-6,
             bound_push: 1e-3,
+            max_violation: 0.1,
         }
     }
 }
@@ -95,6 +100,13 @@ impl IpmSettings {
         positive("bound_frac", self.bound_frac)?;
         positive("warm_start.mu_init", self.warm_start.mu_init)?;
         positive("warm_start.bound_push", self.warm_start.bound_push)?;
+        let max_violation = self.warm_start.max_violation;
+        if max_violation.is_nan() || max_violation < 0.0 {
+            return Err((
+                "warm_start.max_violation",
+                format!("must be >= 0, got {}", self.warm_start.max_violation),
+            ));
+        }
         if self.warm_start.bound_push >= 0.5 {
             return Err((
                 "warm_start.bound_push",

@@ -81,6 +81,22 @@ pub(super) fn jt_mul_add(pattern: &[(usize, usize)], jac: &[f64], y: &[f64], out
     }
 }
 
+/// The largest violation of the equalities and inequalities at `x` (∞ when not finite).
+fn start_violation<P: Nlp + ?Sized>(nlp: &P, x: &[f64]) -> f64 {
+    let (mut c, mut g) = (vec![0.0; nlp.m_eq()], vec![0.0; nlp.m_ineq()]);
+    nlp.constraints(x, &mut c, &mut g);
+    let worst = c
+        .iter()
+        .map(|v| v.abs())
+        .chain(g.iter().map(|v| v.max(0.0)))
+        .fold(0.0, f64::max);
+    if worst.is_finite() {
+        worst
+    } else {
+        f64::INFINITY
+    }
+}
+
 fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |a, x| a.max(x.abs()))
 }
@@ -101,7 +117,10 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(PlannerError::invalid("initial point", "is not finite"));
         }
-        let warm = y0.is_some_and(|(ye, yi)| ye.len() == me && yi.len() == mi);
+        // a warm start needs multipliers of the right sizes and a start near feasibility
+        let violation = start_violation(nlp, &x);
+        let warm = y0.is_some_and(|(ye, yi)| ye.len() == me && yi.len() == mi)
+            && violation <= settings.warm_start.max_violation;
         let (mu, push, frac) = if warm {
             let w = settings.warm_start;
             (w.mu_init, w.bound_push, w.bound_push)
