@@ -53,53 +53,42 @@ mod tests {
     use crate::plan::{PlanOptions, ipm_settings_from, min_time_10, plan, plan_setup};
     use crate::sqp::SqpStatus;
 
-    #[test]
-    fn the_time_limit_given_is_the_solvers() {
-        let (sc, opts) = min_time_10();
-        let s = plan_setup(&sc, &opts).expect("setup");
-        // the settings allow 20 s; the limit given stops the SQP at once
-        let res = solve_nlp(
-            SolverKind::Sqp,
+    /// `solver` on the setup's NLP from its start with `limit`.
+    fn solve_with(s: &crate::plan::PlanSetup, solver: SolverKind, limit: Duration) -> SqpResult {
+        solve_nlp(
+            solver,
             &s.transcription,
             &s.z0,
             None,
             &s.settings,
             &s.ipm_settings,
-            Duration::from_nanos(1),
+            limit,
         )
-        .expect("solve");
-        assert_eq!(res.status, SqpStatus::MaxTime);
+        .expect("solve")
+    }
+
+    #[test]
+    fn the_time_limit_given_is_the_solvers() {
+        let (sc, opts) = min_time_10();
+        let s = plan_setup(&sc, &opts).expect("setup");
+        // the settings allow 20 s; the limit given stops either solver at once
+        for solver in [SolverKind::Sqp, SolverKind::Ipm] {
+            let res = solve_with(&s, solver, Duration::from_nanos(1));
+            assert_eq!(res.status, SqpStatus::MaxTime, "{solver:?}");
+        }
     }
 
     #[test]
     fn the_interior_point_method_is_dispatched_to() {
         let (sc, opts) = min_time_10();
         let s = plan_setup(&sc, &opts).expect("setup");
-        let by_ipm = solve_nlp(
-            SolverKind::Ipm,
-            &s.transcription,
-            &s.z0,
-            None,
-            &s.settings,
-            &s.ipm_settings,
-            Duration::from_secs(20),
-        )
-        .expect("solve");
+        let by_ipm = solve_with(&s, SolverKind::Ipm, Duration::from_secs(20));
         assert!(by_ipm.status.is_success(), "{}", by_ipm.status);
         // the interior-point history: μ in the penalty column, no QP iterations; the SQP
         // from the same start takes other steps
         assert!(by_ipm.history.iter().all(|r| r.qp_iterations == 0));
         assert!(by_ipm.stats.n_kkt_factorizations >= by_ipm.stats.n_iter as u64);
-        let by_sqp = solve_nlp(
-            SolverKind::Sqp,
-            &s.transcription,
-            &s.z0,
-            None,
-            &s.settings,
-            &s.ipm_settings,
-            Duration::from_secs(20),
-        )
-        .expect("solve");
+        let by_sqp = solve_with(&s, SolverKind::Sqp, Duration::from_secs(20));
         assert_ne!(by_ipm.z, by_sqp.z);
         // and a plan that asks for it is solved by it
         let ipm = PlanOptions {
