@@ -144,6 +144,29 @@ impl Iterate {
         b.upper.iter().map(|&i| b.ub[i] - self.x[i])
     }
 
+    /// Adds `lower(k, w)` to `out` at the variable of the k-th finite lower bound (w its
+    /// distance from the bound) and `upper(k, w)` at the k-th finite upper bound's.
+    pub fn add_at_bounds(
+        &self,
+        b: &Bounds,
+        out: &mut [f64],
+        lower: impl Fn(usize, f64) -> f64,
+        upper: impl Fn(usize, f64) -> f64,
+    ) {
+        for ((k, &i), w) in b.lower.iter().enumerate().zip(self.slack_lower(b)) {
+            out[i] += lower(k, w);
+        }
+        for ((k, &i), w) in b.upper.iter().enumerate().zip(self.slack_upper(b)) {
+            out[i] += upper(k, w);
+        }
+    }
+
+    /// The bound multipliers at complementarity μ: z = μ / w.
+    pub fn bound_multipliers_at(&mut self, b: &Bounds, mu: f64) {
+        self.zl = self.slack_lower(b).map(|w| mu / w).collect();
+        self.zu = self.slack_upper(b).map(|w| mu / w).collect();
+    }
+
     /// The primal fraction-to-the-boundary step of `d`.
     pub fn max_primal_step(&self, b: &Bounds, d: &Direction, tau: f64) -> f64 {
         let lower = b.lower.iter().map(|&i| (self.x[i] - b.lb[i], d.dx[i]));

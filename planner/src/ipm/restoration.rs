@@ -49,8 +49,7 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
     fn reset_barrier(&mut self, mu: f64) {
         self.mu = mu;
         self.tau = self.settings.tau_min.max(1.0 - mu);
-        self.it.zl = self.it.slack_lower(&self.b).map(|w| mu / w).collect();
-        self.it.zu = self.it.slack_upper(&self.b).map(|w| mu / w).collect();
+        self.it.bound_multipliers_at(&self.b, mu);
         self.it.v = self.it.s.iter().map(|s| mu / s).collect();
         self.filter.reset();
         self.ev.phi = self.ev.f + mu * super::iterate::log_barrier(&self.it.x, &self.it.s, &self.b);
@@ -66,12 +65,8 @@ impl<P: Nlp + ?Sized> Solver<'_, P> {
         let mu_r = self.mu.max(RESTO_MU);
         let n = self.it.x.len();
         let mut sigma = vec![lambda; n];
-        for (&i, w) in self.b.lower.iter().zip(self.it.slack_lower(&self.b)) {
-            sigma[i] += mu_r / (w * w);
-        }
-        for (&i, w) in self.b.upper.iter().zip(self.it.slack_upper(&self.b)) {
-            sigma[i] += mu_r / (w * w);
-        }
+        let barrier = |_: usize, w: f64| mu_r / (w * w);
+        self.it.add_at_bounds(&self.b, &mut sigma, barrier, barrier);
         let mut rows = vec![-1.0; self.me + self.mi];
         let slack_weight: Vec<f64> = self.it.s.iter().map(|s| mu_r / (s * s) + lambda).collect();
         for (k, w) in slack_weight.iter().enumerate() {

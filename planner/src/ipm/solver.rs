@@ -162,8 +162,7 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
             y,
         };
         if warm {
-            it.zl = it.slack_lower(&b).map(|w| mu / w).collect();
-            it.zu = it.slack_upper(&b).map(|w| mu / w).collect();
+            it.bound_multipliers_at(&b, mu);
             it.v =
                 it.s.iter()
                     .zip(&it.y[me..])
@@ -259,19 +258,7 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
     /// The NLP errors at the iterate with barrier parameter `mu` (IPOPT's E_μ, eq. 5).
     pub(super) fn errors(&self, mu: f64) -> Errors {
         let it = &self.it;
-        let mut rd = self.grad.clone();
-        jt_mul_add(&self.jac_pattern, &self.jac, &it.y, &mut rd);
-        for (k, &i) in self.b.lower.iter().enumerate() {
-            rd[i] -= it.zl[k];
-        }
-        for (k, &i) in self.b.upper.iter().enumerate() {
-            rd[i] += it.zu[k];
-        }
-        for (r, &f) in rd.iter_mut().zip(&self.b.fixed) {
-            if f {
-                *r = 0.0;
-            }
-        }
+        let rd = self.dual_residual(|k, _| -it.zl[k], |k, _| it.zu[k]);
         let rs = it.y[self.me..]
             .iter()
             .zip(&it.v)
@@ -343,27 +330,15 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
     }
 
     /// Σx per variable and the inequality rows' −s/v.
-    pub(super) fn diagonals(&self) -> (Vec<f64>, Vec<f64>) {
-        let n = self.it.x.len();
-        let mut sigma = vec![0.0; n];
-        for ((k, &i), w) in self
-            .b
-            .lower
-            .iter()
-            .enumerate()
-            .zip(self.it.slack_lower(&self.b))
-        {
-            sigma[i] += self.it.zl[k] / w;
-        }
-        for ((k, &i), w) in self
-            .b
-            .upper
-            .iter()
-            .enumerate()
-            .zip(self.it.slack_upper(&self.b))
-        {
-            sigma[i] += self.it.zu[k] / w;
-        }
+    fn diagonals(&self) -> (Vec<f64>, Vec<f64>) {
+        let it = &self.it;
+        let mut sigma = vec![0.0; it.x.len()];
+        it.add_at_bounds(
+            &self.b,
+            &mut sigma,
+            |k, w| it.zl[k] / w,
+            |k, w| it.zu[k] / w,
+        );
         let mut rows = vec![0.0; self.me + self.mi];
         for (k, (s, v)) in self.it.s.iter().zip(&self.it.v).enumerate() {
             rows[self.me + k] = -s / v;
@@ -371,22 +346,28 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         (sigma, rows)
     }
 
-    /// The barrier gradient r̃_x = ∇f + Jᵀy − μ/(x − lb) + μ/(ub − x) (0 at fixed variables).
-    fn barrier_dual_residual(&self) -> Vec<f64> {
+    /// ∇f + Jᵀy plus the bound terms `lower(k, w)` and `upper(k, w)`
+    /// ([`Iterate::add_at_bounds`]), 0 at fixed variables.
+    fn dual_residual(
+        &self,
+        lower: impl Fn(usize, f64) -> f64,
+        upper: impl Fn(usize, f64) -> f64,
+    ) -> Vec<f64> {
         let mut r = self.grad.clone();
         jt_mul_add(&self.jac_pattern, &self.jac, &self.it.y, &mut r);
-        for (&i, w) in self.b.lower.iter().zip(self.it.slack_lower(&self.b)) {
-            r[i] -= self.mu / w;
-        }
-        for (&i, w) in self.b.upper.iter().zip(self.it.slack_upper(&self.b)) {
-            r[i] += self.mu / w;
-        }
+        self.it.add_at_bounds(&self.b, &mut r, lower, upper);
         for (ri, &f) in r.iter_mut().zip(&self.b.fixed) {
             if f {
                 *ri = 0.0;
             }
         }
         r
+    }
+
+    /// The barrier gradient r̃_x = ∇f + Jᵀy − μ/(x − lb) + μ/(ub − x) (0 at fixed variables).
+    fn barrier_dual_residual(&self) -> Vec<f64> {
+        let mu = self.mu;
+        self.dual_residual(|_, w| -mu / w, |_, w| mu / w)
     }
 
     /// The right-hand side −[r̃_x; c; (g + s) − (s/v)(y_g − μ/s)] for the constraint values
