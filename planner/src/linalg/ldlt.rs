@@ -55,11 +55,10 @@
 //!
 //! [`SupernodalCholesky`]: super::SupernodalCholesky
 
-use clarabel::algebra::CscMatrix;
-use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettings};
+use clarabel::qdldl::QDLDLFactorisation;
 
 use super::sparse::CscPattern;
-use super::symbolic::Symbolic;
+use super::symbolic::{Symbolic, logical_factorisation};
 
 /// Inertia of a factored symmetric matrix: pivots > 0, < 0 and (numerically) 0.
 ///
@@ -549,23 +548,7 @@ impl QdldlLdlt {
     /// (every diagonal present). None when the pattern or permutation is invalid.
     pub fn new(pattern: &CscPattern, ordering: Ordering) -> Option<Self> {
         let (perm, diag) = check(pattern, ordering)?;
-        let n = pattern.n;
-        let fact = QDLDLFactorisation::new(
-            &CscMatrix::new(
-                n,
-                n,
-                pattern.colptr.clone(),
-                pattern.rowval.clone(),
-                vec![1.0; pattern.nnz()],
-            ),
-            Some(QDLDLSettings {
-                logical: true,
-                perm,
-                regularize_enable: false,
-                ..QDLDLSettings::default()
-            }),
-        )
-        .ok()?;
+        let fact = logical_factorisation(pattern, perm)?;
         Some(Self {
             rows_old: fact.L.rowval.iter().map(|&r| fact.perm[r]).collect(),
             all: (0..pattern.nnz()).collect(),
@@ -657,30 +640,7 @@ mod tests {
     use super::*;
     use crate::linalg::jacobi_eigen;
 
-    /// A deterministic pseudo-random generator (xorshift), so the tests need no crate.
-    struct Rng(u64);
-    impl Rng {
-        /// Uniform in [0, 1).
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-        /// Uniform in [−1, 1).
-        fn sym(&mut self) -> f64 {
-            2.0 * self.next() - 1.0
-        }
-        /// A random permutation of 0..n (Fisher-Yates).
-        fn perm(&mut self, n: usize) -> Vec<usize> {
-            let mut p: Vec<usize> = (0..n).collect();
-            for i in (1..n).rev() {
-                let j = ((self.next() * (i + 1) as f64) as usize).min(i);
-                p.swap(i, j);
-            }
-            p
-        }
-    }
+    use crate::linalg::test_rng::Rng;
 
     /// A symmetric matrix: its upper-triangle pattern (the nonzeros and every diagonal
     /// entry), the stored values and the dense matrix (row-major).

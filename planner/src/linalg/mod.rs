@@ -21,6 +21,8 @@ mod pd_test;
 mod sparse;
 mod supernodal;
 mod symbolic;
+#[cfg(test)]
+mod test_rng;
 
 pub use eigen::jacobi_eigen;
 pub use ldlt::{Inertia, Ordering, QdldlLdlt, SupernodalLdlt};

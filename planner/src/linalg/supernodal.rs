@@ -224,16 +224,7 @@ impl SupernodalCholesky {
 mod tests {
     use super::*;
 
-    /// A deterministic pseudo-random generator (xorshift), so the tests need no crate.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::linalg::test_rng::Rng;
 
     /// A random symmetric matrix: dense blocks on the diagonal (as the segments of P) plus
     /// scattered couplings, as its upper-triangle pattern, the values and the dense matrix.

@@ -40,6 +40,33 @@ pub(super) struct Symbolic {
     pub height_max: usize,
 }
 
+/// QDLDL's logical factorization of a square upper-triangle pattern in the order `perm`
+/// (None: AMD), without dynamic regularization (so that a numeric refactorization of it
+/// reports the true pivots): its ordering and the pattern of L. None when QDLDL rejects the
+/// pattern.
+pub(super) fn logical_factorisation(
+    pattern: &CscPattern,
+    perm: Option<Vec<usize>>,
+) -> Option<QDLDLFactorisation> {
+    let n = pattern.n;
+    QDLDLFactorisation::new(
+        &CscMatrix::new(
+            n,
+            n,
+            pattern.colptr.clone(),
+            pattern.rowval.clone(),
+            vec![1.0; pattern.nnz()],
+        ),
+        Some(QDLDLSettings {
+            logical: true,
+            perm,
+            regularize_enable: false,
+            ..QDLDLSettings::default()
+        }),
+    )
+    .ok()
+}
+
 impl Symbolic {
     /// The analysis of a square pattern that stores the upper triangle, in the order `perm`
     /// (`perm[new] = old`, a permutation of 0..n the caller has checked) or QDLDL's AMD
@@ -50,21 +77,7 @@ impl Symbolic {
         if pattern.m != n {
             return None;
         }
-        let logical = QDLDLFactorisation::new(
-            &CscMatrix::new(
-                n,
-                n,
-                pattern.colptr.clone(),
-                pattern.rowval.clone(),
-                vec![1.0; pattern.nnz()],
-            ),
-            Some(QDLDLSettings {
-                logical: true,
-                perm,
-                ..QDLDLSettings::default()
-            }),
-        )
-        .ok()?;
+        let logical = logical_factorisation(pattern, perm)?;
         let perm = logical.perm.clone();
         let l = &logical.L;
         let col_rows = |j: usize| &l.rowval[l.colptr[j]..l.colptr[j + 1]];
