@@ -25,6 +25,7 @@ mod bars;
 mod error;
 mod geometry;
 mod output;
+mod plane;
 mod style;
 mod timeseries;
 mod trajectory;

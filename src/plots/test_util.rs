@@ -5,6 +5,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use model::Trajectory;
+use plotters::prelude::*;
+
+use super::output::{Figure, ensure_fonts};
 
 /// A fresh directory under the system temp dir, removed on drop.
 pub(crate) struct TempDir(PathBuf);
@@ -68,6 +71,26 @@ pub(crate) fn curve(
         ]);
     }
     tr
+}
+
+/// `fig` drawn by the bitmap backend (what the PNG file gets), as RGB bytes.
+pub(crate) fn render_rgb(fig: &impl Figure) -> Vec<u8> {
+    ensure_fonts().expect("invariant: the embedded font registers");
+    let (w, h) = fig.size_px();
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        fig.draw(&root).expect("the figure draws");
+        root.present().expect("the bitmap presents");
+    }
+    buf
+}
+
+/// How many pixels of an RGB buffer from [`render_rgb`] have exactly colour `c`.
+pub(crate) fn count_pixels(rgb: &[u8], c: RGBColor) -> usize {
+    rgb.chunks_exact(3)
+        .filter(|p| p[0] == c.0 && p[1] == c.1 && p[2] == c.2)
+        .count()
 }
 
 /// Width and height from a PNG file's signature and IHDR chunk, or `None` if it is not one.

@@ -8,12 +8,13 @@ use plotters::prelude::*;
 
 use super::Series;
 use super::error::PlotError;
-use super::geometry::{
-    Corner, capsule_outline, ellipse_outline, emptiest_corner, equal_aspect, min_max, padded,
-};
+use super::geometry::capsule_outline;
 use super::output::{DrawError, Figure, OutputPaths, titled_canvas};
+use super::plane::{
+    PlaneLayout, dashed_mark, draw_area_and_obstacles, draw_start_and_goal, solid_mark,
+};
 use super::style::*;
-use super::validate::{check_finite, check_range, check_series};
+use super::validate::{check_finite, check_plane_scenario, check_series};
 
 /// Most hull outlines one figure draws; a smaller `hull_every_s` is an error.
 pub const MAX_HULL_OUTLINES: usize = 1000;
@@ -67,23 +68,7 @@ fn prepare<'a>(
     }
     check_series(&out, "planned", planned)?;
     check_series(&out, "tracked", tracked)?;
-    check_range(&out, "bounds.x", sc.bounds.x)?;
-    check_range(&out, "bounds.y", sc.bounds.y)?;
-    check_finite(&out, "start", &sc.start[..2])?;
-    check_finite(&out, "goal", &sc.goal[..2])?;
-    for (k, e) in sc.obstacles.iter().enumerate() {
-        check_finite(&out, &format!("obstacles[{k}].center"), &e.center)?;
-        check_finite(&out, &format!("obstacles[{k}].radii"), &e.radii)?;
-        if !(e.radii[0] > 0.0 && e.radii[1] > 0.0) {
-            return Err(out.invalid(
-                format!("obstacles[{k}].radii"),
-                format!(
-                    "semi-axes must be > 0 m, got [{}, {}]",
-                    e.radii[0], e.radii[1]
-                ),
-            ));
-        }
-    }
+    check_plane_scenario(&out, sc)?;
     check_finite(&out, "hull.length_m", &[sc.hull.length_m])?;
     check_finite(&out, "hull.width_m", &[sc.hull.width_m])?;
     if sc.hull.length_m < 0.0 || sc.hull.width_m < 0.0 {
@@ -103,55 +88,15 @@ fn prepare<'a>(
     }
 
     let hulls = hull_poses(&out, planned.first(), sc, hull_every_s)?;
-    let all = planned.iter().chain(tracked);
-    let path_points = || {
-        all.clone()
-            .flat_map(|s| s.traj.states.iter().map(|x| (x[0], x[1])))
-    };
-    let obstacle_x = sc
-        .obstacles
+    let path_points = planned
         .iter()
-        .flat_map(|e| [e.center[0] - e.radii[0], e.center[0] + e.radii[0]]);
-    let obstacle_y = sc
-        .obstacles
-        .iter()
-        .flat_map(|e| [e.center[1] - e.radii[1], e.center[1] + e.radii[1]]);
+        .chain(tracked)
+        .flat_map(|s| s.traj.states.iter().map(|x| (x[0], x[1])));
     let reach = 0.5 * sc.hull.length_m.max(sc.hull.width_m);
-    let hull_x = hulls.iter().flat_map(|h| [h.0 - reach, h.0 + reach]);
-    let hull_y = hulls.iter().flat_map(|h| [h.1 - reach, h.1 + reach]);
-    let xs = sc
-        .bounds
-        .x
-        .into_iter()
-        .chain([sc.start[0], sc.goal[0]])
-        .chain(obstacle_x)
-        .chain(hull_x)
-        .chain(path_points().map(|p| p.0));
-    let ys = sc
-        .bounds
-        .y
-        .into_iter()
-        .chain([sc.start[1], sc.goal[1]])
-        .chain(obstacle_y)
-        .chain(hull_y)
-        .chain(path_points().map(|p| p.1));
-    let (x, y) = match (
-        min_max(xs).and_then(|r| padded(r, 0.04)),
-        min_max(ys).and_then(|r| padded(r, 0.04)),
-    ) {
-        (Some(x), Some(y)) => (x, y),
-        _ => {
-            return Err(out.invalid(
-                "extent",
-                "the drawn region is too large to represent (values near f64::MAX)",
-            ));
-        }
-    };
-    let corner = emptiest_corner(
-        path_points().chain(sc.obstacles.iter().flat_map(ellipse_outline)),
-        x,
-        y,
-    );
+    let hull_box = hulls
+        .iter()
+        .flat_map(|h| [(h.0 - reach, h.1 - reach), (h.0 + reach, h.1 + reach)]);
+    let layout = PlaneLayout::new(&out, sc, path_points, hull_box)?;
 
     let fig = TrajectoryFigure {
         title,
@@ -160,8 +105,7 @@ fn prepare<'a>(
         tracked,
         hulls,
         hull_every_s,
-        extent: (x, y),
-        legend: corner,
+        layout,
     };
     Ok((out, fig))
 }
@@ -215,9 +159,7 @@ struct TrajectoryFigure<'a> {
     tracked: &'a [Series<'a>],
     hulls: Vec<(f64, f64, f64)>,
     hull_every_s: f64,
-    /// Data extent (x, y), m, before the equal-aspect widening.
-    extent: ([f64; 2], [f64; 2]),
-    legend: Corner,
+    layout: PlaneLayout,
 }
 
 impl Figure for TrajectoryFigure<'_> {
@@ -227,57 +169,9 @@ impl Figure for TrajectoryFigure<'_> {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
         let area = titled_canvas(root, self.title)?;
-        let build = |x: [f64; 2], y: [f64; 2]| {
-            ChartBuilder::on(&area)
-                .margin(15)
-                .x_label_area_size(55)
-                .y_label_area_size(70)
-                .build_cartesian_2d(x[0]..x[1], y[0]..y[1])
-        };
-        // building draws nothing: measure the plotting area, then widen for equal aspect
-        let px = build(self.extent.0, self.extent.1)?
-            .plotting_area()
-            .dim_in_pixel();
-        let (x, y) = equal_aspect(self.extent.0, self.extent.1, px);
-        let mut chart = build(x, y)?;
-        chart
-            .configure_mesh()
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .axis_desc_style(axis_font())
-            .label_style(tick_font())
-            .bold_line_style(BLACK.mix(0.12))
-            .light_line_style(TRANSPARENT)
-            .draw()?;
-
+        let mut chart = self.layout.chart(&area)?;
         let sc = self.sc;
-        let (bx, by) = (sc.bounds.x, sc.bounds.y);
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(bx[0], by[0]), (bx[1], by[1])],
-                AREA.stroke_width(2),
-            )))?
-            .label("area")
-            .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], AREA.stroke_width(2)));
-
-        if !sc.obstacles.is_empty() {
-            let fill = OBSTACLE_FILL.mix(OBSTACLE_ALPHA).filled();
-            chart
-                .draw_series(
-                    sc.obstacles
-                        .iter()
-                        .map(|e| Polygon::new(ellipse_outline(e), fill)),
-                )?
-                .label("obstacle")
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], fill));
-            chart.draw_series(sc.obstacles.iter().map(|e| {
-                let mut pts = ellipse_outline(e);
-                if let Some(&p0) = pts.first() {
-                    pts.push(p0);
-                }
-                PathElement::new(pts, OBSTACLE_EDGE.stroke_width(1))
-            }))?;
-        }
+        draw_area_and_obstacles(&mut chart, sc)?;
 
         if !self.hulls.is_empty() {
             let (len, wid) = (sc.hull.length_m, sc.hull.width_m);
@@ -307,8 +201,7 @@ impl Figure for TrajectoryFigure<'_> {
                 style,
             ))?;
             if !s.label.is_empty() {
-                anno.label(s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+                anno.label(s.label).legend(move |p| solid_mark(p, style));
             }
         }
         for (k, s) in self.tracked.iter().enumerate() {
@@ -320,38 +213,12 @@ impl Figure for TrajectoryFigure<'_> {
                 style,
             ))?;
             if !s.label.is_empty() {
-                anno.label(s.label).legend(move |(x, y)| {
-                    EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (7, 0)], style)
-                        + PathElement::new(vec![(11, 0), (18, 0)], style)
-                });
+                anno.label(s.label).legend(move |p| dashed_mark(p, style));
             }
         }
 
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                (sc.start[0], sc.start[1]),
-                6,
-                START.filled(),
-            )))?
-            .label("start")
-            .legend(|(x, y)| Circle::new((x + 9, y), 5, START.filled()));
-        chart
-            .draw_series(std::iter::once(TriangleMarker::new(
-                (sc.goal[0], sc.goal[1]),
-                8,
-                GOAL.filled(),
-            )))?
-            .label("goal")
-            .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, GOAL.filled()));
-
-        chart
-            .configure_series_labels()
-            .position(self.legend.position())
-            .label_font(legend_font())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.5))
-            .draw()?;
+        draw_start_and_goal(&mut chart, sc)?;
+        self.layout.draw_legend(&mut chart)?;
         Ok(())
     }
 }
@@ -359,8 +226,7 @@ impl Figure for TrajectoryFigure<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plots::output::Figure;
-    use crate::plots::test_util::curve;
+    use crate::plots::test_util::{count_pixels, curve, render_rgb};
 
     #[test]
     fn short_numbers_drop_noise_digits() {
@@ -387,19 +253,8 @@ mod tests {
             },
         ];
         let (_, fig) = prepare(Path::new("mem"), "t", &sc, &planned, &[], 5.0).expect("valid");
-        crate::plots::output::ensure_fonts().expect("font");
-        let (w, h) = fig.size_px();
-        let mut buf = vec![0u8; (w * h * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-            fig.draw(&root).expect("draws");
-            root.present().expect("presents");
-        }
-        let count = |c: RGBColor| {
-            buf.chunks_exact(3)
-                .filter(|p| p[0] == c.0 && p[1] == c.1 && p[2] == c.2)
-                .count()
-        };
+        let buf = render_rgb(&fig);
+        let count = |c: RGBColor| count_pixels(&buf, c);
         // each path is ~30 m long at ~24 px/m and 2 px wide: well over 500 px of its colour
         assert!(count(series_color(0)) > 500, "{}", count(series_color(0)));
         assert!(count(series_color(1)) > 500, "{}", count(series_color(1)));

@@ -1,5 +1,7 @@
 //! Input checks shared by the figures: everything is checked before anything is drawn.
 
+use model::{Scenario, Trajectory};
+
 use super::Series;
 use super::error::PlotError;
 use super::output::OutputPaths;
@@ -12,10 +14,42 @@ pub(crate) fn check_series(
     list: &str,
     series: &[Series<'_>],
 ) -> Result<(), PlotError> {
-    for (k, s) in series.iter().enumerate() {
-        s.traj
-            .check()
-            .map_err(|reason| out.invalid(format!("{list}[{k}] ({:?})", s.label), reason))?;
+    check_trajectories(out, list, series.iter().map(|s| (s.label, s.traj)))
+}
+
+/// Every labelled trajectory must pass [`model::Trajectory::check`]; an error names it as
+/// `<list>[k] ("<label>")`.
+pub(crate) fn check_trajectories<'a>(
+    out: &OutputPaths,
+    list: &str,
+    trajectories: impl IntoIterator<Item = (&'a str, &'a Trajectory)>,
+) -> Result<(), PlotError> {
+    for (k, (label, traj)) in trajectories.into_iter().enumerate() {
+        traj.check()
+            .map_err(|reason| out.invalid(format!("{list}[{k}] ({label:?})"), reason))?;
+    }
+    Ok(())
+}
+
+/// What the x–y plane draws of `sc` must be drawable: finite, non-empty bounds, a finite
+/// start and goal, and obstacles with a finite centre and positive semi-axes.
+pub(crate) fn check_plane_scenario(out: &OutputPaths, sc: &Scenario) -> Result<(), PlotError> {
+    check_range(out, "bounds.x", sc.bounds.x)?;
+    check_range(out, "bounds.y", sc.bounds.y)?;
+    check_finite(out, "start", &sc.start[..2])?;
+    check_finite(out, "goal", &sc.goal[..2])?;
+    for (k, e) in sc.obstacles.iter().enumerate() {
+        check_finite(out, &format!("obstacles[{k}].center"), &e.center)?;
+        check_finite(out, &format!("obstacles[{k}].radii"), &e.radii)?;
+        if !(e.radii[0] > 0.0 && e.radii[1] > 0.0) {
+            return Err(out.invalid(
+                format!("obstacles[{k}].radii"),
+                format!(
+                    "semi-axes must be > 0 m, got [{}, {}]",
+                    e.radii[0], e.radii[1]
+                ),
+            ));
+        }
     }
     Ok(())
 }
