@@ -9,6 +9,9 @@
 //! - [`thrust_figure`]: Tu, Tv (N) and Tr (N·m) against time with the thrust bounds
 //!   (Figure 2 type);
 //! - [`velocity_figure`]: u, v (m/s) and r (rad/s) against time (Figure 3 type);
+//! - [`starts_figure`]: the x–y plane as [`trajectory_figure`] draws it, with the path of
+//!   every start of a multistart portfolio: converged starts thin and muted, failed starts
+//!   thin, dashed and lighter, the winner thick and strong on top;
 //! - [`bar_figure`]: one bar per scenario or objective, e.g. average thrust or speed
 //!   (Figures 4 and 5 type).
 //!
@@ -26,6 +29,7 @@ mod error;
 mod geometry;
 mod output;
 mod plane;
+mod starts;
 mod style;
 mod timeseries;
 mod trajectory;
@@ -36,6 +40,7 @@ mod test_util;
 
 pub use bars::{MAX_BARS, bar_figure};
 pub use error::PlotError;
+pub use starts::{StartPath, starts_figure};
 pub use timeseries::{thrust_figure, velocity_figure};
 pub use trajectory::{MAX_HULL_OUTLINES, trajectory_figure};
 

@@ -38,8 +38,19 @@ pub(crate) const GOAL: RGBColor = RGBColor(200, 0, 0);
 /// Bound lines of the thrust figure.
 pub(crate) const BOUND: RGBColor = RGBColor(80, 80, 80);
 
+/// Paths of the converged starts of a starts figure (a muted blue).
+pub(crate) const CONVERGED: RGBColor = RGBColor(122, 146, 178);
+/// Paths of the failed starts of a starts figure (dashed, a lighter tone of [`CONVERGED`]).
+pub(crate) const FAILED: RGBColor = RGBColor(184, 198, 218);
+/// The winning start's path of a starts figure (a strong orange, drawn on top).
+pub(crate) const WINNER: RGBColor = RGBColor(230, 85, 13);
+
 /// Series line width, px.
 pub(crate) const LINE_PX: u32 = 2;
+/// Width of the converged and failed starts' paths, px.
+pub(crate) const THIN_LINE_PX: u32 = 1;
+/// Width of the winning start's path, px.
+pub(crate) const WINNER_LINE_PX: u32 = 3;
 /// Dash length and gap of tracked series and bounds, px.
 pub(crate) const DASH_PX: (u32, u32) = (9, 6);
 

@@ -6,7 +6,7 @@ use std::path::Path;
 use model::{Ellipse, Scenario, Trajectory};
 use plotters::style::RGBColor;
 
-use super::style::{BOUND, HULL, OBSTACLE_FILL, series_color};
+use super::style::{BOUND, CONVERGED, FAILED, HULL, OBSTACLE_FILL, WINNER, series_color};
 use super::test_util::*;
 use super::*;
 
@@ -161,6 +161,163 @@ fn hull_outlines_follow_hull_every_s() {
     let [_, svg] =
         trajectory_figure(&dir.path().join("p"), "", &point, &planned, &[], 1.0).expect("writes");
     assert_eq!(polylines(&read_svg(&svg), HULL), 0);
+}
+
+/// Three starts of a portfolio: two converged (`linear`, `spline`), one failed (`class-3`).
+fn three_starts<'a>(trajs: &'a [Trajectory; 3]) -> [StartPath<'a>; 3] {
+    [
+        StartPath {
+            label: "linear",
+            traj: &trajs[0],
+            success: true,
+        },
+        StartPath {
+            label: "spline",
+            traj: &trajs[1],
+            success: true,
+        },
+        StartPath {
+            label: "class-3",
+            traj: &trajs[2],
+            success: false,
+        },
+    ]
+}
+
+fn three_curves() -> [Trajectory; 3] {
+    [
+        curve(200, 20.0, 1.0, 40.0, 1.0),
+        curve(150, 18.0, 1.2, 30.0, 0.8),
+        curve(150, 18.0, 0.8, 30.0, 0.8),
+    ]
+}
+
+#[test]
+fn starts_figure_writes_both_files_with_one_legend_entry_per_kind() {
+    let dir = TempDir::new("starts");
+    let sc = Scenario::paper();
+    let trajs = three_curves();
+    let starts = three_starts(&trajs);
+    let stem = dir.path().join("starts");
+    let paths = starts_figure(&stem, "Portfolio", &sc, &starts, Some(1)).expect("writes");
+    assert_eq!(paths[0], dir.path().join("starts.png"));
+    assert_eq!(paths[1], dir.path().join("starts.svg"));
+    assert_eq!(
+        dir.entries(),
+        ["starts.png", "starts.svg"],
+        "no temporaries left"
+    );
+    for p in &paths {
+        let len = std::fs::metadata(p).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 0, "{} is empty", p.display());
+    }
+    assert_png(&paths[0], (900, 900));
+    let svg = read_svg(&paths[1]);
+    assert!(svg.contains(r#"width="900" height="900""#));
+    // the winner: one thick line plus its legend sample
+    assert_eq!(polylines(&svg, WINNER), 2);
+    // both converged starts (the winner too, underneath) plus one legend sample
+    assert_eq!(polylines(&svg, CONVERGED), 2 + 1);
+    // the failed start is dashed: many pieces
+    assert!(polylines(&svg, FAILED) > 10);
+    assert_eq!(count_tags(&svg, "polygon", "fill", &hex(OBSTACLE_FILL)), 4);
+    let texts = svg_texts(&svg);
+    for want in [
+        "Portfolio",
+        "x (m)",
+        "y (m)",
+        "area",
+        "obstacle",
+        "start",
+        "goal",
+        "winner: spline",
+        "converged starts",
+        "failed starts",
+    ] {
+        assert_eq!(
+            texts.iter().filter(|t| *t == want).count(),
+            1,
+            "text {want:?} once in {texts:?}"
+        );
+    }
+    for label in ["linear", "spline", "class-3"] {
+        assert!(
+            !texts.iter().any(|t| t == label),
+            "no legend entry per start: {texts:?}"
+        );
+    }
+}
+
+#[test]
+fn starts_figure_legend_does_not_grow_with_the_starts() {
+    let dir = TempDir::new("starts64");
+    let sc = Scenario::paper();
+    let trajs: Vec<Trajectory> = (0..64)
+        .map(|k| curve(40, 10.0, 0.5 + 0.02 * k as f64, 10.0, 1.0))
+        .collect();
+    let labels: Vec<String> = (0..64).map(|k| format!("class-{k}")).collect();
+    let starts: Vec<StartPath<'_>> = trajs
+        .iter()
+        .zip(&labels)
+        .map(|(traj, label)| StartPath {
+            label,
+            traj,
+            success: false,
+        })
+        .collect();
+    let [_, svg] = starts_figure(&dir.path().join("f"), "", &sc, &starts, None).expect("writes");
+    let svg = read_svg(&svg);
+    let texts = svg_texts(&svg);
+    assert_eq!(texts.iter().filter(|t| *t == "failed starts").count(), 1);
+    assert!(
+        !texts
+            .iter()
+            .any(|t| t.starts_with("winner") || t.starts_with("class-") || t == "converged starts"),
+        "{texts:?}"
+    );
+    assert_eq!(polylines(&svg, WINNER), 0);
+    assert_eq!(polylines(&svg, CONVERGED), 0);
+}
+
+#[test]
+fn starts_figure_rejects_bad_input_and_writes_nothing() {
+    let dir = TempDir::new("starts-bad");
+    let sc = Scenario::paper();
+    let stem = dir.path().join("f");
+    let trajs = three_curves();
+    let starts = three_starts(&trajs);
+    let e = invalid_reason(starts_figure(&stem, "", &sc, &starts, Some(3)));
+    assert!(e.contains("winner") && e.contains("out of range"), "{e}");
+    assert!(
+        e.contains(&dir.path().join("f.png").display().to_string()),
+        "{e}"
+    );
+    let e = invalid_reason(starts_figure(&stem, "", &sc, &starts, Some(usize::MAX)));
+    assert!(e.contains("winner"), "{e}");
+    let e = invalid_reason(starts_figure(&stem, "", &sc, &starts, Some(2)));
+    assert!(
+        e.contains("winner") && e.contains(r#"starts[2] ("class-3") did not succeed"#),
+        "{e}"
+    );
+    let e = invalid_reason(starts_figure(&stem, "", &sc, &[], None));
+    assert!(e.contains("starts") && e.contains("no starts"), "{e}");
+    let mut bad = trajs[1].clone();
+    bad.states[5][0] = f64::NAN;
+    let mut with_bad = starts;
+    with_bad[1].traj = &bad;
+    let e = invalid_reason(starts_figure(&stem, "", &sc, &with_bad, Some(0)));
+    assert!(
+        e.contains(r#"starts[1] ("spline")"#) && e.contains("non-finite value at sample 5"),
+        "{e}"
+    );
+    let mut sc_bad = sc.clone();
+    sc_bad.obstacles[0].radii[1] = 0.0;
+    let e = invalid_reason(starts_figure(&stem, "", &sc_bad, &starts, Some(0)));
+    assert!(e.contains("obstacles[0].radii"), "{e}");
+    let missing = dir.path().join("no/such/dir/f");
+    let e = starts_figure(&missing, "", &sc, &starts, Some(0)).expect_err("no directory");
+    assert!(matches!(e, PlotError::Io { .. }), "{e:?}");
+    assert!(dir.entries().is_empty(), "{:?}", dir.entries());
 }
 
 #[test]
