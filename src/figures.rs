@@ -122,6 +122,23 @@ pub fn plans_figure(
         .to_vec())
 }
 
+/// A figure of the starts of a multistart portfolio on one plane: every start's path, the
+/// failed ones dashed, the `winner` (an index into `starts`) on top.
+///
+/// # Errors
+/// The figure module's.
+pub fn starts_figure(
+    stem: &Path,
+    title: &str,
+    sc: &Scenario,
+    starts: &[plots::StartPath<'_>],
+    winner: Option<usize>,
+) -> anyhow::Result<Vec<PathBuf>> {
+    Ok(plots::starts_figure(stem, title, sc, starts, winner)
+        .with_context(|| format!("drawing {}", stem.display()))?
+        .to_vec())
+}
+
 /// A thrust figure of several plans.
 ///
 /// # Errors
