@@ -86,6 +86,16 @@ const INVALID: &[(&str, &str, &str)] = &[
         "must be in 1..=100000, got 1000000",
     ),
     ("missing_bounds_key", "bounds.r", "missing field `r`"),
+    (
+        "starts_negative",
+        "planner.starts",
+        "expected a whole number of starts: 0 (automatic) or 1..=256, got -2",
+    ),
+    (
+        "starts_too_many",
+        "planner.starts",
+        "0 (automatic) or 1..=256, got 1000",
+    ),
     ("missing_nodes", "nodes", "missing field `nodes`"),
     (
         "missing_objectives",

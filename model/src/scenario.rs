@@ -61,11 +61,11 @@ impl Formulation {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SolverKind {
-    /// The default for now: sequential quadratic programming with Clarabel QPs
-    /// (`planner::sqp`).
-    #[default]
+    /// Sequential quadratic programming with Clarabel QPs (`planner::sqp`), the paper's
+    /// method.
     Sqp,
-    /// The primal-dual interior-point method (`planner::ipm`).
+    /// The default: the primal-dual interior-point method (`planner::ipm`).
+    #[default]
     Ipm,
 }
 
@@ -240,10 +240,15 @@ pub struct PlannerSpec {
     /// from the coarse stage.
     #[serde(deserialize_with = "stage_nodes_de")]
     pub intermediate_nodes: usize,
-    /// The NLP solver of every solve of the plan: `"sqp"` (the default for now) or `"ipm"`
-    /// (the interior-point method). `max_iter`, `time_limit_s` and `tol` apply to either.
+    /// The NLP solver of every solve of the plan: `"ipm"` (the interior-point method, the
+    /// default) or `"sqp"` (the paper's method). `max_iter`, `time_limit_s` and `tol` apply
+    /// to either.
     #[serde(deserialize_with = "solver_de")]
     pub solver: SolverKind,
+    /// Starts of the multistart portfolio (`planner::multistart`): 0 = automatic (the
+    /// default, 8), 1 = the single plan from `initial_guess`, up to [`MAX_STARTS`].
+    #[serde(deserialize_with = "starts_de")]
+    pub starts: usize,
     /// Iteration limit of each solve (SQP or interior-point iterations; default 300).
     #[serde(deserialize_with = "max_iter_de")]
     pub max_iter: usize,
@@ -262,7 +267,7 @@ pub struct PlannerSpec {
 
 impl crate::de::Table for PlannerSpec {
     const KEYS: &'static str = "formulation, margin_m, thrust_reserve, segments, coarse_nodes, \
-        intermediate_nodes, solver, max_iter, time_limit_s, tol, tf_bounds_s, drag_eps, \
+        intermediate_nodes, solver, starts, max_iter, time_limit_s, tol, tf_bounds_s, drag_eps, \
         guess_speed_mps";
 }
 
@@ -296,6 +301,12 @@ pub const STAGE_NODES_RULE: &str = "must be 0 (off) or in 3..=400";
 /// What `nodes` must be, as error messages state it.
 pub const NODES_RULE: &str = "a whole number of LG points in 2..=400";
 
+/// Most starts of a multistart portfolio (`planner.starts`, `--starts`).
+pub const MAX_STARTS: usize = 256;
+
+/// What `planner.starts` must be, as error messages state it.
+pub const STARTS_RULE: &str = "a whole number of starts: 0 (automatic) or 1..=256";
+
 /// Largest `planner.max_iter`.
 pub const MAX_ITER_LIMIT: usize = 100_000;
 
@@ -326,6 +337,10 @@ fn solver_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<SolverKind, D::Er
     crate::de::name_of(d, SOLVER_RULE, SolverKind::parse)
 }
 
+fn starts_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+    crate::de::whole(d, STARTS_RULE)
+}
+
 fn max_iter_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
     crate::de::whole(d, "a whole number of SQP iterations in 1..=100000")
 }
@@ -339,7 +354,8 @@ impl Default for PlannerSpec {
             segments: 0,
             coarse_nodes: 10,
             intermediate_nodes: 50,
-            solver: SolverKind::Sqp,
+            solver: SolverKind::Ipm,
+            starts: 0,
             max_iter: 300,
             time_limit_s: 20.0,
             tol: 1e-7,
@@ -945,6 +961,12 @@ impl Scenario {
                      got {}",
                     self.nodes, p.segments
                 ),
+            ));
+        }
+        if p.starts > MAX_STARTS {
+            return Err(bad(
+                "planner.starts",
+                format!("{STARTS_RULE}, got {}", p.starts),
             ));
         }
         if !(1..=MAX_ITER_LIMIT).contains(&p.max_iter) {

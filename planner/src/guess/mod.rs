@@ -5,6 +5,7 @@
 //! at its own node times.
 
 pub mod csv;
+pub mod routes;
 pub mod spline;
 pub mod waypoints;
 
@@ -63,6 +64,13 @@ pub fn spline(sc: &Scenario, margin_m: f64) -> Guess {
         [b.x[0], b.y[0]],
         [b.x[1], b.y[1]],
     );
+    spline_along(sc, &path, "spline")
+}
+
+/// The spline guess along the polyline `path` (start to goal, e.g. a [`routes::Route`]'s
+/// waypoints) instead of the shortest path, labelled `label`; see [`spline`].
+pub fn spline_along(sc: &Scenario, path: &[[f64; 2]], label: &str) -> Guess {
+    let b = &sc.bounds;
     // densify the polyline (a knot every ≤ 2 m) so the spline follows it
     let mut pts = vec![path[0]];
     for w in path.windows(2) {
@@ -162,6 +170,6 @@ pub fn spline(sc: &Scenario, margin_m: f64) -> Guess {
     Guess {
         trajectory: tr,
         tf_s: tf,
-        label: "spline".into(),
+        label: label.into(),
     }
 }

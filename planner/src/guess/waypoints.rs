@@ -4,7 +4,7 @@
 use model::Ellipse;
 
 /// Vertices per inflated obstacle polygon.
-const POLY_VERTICES: usize = 24;
+pub(crate) const POLY_VERTICES: usize = 24;
 
 /// Shortest polyline from `start` to `goal` that avoids every obstacle grown by `margin_m`
 /// and stays in the box `[lo, hi]`. Returns the waypoints (start and goal included); falls
@@ -18,20 +18,11 @@ pub fn shortest_path(
     hi: [f64; 2],
 ) -> Vec<[f64; 2]> {
     let grown: Vec<Ellipse> = obstacles.iter().map(|e| e.inflated(margin_m)).collect();
-    // polygon vertices slightly outside each grown ellipse (circumscribed polygon: vertex
-    // radius factor 1/cos(π/n)), kept inside the box
-    let scale = 1.0 / (std::f64::consts::PI / POLY_VERTICES as f64).cos() * 1.001;
     let mut pts = vec![start, goal];
     for e in &grown {
         for k in 0..POLY_VERTICES {
-            let th = 2.0 * std::f64::consts::PI * k as f64 / POLY_VERTICES as f64;
-            let p = [
-                e.center[0] + scale * e.radii[0] * th.cos(),
-                e.center[1] + scale * e.radii[1] * th.sin(),
-            ];
-            let inside_box = p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
-            let free = grown.iter().all(|o| o.h(p[0], p[1]) >= 0.0);
-            if inside_box && free {
+            let p = polygon_vertex(e, k);
+            if is_free_vertex(p, &grown, lo, hi) {
                 pts.push(p);
             }
         }
@@ -48,6 +39,24 @@ pub fn shortest_path(
     }
     path.reverse();
     path
+}
+
+/// Vertex `k` of the polygon circumscribed about `e` with [`POLY_VERTICES`] vertices,
+/// slightly outside it (vertex radius factor 1/cos(π/n), plus 0.1 %).
+pub(crate) fn polygon_vertex(e: &Ellipse, k: usize) -> [f64; 2] {
+    let n = POLY_VERTICES as f64;
+    let scale = 1.0 / (std::f64::consts::PI / n).cos() * 1.001;
+    let th = 2.0 * std::f64::consts::PI * (k % POLY_VERTICES) as f64 / n;
+    [
+        e.center[0] + scale * e.radii[0] * th.cos(),
+        e.center[1] + scale * e.radii[1] * th.sin(),
+    ]
+}
+
+/// True when `p` lies in the box `[lo, hi]` and outside every ellipse of `grown`.
+pub(crate) fn is_free_vertex(p: [f64; 2], grown: &[Ellipse], lo: [f64; 2], hi: [f64; 2]) -> bool {
+    let inside_box = p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
+    inside_box && grown.iter().all(|o| o.h(p[0], p[1]) >= 0.0)
 }
 
 /// The predecessors of the shortest path from vertex 0 to vertex 1 of the graph on `pts`
