@@ -8,6 +8,8 @@
 //! <dir>/trajectory.{png,svg}  plane with obstacles, hull outlines, planned and tracked paths
 //! <dir>/thrust.{png,svg}      planned and PD-applied thrust against time
 //! <dir>/velocity.{png,svg}    planned and PD-tracked u, v, r against time
+//! <dir>/starts.csv            the portfolio's starts    (report::starts::columns)
+//! <dir>/starts.{png,svg}      every start's planned path, the winner highlighted
 //! ```
 //!
 //! A plan that did not converge gets `plan.csv`, `plan_dense.csv` and the figures of the
@@ -17,8 +19,11 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use model::Scenario;
+use model::{Scenario, Trajectory};
+use planner::multistart::Portfolio;
 use tracker::Mode;
+
+use crate::plots::StartPath;
 
 use crate::figures;
 use crate::pipeline::{self, CaseResult};
@@ -67,6 +72,57 @@ pub fn write_case(
         written.push(write(&dir.join(track_file(run.metrics.mode)), &buf)?);
     }
     written.extend(figures::case_figures(dir, sc, title, case)?);
+    written.extend(write_starts(dir, sc, title, &case.starts)?);
+    Ok(written)
+}
+
+/// Writes a portfolio's `starts.csv` and its figure `starts.{png,svg}` (every start's
+/// planned path over the obstacles, the winner highlighted) into `dir`; returns the paths.
+///
+/// # Errors
+/// I/O errors, and figure errors.
+pub fn write_starts(
+    dir: &Path,
+    sc: &Scenario,
+    title: &str,
+    portfolio: &Portfolio,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let csv = report::starts::csv(portfolio).context("formatting starts.csv")?;
+    let mut written = vec![write(&dir.join("starts.csv"), &csv)?];
+    let planned: Vec<(usize, &str, Trajectory, bool)> = portfolio
+        .runs
+        .iter()
+        .enumerate()
+        .filter_map(|(k, r)| {
+            let p = r.plan.as_ref()?;
+            Some((
+                k,
+                r.start.label.as_str(),
+                p.dense(pipeline::DENSE_CSV_SAMPLES),
+                r.is_candidate(),
+            ))
+        })
+        .collect();
+    let paths: Vec<StartPath<'_>> = planned
+        .iter()
+        .map(|(_, label, traj, success)| StartPath {
+            label,
+            traj,
+            success: *success,
+        })
+        .collect();
+    let winner = portfolio
+        .winner
+        .and_then(|w| planned.iter().position(|(k, ..)| *k == w));
+    if !paths.is_empty() {
+        written.extend(figures::starts_figure(
+            &dir.join("starts"),
+            &format!("{title}: {} starts", portfolio.runs.len()),
+            sc,
+            &paths,
+            winner,
+        )?);
+    }
     Ok(written)
 }
 

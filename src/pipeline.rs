@@ -16,7 +16,8 @@
 //! tracked.
 
 use anyhow::Context as _;
-use model::{Hull, Scenario, State, Trajectory};
+use model::{Formulation, Hull, Scenario, State, Trajectory};
+use planner::multistart::{Portfolio, PortfolioOptions, PortfolioSummary};
 use planner::{Plan, PlanOptions};
 use sim::{Certificate, CertifySettings, HullShape, SimAuv};
 use tracker::{Mode, TrackResult, TrackSettings};
@@ -44,15 +45,64 @@ pub const CUT_TOL_M: f64 = 1e-6;
 /// objective, bad node count, unreadable guess file) count as invalid input
 /// ([`crate::error::is_user_error`]). Not converging is not an error.
 pub fn plan(sc: &Scenario, opts: &PlanOptions) -> anyhow::Result<Plan> {
-    planner::plan(sc, opts).with_context(|| {
-        format!(
-            "planning scenario {:?}, objective {:?}",
-            sc.name,
-            opts.objective
-                .as_deref()
-                .unwrap_or_else(|| sc.objectives[0].name.as_str())
-        )
-    })
+    planner::plan(sc, opts).with_context(|| plan_context(sc, opts))
+}
+
+/// A plan chosen from a multistart portfolio, and the portfolio.
+#[derive(Debug, Clone)]
+pub struct Planned {
+    /// The reported plan: the winner's, or the first start's when none won.
+    pub plan: Plan,
+    /// Every start and what became of it.
+    pub portfolio: Portfolio,
+}
+
+/// Plans one objective of a scenario from the portfolio of starts `po`
+/// ([`planner::multistart`]): in the safe formulation a start's successful plan competes
+/// only when the certifier ([`certify`]) finds its hull clear of every obstacle.
+///
+/// # Errors
+/// As [`plan`]; invalid input when the budget let no start begin.
+pub fn plan_portfolio(
+    sc: &Scenario,
+    opts: &PlanOptions,
+    po: &PortfolioOptions,
+) -> anyhow::Result<Planned> {
+    let safe = opts.formulation.unwrap_or(sc.planner.formulation) == Formulation::Safe;
+    let accept = |p: &Plan| -> Result<(), String> {
+        if !safe {
+            return Ok(());
+        }
+        match certify(sc, &reference(p)) {
+            Ok(c) if c.hull_clear() => Ok(()),
+            Ok(c) => Err(format!(
+                "certifier: {}",
+                crate::report::certification_text(&c)
+            )),
+            Err(e) => Err(format!("certifier: {e:#}")),
+        }
+    };
+    let portfolio = planner::multistart::plan_portfolio(sc, opts, po, &accept)
+        .with_context(|| plan_context(sc, opts))?;
+    let plan = portfolio.reported().cloned().ok_or_else(|| {
+        crate::error::invalid_input(format!(
+            "{}: the budget of {:.3} s ran out before any start began",
+            plan_context(sc, opts),
+            po.budget.map_or(0.0, |b| b.as_secs_f64())
+        ))
+    })?;
+    Ok(Planned { plan, portfolio })
+}
+
+/// `planning scenario "NAME", objective "OBJ"`, the context of planning errors.
+fn plan_context(sc: &Scenario, opts: &PlanOptions) -> String {
+    format!(
+        "planning scenario {:?}, objective {:?}",
+        sc.name,
+        opts.objective
+            .as_deref()
+            .unwrap_or_else(|| sc.objectives[0].name.as_str())
+    )
 }
 
 /// The plan sampled for certification and tracking: one sample per
@@ -152,8 +202,12 @@ pub fn track(sc: &Scenario, reference: &Trajectory, mode: Mode) -> anyhow::Resul
 /// Everything one case produced.
 #[derive(Debug, Clone)]
 pub struct CaseResult {
-    /// The plan.
+    /// The plan (the portfolio's winner, or its first start's plan when none won).
     pub plan: Plan,
+    /// The portfolio it was chosen from, in a few numbers.
+    pub portfolio: PortfolioSummary,
+    /// Every start of the portfolio.
+    pub starts: Portfolio,
     /// The reference the path was certified and tracked with.
     pub reference: Trajectory,
     /// The certifier's findings.
@@ -229,17 +283,19 @@ impl std::fmt::Display for Stage {
     }
 }
 
-/// Plans, certifies and (when the plan converged) tracks in both modes.
+/// Plans from the portfolio `po`, certifies and (when the plan converged) tracks in both
+/// modes.
 ///
 /// # Errors
 /// Those of [`plan`], [`certify`] and [`track`].
 pub fn run_case(
     sc: &Scenario,
     opts: &PlanOptions,
+    po: &PortfolioOptions,
     on_stage: &mut dyn FnMut(Stage),
 ) -> anyhow::Result<CaseResult> {
     on_stage(Stage::Plan);
-    let plan = plan(sc, opts)?;
+    let Planned { plan, portfolio } = plan_portfolio(sc, opts, po)?;
     let reference = reference(&plan);
     on_stage(Stage::Certify);
     let certification = certify(sc, &reference)?;
@@ -252,6 +308,8 @@ pub fn run_case(
     }
     Ok(CaseResult {
         plan,
+        portfolio: portfolio.summary(),
+        starts: portfolio,
         reference,
         certification,
         tracks,
@@ -294,7 +352,11 @@ pub(crate) mod tests {
                 ..Default::default()
             };
             let mut stages = Vec::new();
-            let case = run_case(&Scenario::paper(), &opts, &mut |s| stages.push(s))
+            let single = PortfolioOptions {
+                starts: 1,
+                ..Default::default()
+            };
+            let case = run_case(&Scenario::paper(), &opts, &single, &mut |s| stages.push(s))
                 .expect("the small case runs");
             assert_eq!(
                 stages,

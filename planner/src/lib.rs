@@ -26,6 +26,7 @@ pub mod gpm;
 pub mod guess;
 pub mod ipm;
 pub mod linalg;
+pub mod multistart;
 pub mod nlp;
 pub mod plan;
 pub mod qp;

@@ -27,9 +27,9 @@ impl From<FormulationArg> for Formulation {
 /// `--solver` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SolverArg {
-    /// Sequential quadratic programming with Clarabel QPs.
+    /// Sequential quadratic programming with Clarabel QPs (the paper's method).
     Sqp,
-    /// The primal-dual interior-point method (not built yet: a plan with it fails).
+    /// The primal-dual interior-point method (the default).
     Ipm,
 }
 
@@ -149,4 +149,48 @@ pub fn load(file: &Path) -> anyhow::Result<Scenario> {
 /// `dir/<scenario>/<objective>`.
 pub fn case_dir(root: &Path, scenario: &str, objective: &str) -> PathBuf {
     root.join(scenario).join(objective)
+}
+
+/// The multistart options of `plan`, `run` and `paper`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PortfolioArgs {
+    /// Starts of the multistart portfolio: the plan's own guess, the spline and linear
+    /// guesses, then routes in further homotopy classes; the best accepted plan wins (0 =
+    /// automatic, 8; 1 = the single plan) [default: the scenario's `planner.starts`].
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(0..=model::MAX_STARTS as i64))]
+    pub starts: Option<u16>,
+
+    /// Worker threads of the portfolio (0 = one per core); the plans are the same on any
+    /// number of threads [default: 0].
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=1024))]
+    pub threads: u16,
+
+    /// Wall-time budget of the whole portfolio, s: starts not begun by then are skipped,
+    /// and each start gets at most the budget left (the result then depends on the
+    /// machine's speed) [default: none, each start has planner.time_limit_s].
+    #[arg(long, value_name = "S", value_parser = parse_budget)]
+    pub budget_s: Option<f64>,
+}
+
+impl PortfolioArgs {
+    /// The portfolio options for scenario `sc`.
+    pub fn options(&self, sc: &Scenario) -> planner::multistart::PortfolioOptions {
+        planner::multistart::PortfolioOptions {
+            starts: self.starts.map_or(sc.planner.starts, usize::from),
+            threads: usize::from(self.threads),
+            budget: self.budget_s.map(std::time::Duration::from_secs_f64),
+        }
+    }
+}
+
+/// `--budget-s`: a finite number of seconds in (0, 86400].
+fn parse_budget(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .parse()
+        .map_err(|_| format!("expected a number of seconds, got {s:?}"))?;
+    if v.is_finite() && v > 0.0 && v <= 86_400.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be in (0, 86400] s, got {s}"))
+    }
 }

@@ -7,12 +7,14 @@ use anyhow::Context as _;
 use auv::artifacts;
 use auv::figures;
 use auv::output::{Rules, StagedDir};
-use auv::paper::{self, PaperRun};
+use auv::paper::{self, PaperRun, PortfolioRun};
 use auv::pipeline;
 use auv::progress::Progress;
 use model::{Formulation, Scenario};
 use planner::PlanOptions;
+use planner::multistart::PortfolioOptions;
 
+use super::args::PortfolioArgs;
 use crate::exit::Status;
 
 /// Arguments of `auv paper`.
@@ -52,6 +54,11 @@ pub struct Args {
     /// holds .auv-output).
     #[arg(long)]
     pub force: bool,
+
+    /// The portfolio beside the paper's single starts (the cases themselves are single
+    /// plans from the paper's guesses, whatever --starts says).
+    #[command(flatten)]
+    pub portfolio: PortfolioArgs,
 }
 
 /// The formulations, in report order.
@@ -65,7 +72,8 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     let sc = Scenario::paper();
     let staged = StagedDir::new(&a.out, Rules::new("paper", a.force))?;
     let cases = paper::cases();
-    let mut progress = Progress::new(cases.len() * FORMULATIONS.len());
+    let mut progress =
+        Progress::new((cases.len() + PORTFOLIO_OBJECTIVES.len()) * FORMULATIONS.len());
     let mut runs: Vec<PaperRun> = Vec::new();
     for f in FORMULATIONS {
         for case in &cases {
@@ -76,7 +84,13 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
                 formulation: Some(f),
                 ..Default::default()
             };
-            let result = pipeline::run_case(&sc, &opts, &mut |stage| progress.stage(&name, stage))?;
+            let single = PortfolioOptions {
+                starts: 1,
+                ..Default::default()
+            };
+            let result = pipeline::run_case(&sc, &opts, &single, &mut |stage| {
+                progress.stage(&name, stage)
+            })?;
             let dir = format!("{}/{}", f.as_str(), case.dir);
             let title = format!("{} ({} formulation)", case.label, f.as_str());
             artifacts::write_case(&staged.path().join(&dir), &sc, &title, &result)?;
@@ -90,16 +104,62 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             });
         }
     }
+    let portfolios = portfolio_runs(staged.path(), &sc, &a.portfolio.options(&sc), &mut progress)?;
     progress.finish();
     let figs = comparison_figures(staged.path(), &sc, &runs)?;
     let results: Vec<pipeline::CaseResult> = runs.iter().map(|r| r.result.clone()).collect();
     super::run::write_tables(staged.path(), &results)?;
-    let md = paper::markdown(&runs, &figs, "auv paper");
+    let md = paper::markdown(&runs, &portfolios, &figs, "auv paper");
     let md_path = staged.path().join("paper.md");
     std::fs::write(&md_path, md).with_context(|| format!("{}: cannot write", md_path.display()))?;
     let out = staged.commit()?;
     println!("report: {}", out.join("paper.md").display());
     super::run::finish(&out, &results)
+}
+
+/// The objectives the portfolio plans, beside the paper's cases.
+const PORTFOLIO_OBJECTIVES: [&str; 2] = ["min-time", "joint"];
+
+/// Each objective in each formulation planned by the portfolio `po`; writes
+/// `<formulation>/portfolio-<objective>/{starts.csv, starts.png, starts.svg}` into `dir`.
+fn portfolio_runs(
+    dir: &Path,
+    sc: &Scenario,
+    po: &PortfolioOptions,
+    progress: &mut Progress,
+) -> anyhow::Result<Vec<PortfolioRun>> {
+    let mut out = Vec::new();
+    for f in FORMULATIONS {
+        for objective in PORTFOLIO_OBJECTIVES {
+            let name = format!("portfolio {objective} ({})", f.as_str());
+            progress.stage(&name, pipeline::Stage::Plan);
+            let opts = PlanOptions {
+                objective: Some(objective.to_string()),
+                formulation: Some(f),
+                ..Default::default()
+            };
+            let planned = pipeline::plan_portfolio(sc, &opts, po)?;
+            let rel = format!("{}/portfolio-{objective}", f.as_str());
+            let case_dir = dir.join(&rel);
+            std::fs::create_dir_all(&case_dir)
+                .with_context(|| format!("{}: cannot create directory", case_dir.display()))?;
+            artifacts::write_starts(&case_dir, sc, &name, &planned.portfolio)?;
+            progress.line(&format!(
+                "{name}: {} starts, winner {}, J {:.4}",
+                planned.portfolio.runs.len(),
+                planned.portfolio.winner_label().unwrap_or("none"),
+                planned.plan.cost
+            ));
+            progress.inc();
+            out.push(PortfolioRun {
+                objective,
+                formulation: f,
+                dir: rel,
+                planned,
+            });
+        }
+    }
+    Ok(out)
 }
 
 /// The figures comparing cases (the paper's Figures 3 and 5, and all trajectories on one

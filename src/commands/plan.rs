@@ -8,7 +8,7 @@ use auv::report::{summary, trajectory};
 use auv::{output, pipeline, report, table};
 use planner::PlanOptions;
 
-use super::args::{self, FormulationArg, SolverArg};
+use super::args::{self, FormulationArg, PortfolioArgs, SolverArg};
 use crate::exit::{self, Status};
 
 /// Arguments of `auv plan`.
@@ -68,9 +68,12 @@ pub struct Args {
     pub formulation: Option<FormulationArg>,
 
     /// NLP solver of every solve of the plan (default: the scenario's `planner.solver`,
-    /// sqp unless it says otherwise).
+    /// ipm unless it says otherwise).
     #[arg(long, value_enum)]
     pub solver: Option<SolverArg>,
+
+    #[command(flatten)]
+    pub portfolio: PortfolioArgs,
 
     /// Write the initial guess at the transcription's nodes to this CSV (columns and rows
     /// as plan.csv: start, every LG point, goal) instead of planning: the point the solve
@@ -131,7 +134,7 @@ fn long_about() -> String {
 }
 
 /// The files `auv plan` writes.
-const PLAN_FILES: [&str; 3] = ["plan.csv", "plan_dense.csv", "summary.csv"];
+const PLAN_FILES: [&str; 4] = ["plan.csv", "plan_dense.csv", "summary.csv", "starts.csv"];
 
 /// Runs `auv plan`.
 ///
@@ -200,16 +203,20 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         .context("writing to stdout")?;
         return Ok(Status::Success);
     }
-    let plan = pipeline::plan(&sc, &opts)?;
+    let pipeline::Planned { plan, portfolio } =
+        pipeline::plan_portfolio(&sc, &opts, &a.portfolio.options(&sc))?;
     let nodes = report::trajectory::csv(&plan.node_trajectory()).context("formatting plan.csv")?;
     let dense = report::trajectory::csv(&plan.dense(pipeline::DENSE_CSV_SAMPLES))
         .context("formatting plan_dense.csv")?;
-    let summary = report::summary::plan_csv(&plan).context("formatting summary.csv")?;
+    let summary =
+        report::summary::plan_csv(&plan, &portfolio.summary()).context("formatting summary.csv")?;
+    let starts = report::starts::csv(&portfolio).context("formatting starts.csv")?;
     let staged = output::StagedDir::new(&out, rules)?;
     for (name, content) in [
         (PLAN_FILES[0], &nodes[..]),
         (PLAN_FILES[1], &dense[..]),
         (PLAN_FILES[2], &summary[..]),
+        (PLAN_FILES[3], &starts[..]),
     ] {
         let path = staged.path().join(name);
         std::fs::write(&path, content)
@@ -217,10 +224,11 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     }
     staged.commit()?;
     let mut stdout = std::io::stdout().lock();
+    write!(stdout, "{}", report::portfolio_text(&portfolio)).context("writing to stdout")?;
     write!(stdout, "{}", report::plan_text(&plan)).context("writing to stdout")?;
     writeln!(
         stdout,
-        "  wrote             {}/{{plan.csv, plan_dense.csv, summary.csv}}",
+        "  wrote             {}/{{plan.csv, plan_dense.csv, summary.csv, starts.csv}}",
         out.display()
     )
     .context("writing to stdout")?;

@@ -14,7 +14,7 @@ use auv::table;
 use model::Scenario;
 use planner::PlanOptions;
 
-use super::args::{self, SolverArg};
+use super::args::{self, PortfolioArgs, SolverArg};
 use crate::exit::{self, Status};
 
 /// Arguments of `auv run`.
@@ -41,10 +41,13 @@ pub struct Args {
     #[arg(long, value_name = "linear|spline|FILE.csv")]
     pub guess: Option<String>,
 
-    /// NLP solver of every plan (default: each scenario's `planner.solver`, sqp unless it
+    /// NLP solver of every plan (default: each scenario's `planner.solver`, ipm unless it
     /// says otherwise).
     #[arg(long, value_enum)]
     pub solver: Option<SolverArg>,
+
+    #[command(flatten)]
+    pub portfolio: PortfolioArgs,
 
     /// Output directory [default: reports/run].
     #[arg(long, value_name = "DIR", default_value = "reports/run")]
@@ -152,7 +155,8 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             solver: a.solver.map(Into::into),
             ..Default::default()
         };
-        let case = pipeline::run_case(sc, &opts, &mut |stage| progress.stage(&name, stage))?;
+        let po = a.portfolio.options(sc);
+        let case = pipeline::run_case(sc, &opts, &po, &mut |stage| progress.stage(&name, stage))?;
         let dir = args::case_dir(staged.path(), &sc.name, objective);
         artifacts::write_case(&dir, sc, &name, &case)?;
         progress.line(&artifacts::case_line(&name, &case));

@@ -11,7 +11,7 @@ use tracker::Mode;
 use super::published::{
     BEST_KNOWN_MIN_TIME, IPOPT_JOINT_FROM_LINEAR, IPOPT_SETUP, PAPER, PAPER_CLAIMS,
 };
-use super::{PaperRun, cases, node_means};
+use super::{PaperRun, PortfolioRun, cases, node_means};
 
 fn opt(v: Option<f64>, decimals: usize) -> String {
     v.map(|v| format!("{v:.decimals$}"))
@@ -161,6 +161,95 @@ fn plans(runs: &[PaperRun]) -> String {
          hull clear and so ends at a slightly longer tf. A status other than `converged` or \
          `acceptable` means the numbers of that row are not an optimum."
     );
+    w
+}
+
+/// The portfolio's plans beside the single starts of the same objective and formulation,
+/// and the price of safety (the best J in the safe formulation against the paper's).
+fn portfolio(runs: &[PaperRun], portfolios: &[PortfolioRun]) -> String {
+    let mut w = String::new();
+    if portfolios.is_empty() {
+        return w;
+    }
+    let _ = writeln!(w, "\n## The best plan: a multistart portfolio\n");
+    let _ = writeln!(
+        w,
+        "One plan finds the local optimum next to its guess. The portfolio plans from its own \
+         guess, the spline and linear guesses and the shortest routes of further homotopy \
+         classes (the obstacles passed on other sides), in parallel, and keeps the best \
+         successful plan (in the safe formulation: one the certifier finds clear). \
+         `starts.csv` and `starts.png` in each directory show every start.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| objective | formulation | single starts: J (guess) | portfolio J | tf (s) | winner \
+         | starts | wall time (s) | files |"
+    );
+    let _ = writeln!(w, "|---|---|---|---:|---:|---|---:|---:|---|");
+    for pr in portfolios {
+        let singles: Vec<String> = runs
+            .iter()
+            .filter(|r| r.formulation == pr.formulation && r.case.objective == pr.objective)
+            .map(|r| {
+                let p = &r.result.plan;
+                if p.status.is_success() {
+                    format!("{:.3} ({})", p.cost, p.guess)
+                } else {
+                    format!("{} ({})", p.status.as_str(), p.guess)
+                }
+            })
+            .collect();
+        let p = &pr.planned.plan;
+        let j = if p.status.is_success() {
+            format!("{:.3}", p.cost)
+        } else {
+            p.status.as_str().to_string()
+        };
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {j} | {:.3} | {} | {} | {:.2} | `{}/` |",
+            pr.objective,
+            pr.formulation.as_str(),
+            singles.join(", "),
+            p.tf_s,
+            pr.planned.portfolio.winner_label().unwrap_or("none"),
+            pr.planned.portfolio.runs.len(),
+            pr.planned.portfolio.wall_time_s,
+            pr.dir
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nThe best known minimum time in the paper's formulation is {} s (IPOPT, best of {} \
+         starts, `docs/reference/README.md`).",
+        BEST_KNOWN_MIN_TIME.tf_s, BEST_KNOWN_MIN_TIME.starts
+    );
+    let _ = writeln!(w, "\n### The price of safety\n");
+    let _ = writeln!(
+        w,
+        "The best J the portfolio finds in the safe formulation (hull circumradius and margin \
+         kept clear on the whole path, thrust bounds less the reserve) against the paper's \
+         (point vehicle, obstacles at the nodes only).\n"
+    );
+    let _ = writeln!(w, "| objective | paper J | safe J | price |");
+    let _ = writeln!(w, "|---|---:|---:|---:|");
+    for objective in ["min-time", "joint"] {
+        let best = |f: Formulation| {
+            portfolios
+                .iter()
+                .find(|p| p.objective == objective && p.formulation == f)
+                .map(|p| &p.planned.plan)
+                .filter(|p| p.status.is_success())
+                .map(|p| p.cost)
+        };
+        if let (Some(a), Some(b)) = (best(Formulation::Paper), best(Formulation::Safe)) {
+            let _ = writeln!(
+                w,
+                "| {objective} | {a:.3} | {b:.3} | {:+.1} % |",
+                100.0 * (b - a) / a
+            );
+        }
+    }
     w
 }
 
@@ -382,11 +471,17 @@ fn figures_section(figures: &[(String, String)]) -> String {
 /// The text of `paper.md`: our numbers beside the paper's and IPOPT's, the certifier's
 /// findings, the tracking results and the figures (`figures`: paths relative to the output
 /// directory, with a caption each).
-pub fn markdown(runs: &[PaperRun], figures: &[(String, String)], command: &str) -> String {
+pub fn markdown(
+    runs: &[PaperRun],
+    portfolios: &[PortfolioRun],
+    figures: &[(String, String)],
+    command: &str,
+) -> String {
     [
         intro(command),
         sources(),
         plans(runs),
+        portfolio(runs, portfolios),
         guess_comparison(runs),
         means(runs),
         certification(runs),
@@ -415,7 +510,7 @@ mod tests {
             })
             .collect();
         let figs = vec![("figures/x.png".to_string(), "a caption".to_string())];
-        let md = markdown(&runs, &figs, "auv paper");
+        let md = markdown(&runs, &[], &figs, "auv paper");
         let p = &case.plan;
         for needle in [
             format!("{:.3}", p.tf_s),

@@ -122,6 +122,20 @@ pub struct PaperRun {
     pub result: CaseResult,
 }
 
+/// One objective of the paper scenario in one formulation, planned by the multistart
+/// portfolio (beside the paper's single starts).
+#[derive(Debug, Clone)]
+pub struct PortfolioRun {
+    /// The objective's name (`min-time`, `joint`).
+    pub objective: &'static str,
+    /// The formulation.
+    pub formulation: Formulation,
+    /// Its directory relative to the output directory (`paper/portfolio-min-time`).
+    pub dir: String,
+    /// The reported plan and every start.
+    pub planned: crate::pipeline::Planned,
+}
+
 /// Means over the LG points of Tu, Tv (N), Tr (N·m), u, v (m/s): the quantities of the
 /// paper's Figure 3.
 pub fn node_means(plan: &Plan) -> [f64; 5] {

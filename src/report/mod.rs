@@ -4,6 +4,7 @@
 //! - [`trajectory`] — `plan.csv`, `plan_dense.csv` and `auv plan --guess-out`;
 //! - [`summary`] — `summary.csv` of `auv plan`, `auv run` and `auv paper`;
 //! - [`certificates`] — `certificates.csv`;
+//! - [`starts`] — `starts.csv`, the starts of a multistart portfolio;
 //! - [`track`] — `track_open-loop.csv` and `track_pd.csv`.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting (they read back
@@ -11,6 +12,7 @@
 //! scenario without obstacles, the tracker metrics of a plan that was not tracked.
 
 pub mod certificates;
+pub mod starts;
 pub mod summary;
 pub mod track;
 pub mod trajectory;
@@ -142,6 +144,45 @@ pub fn plan_text(plan: &Plan) -> String {
     );
     for (label, value) in rows {
         let _ = writeln!(s, "  {:<18}{value}", format!("{label}:"));
+    }
+    s
+}
+
+/// The portfolio's starts for people: a line on the whole, then one per start (none for a
+/// single plan).
+pub fn portfolio_text(p: &planner::multistart::Portfolio) -> String {
+    let mut s = String::new();
+    if p.runs.len() < 2 {
+        return s;
+    }
+    let winner = match p.winner {
+        Some(k) => format!("winner {} (start {k})", p.runs[k].start.label),
+        None => "no start succeeded; the first start's plan is reported".to_string(),
+    };
+    let _ = writeln!(
+        s,
+        "portfolio: {} starts on {} thread{} in {:.3} s; {winner}",
+        p.runs.len(),
+        p.threads,
+        if p.threads == 1 { "" } else { "s" },
+        p.wall_time_s
+    );
+    for (k, r) in p.runs.iter().enumerate() {
+        let mark = if p.winner == Some(k) { "*" } else { " " };
+        let what = match &r.plan {
+            None => "skipped (budget)".to_string(),
+            Some(plan) => format!(
+                "{:<15} J {:>12.6}  tf {:>9.4} s  {:>7.3} s{}",
+                plan.status.as_str(),
+                plan.cost,
+                plan.tf_s,
+                plan.solve_time_s,
+                r.rejected
+                    .as_deref()
+                    .map_or(String::new(), |w| format!("  rejected: {w}"))
+            ),
+        };
+        let _ = writeln!(s, " {mark}{k:>3} {:<10} {what}", r.start.label);
     }
     s
 }

@@ -9,6 +9,7 @@
 use std::io;
 
 use planner::Plan;
+use planner::multistart::PortfolioSummary;
 use tracker::{Mode, TrackMetrics};
 
 use super::cell;
@@ -21,6 +22,8 @@ use crate::table::{self, Column};
 pub struct SummaryRow<'a> {
     /// The plan.
     pub plan: &'a Plan,
+    /// The portfolio it was chosen from.
+    pub portfolio: &'a PortfolioSummary,
     /// The tracker mode of the row; `None` in `auv plan`'s summary (no tracker columns).
     pub mode: Option<Mode>,
     /// The metrics of the run; `None` when the plan was not tracked (its tracker columns are
@@ -30,9 +33,10 @@ pub struct SummaryRow<'a> {
 
 impl<'a> SummaryRow<'a> {
     /// The row of `auv plan`'s summary.
-    pub fn plan(plan: &'a Plan) -> Self {
+    pub fn plan(plan: &'a Plan, portfolio: &'a PortfolioSummary) -> Self {
         Self {
             plan,
+            portfolio,
             mode: None,
             metrics: None,
         }
@@ -42,6 +46,7 @@ impl<'a> SummaryRow<'a> {
     pub fn tracked(case: &'a CaseResult) -> impl Iterator<Item = Self> + 'a {
         Mode::ALL.iter().map(move |&mode| Self {
             plan: &case.plan,
+            portfolio: &case.portfolio,
             mode: Some(mode),
             metrics: case.track(mode).map(|t| &t.metrics),
         })
@@ -54,7 +59,7 @@ impl<'a> SummaryRow<'a> {
 }
 
 /// The columns of a plan, the whole of `auv plan`'s summary.
-pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 19] {
+pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 22] {
     [
         Column {
             name: "scenario",
@@ -122,6 +127,27 @@ pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 19] {
             },
         },
         Column {
+            name: "starts",
+            unit: "",
+            doc: "starts of the multistart portfolio the plan was chosen from (1: a single \
+                  plan); each is a row of `starts.csv`",
+            cell: |r| r.portfolio.starts.to_string(),
+        },
+        Column {
+            name: "winner",
+            unit: "",
+            doc: "the start whose plan won (its label in `starts.csv`); empty when no start \
+                  succeeded (the row is then the first start's plan)",
+            cell: |r| r.portfolio.winner.clone().unwrap_or_default(),
+        },
+        Column {
+            name: "portfolio_time_s",
+            unit: "s",
+            doc: "wall time of the whole portfolio, every start (`solve_time_s` is the \
+                  reported plan's own)",
+            cell: |r| cell(r.portfolio.wall_time_s),
+        },
+        Column {
             name: "status",
             unit: "",
             doc: "`converged`, `acceptable`, `max_iterations`, `max_time`, `infeasible`, \
@@ -131,7 +157,7 @@ pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 19] {
         Column {
             name: "iterations",
             unit: "",
-            doc: "SQP iterations of every solve of the plan, the earlier stage's included",
+            doc: "solver iterations of every solve of the plan, the earlier stage's included",
             cell: |r| r.plan.iterations.to_string(),
         },
         Column {
@@ -263,8 +289,8 @@ pub fn run_columns<'a>() -> Vec<Column<SummaryRow<'a>>> {
 ///
 /// # Errors
 /// Only if the CSV writer fails (an internal error).
-pub fn plan_csv(plan: &Plan) -> io::Result<Vec<u8>> {
-    table::csv(&plan_columns(), [SummaryRow::plan(plan)])
+pub fn plan_csv(plan: &Plan, portfolio: &PortfolioSummary) -> io::Result<Vec<u8>> {
+    table::csv(&plan_columns(), [SummaryRow::plan(plan, portfolio)])
 }
 
 /// `auv run`'s and `auv paper`'s `summary.csv`: one row per case and tracker mode.

@@ -54,7 +54,8 @@ impl PlanJob {
             .name("auv-viewer-plan".into())
             .spawn(move || {
                 let answer = catch_unwind(AssertUnwindSafe(|| {
-                    pipeline::run_case(&sc, &opts, &mut |_| {})
+                    let po = planner::multistart::PortfolioOptions::for_scenario(&sc);
+                    pipeline::run_case(&sc, &opts, &po, &mut |_| {})
                         .map(|case| Box::new(Case::from_result(&sc, &case)))
                         .map_err(|e| format!("{e:#}"))
                 }))

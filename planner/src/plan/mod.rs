@@ -59,7 +59,8 @@ use crate::gpm::ContinuousSolution;
 use crate::sqp::{IterRecord, SqpSettings, SqpStats, SqpStatus};
 
 pub use clearance::{PATH_POINT_EXTRA_M, PROOF_TOL_M, SAFE_TOL_M};
-use resolve::{guess_choice, plan_time_limit};
+use resolve::plan_time_limit;
+pub(crate) use resolve::{guess_choice, spline_margin};
 pub use resolve::{ipm_settings_from, planning_thrust_bounds, sqp_settings_from};
 pub use rounds::SAFE_ROUNDS_MAX;
 use rounds::plan_rounds;
@@ -75,6 +76,14 @@ pub enum GuessChoice {
     Spline,
     /// Node values from a CSV file.
     File(PathBuf),
+    /// The spline guess along a given route instead of the shortest one (a start of the
+    /// multistart, [`crate::multistart`]), with its label.
+    Route {
+        /// The polyline from start to goal, m.
+        waypoints: Vec<[f64; 2]>,
+        /// The label in reports (e.g. `route-3`).
+        label: String,
+    },
 }
 
 impl GuessChoice {
@@ -312,10 +321,25 @@ fn node_rows(s: &ContinuousSolution) -> Trajectory {
 /// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
 /// settings. A solve that does not converge is **not** an error: check `status`.
 pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
+    plan_single(sc, opts, true)
+}
+
+/// [`plan()`], with the fallback from the linear guess to the spline guess (safe
+/// formulation) only when `fallback` (a multistart has the spline guess as a start of its
+/// own; without the fallback the linear plan still ends early when its coarse stage cannot
+/// clear its path).
+pub(crate) fn plan_single(
+    sc: &Scenario,
+    opts: &PlanOptions,
+    fallback: bool,
+) -> Result<Plan, PlannerError> {
     let t_start = Instant::now();
     let safe = opts.formulation.unwrap_or(sc.planner.formulation) == Formulation::Safe;
     if !(safe && guess_choice(sc, opts) == GuessChoice::Linear) {
         return plan_rounds(sc, opts, SAFE_ROUNDS_MAX, None, false);
+    }
+    if !fallback {
+        return plan_rounds(sc, opts, SAFE_ROUNDS_MAX, None, true);
     }
     // Safe formulation from the linear guess: the straight line runs through the obstacles,
     // and a solve from it can settle where the nodes hop around an obstacle the path between

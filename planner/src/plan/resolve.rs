@@ -93,8 +93,19 @@ pub(super) struct Resolved<'a> {
     pub(super) g: Guess,
 }
 
+/// The margin the spline guess's waypoints keep from the obstacles, m: the formulation's
+/// clearance (hull circumradius + `planner.margin_m` in the safe formulation, 0 in the
+/// paper's) plus 0.5 m.
+pub(crate) fn spline_margin(sc: &Scenario, formulation: Formulation) -> f64 {
+    let clearance = match formulation {
+        Formulation::Safe => sc.hull.circumradius_m() + sc.planner.margin_m,
+        Formulation::Paper => 0.0,
+    };
+    clearance + 0.5
+}
+
 /// The initial guess `opts` choose, or the scenario's.
-pub(super) fn guess_choice(sc: &Scenario, opts: &PlanOptions) -> GuessChoice {
+pub(crate) fn guess_choice(sc: &Scenario, opts: &PlanOptions) -> GuessChoice {
     opts.guess.clone().unwrap_or(match sc.initial_guess {
         model::GuessKind::Linear => GuessChoice::Linear,
         model::GuessKind::Spline => GuessChoice::Spline,
@@ -161,9 +172,9 @@ pub(super) fn resolve<'a>(
     let choice = guess_choice(sc, opts);
     let g = match &choice {
         GuessChoice::Linear => guess::linear(sc),
-        // the spline's waypoints keep the safe clearance plus 0.5 m
-        GuessChoice::Spline => guess::spline(sc, clearance + 0.5),
+        GuessChoice::Spline => guess::spline(sc, spline_margin(sc, formulation)),
         GuessChoice::File(p) => guess::from_csv(p)?,
+        GuessChoice::Route { waypoints, label } => guess::spline_along(sc, waypoints, label),
     };
     Ok(Resolved {
         obj,
