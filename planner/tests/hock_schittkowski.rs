@@ -549,3 +549,36 @@ fn check_solver_fails_a_wrong_solver() {
     };
     check_solver("start-point", start_point, false, &[]);
 }
+
+/// Both solvers stop after exactly `max_iter` iterations on a problem that needs more.
+#[test]
+fn the_iteration_limit_is_the_number_of_iterations_taken() {
+    for p in testing::all() {
+        let full = ipm::solve_warm(p.nlp.as_ref(), &p.z0, None, &IpmSettings::default());
+        let Ok(full) = full else { continue };
+        if full.stats.n_iter < 4 {
+            continue;
+        }
+        let limit = full.stats.n_iter / 2;
+        let ipm_settings = IpmSettings {
+            max_iter: limit,
+            ..IpmSettings::default()
+        };
+        let cut = ipm::solve_warm(p.nlp.as_ref(), &p.z0, None, &ipm_settings).expect(p.name);
+        assert_eq!(cut.status, SqpStatus::MaxIterations, "{}", p.name);
+        assert_eq!(cut.stats.n_iter, limit, "ipm on {}", p.name);
+        let sqp_full = sqp::solve(p.nlp.as_ref(), &p.z0, &SqpSettings::default());
+        let Ok(sqp_full) = sqp_full else { continue };
+        if sqp_full.stats.n_iter < 4 {
+            continue;
+        }
+        let limit = sqp_full.stats.n_iter / 2;
+        let sqp_settings = SqpSettings {
+            max_iter: limit,
+            ..SqpSettings::default()
+        };
+        let cut = sqp::solve(p.nlp.as_ref(), &p.z0, &sqp_settings).expect(p.name);
+        assert_eq!(cut.status, SqpStatus::MaxIterations, "{}", p.name);
+        assert_eq!(cut.stats.n_iter, limit, "sqp on {}", p.name);
+    }
+}

@@ -307,7 +307,7 @@ impl<'a, P: Nlp + ?Sized> Solver<'a, P> {
         } else {
             self.acceptable_count = 0;
         }
-        if self.history.len() > s.max_iter {
+        if self.stats.n_iter >= s.max_iter {
             return Some(SqpStatus::MaxIterations);
         }
         if self.start.elapsed() >= s.time_limit {
