@@ -5,7 +5,7 @@
 //! committed file differs from [`markdown`], and `UPDATE_OUTPUTS=1 cargo test --test e2e
 //! outputs` rewrites it.
 
-use crate::report::{certificates, summary, track, trajectory};
+use crate::report::{certificates, starts, summary, track, trajectory};
 use crate::table;
 use crate::{bench, pipeline};
 
@@ -54,6 +54,19 @@ pub fn files() -> Vec<OutputFile> {
             "plan, run, paper",
             "one row per plan (`auv plan`: the plan's row), per plan and tracker mode (`auv \
              run`, `auv paper`) ([columns](#summarycsv))",
+        ),
+        file(
+            "`<case>/starts.csv`",
+            "plan, run, paper",
+            "one row per start of the multistart portfolio the plan was chosen from \
+             ([columns](#startscsv)); `auv paper` writes it into \
+             `<formulation>/portfolio-<objective>/`",
+        ),
+        file(
+            "`<case>/starts.png`, `.svg`",
+            "run, paper",
+            "every start's planned path over the obstacles, converged ones solid, failed ones \
+             dashed, the winner thick",
         ),
         file(
             "`certificates.csv`",
@@ -117,7 +130,7 @@ struct CsvSection {
 }
 
 /// The CSV files' sections, in the order of [`files`].
-const CSV_SECTIONS: [CsvSection; 5] = [
+const CSV_SECTIONS: [CsvSection; 6] = [
     CsvSection {
         heading: "Trajectory files",
         text: "`plan.csv`, `plan_dense.csv` and the file of `auv plan --guess-out`: one row \
@@ -136,6 +149,16 @@ const CSV_SECTIONS: [CsvSection; 5] = [
                as shortest round-trip decimals; a quantity that does not exist (a clearance \
                without obstacles) is an empty cell.",
         columns: || table::reference(&summary::run_columns()),
+    },
+    CsvSection {
+        heading: "starts.csv",
+        text: "One row per start of the multistart portfolio (`planner::multistart`), in \
+               start order: start 0 is the plan's own guess, then the spline and linear \
+               guesses, then the shortest routes of further homotopy classes. A start's class \
+               has one digit per obstacle in the scenario's order. `summary.csv` reports the \
+               winner's plan (its `winner` column names it), or start 0's when no start \
+               succeeded.",
+        columns: || table::reference(&starts::columns()),
     },
     CsvSection {
         heading: "certificates.csv",

@@ -44,7 +44,8 @@ fn tiny_bench(out: &Path, extra: &[&str]) -> (Option<i32>, String, String) {
 fn bench_writes_markdown_and_csv_tables() {
     let dir = scratch_dir("bench-ok");
     let out = dir.join("out");
-    let (code, stdout, stderr) = tiny_bench(&out, &[]);
+    // the SQP's columns (QPs, inertia tests, the split of its time) are what is checked
+    let (code, stdout, stderr) = tiny_bench(&out, &["--solver", "sqp"]);
     assert_eq!(code, Some(0), "{stdout}{stderr}");
     // one progress line per configuration on stderr
     assert_eq!(
@@ -175,6 +176,8 @@ fn bench_counts_a_pd_test_in_every_minimum_time_iteration() {
         "spline",
         "--repeats",
         "1",
+        "--solver",
+        "sqp",
         "--out",
         &o,
     ]));
@@ -193,7 +196,7 @@ fn bench_counts_a_pd_test_in_every_minimum_time_iteration() {
 fn bench_fails_with_3_when_a_plan_does_not_converge_and_still_writes_the_tables() {
     let dir = scratch_dir("bench-fail");
     let out = dir.join("out");
-    let (code, stdout, stderr) = tiny_bench(&out, &["--max-iter", "1"]);
+    let (code, stdout, stderr) = tiny_bench(&out, &["--max-iter", "1", "--solver", "sqp"]);
     assert_eq!(code, Some(3), "{stdout}{stderr}");
     assert!(
         stderr.contains("error: 2 of 2 plans did not succeed"),

@@ -230,7 +230,13 @@ fn plan_replaces_its_three_files_as_one_directory() {
     assert!(code == Some(0) || code == Some(3), "{err}");
     assert_eq!(
         names(&out),
-        [".auv-output", "plan.csv", "plan_dense.csv", "summary.csv"]
+        [
+            ".auv-output",
+            "plan.csv",
+            "plan_dense.csv",
+            "starts.csv",
+            "summary.csv"
+        ]
     );
     let first = std::fs::read_to_string(out.join("summary.csv")).expect("summary");
     // an earlier plan output is replaced without --force, as documented
@@ -264,7 +270,13 @@ fn plan_replaces_its_three_files_as_one_directory() {
     }
     assert_eq!(
         names(&out),
-        ["notes.txt", "plan.csv", "plan_dense.csv", "summary.csv"]
+        [
+            "notes.txt",
+            "plan.csv",
+            "plan_dense.csv",
+            "starts.csv",
+            "summary.csv"
+        ]
     );
     // an `auv run` output: only with --force
     std::fs::remove_dir_all(&out).expect("rm");
@@ -278,7 +290,13 @@ fn plan_replaces_its_three_files_as_one_directory() {
     assert!(code == Some(0) || code == Some(3), "{err}");
     assert_eq!(
         names(&out),
-        [".auv-output", "plan.csv", "plan_dense.csv", "summary.csv"]
+        [
+            ".auv-output",
+            "plan.csv",
+            "plan_dense.csv",
+            "starts.csv",
+            "summary.csv"
+        ]
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

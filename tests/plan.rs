@@ -5,8 +5,8 @@
 use std::path::Path;
 
 use crate::{
-    PLAN_SUMMARY_HEADER, TRAJECTORY_HEADER, assert_no_panic, auv, first_line, is_success,
-    join_wrapped, num, outcome, paper_variant, read_csv, scratch_dir,
+    PLAN_SUMMARY_HEADER, STARTS_HEADER, TRAJECTORY_HEADER, assert_no_panic, auv, first_line,
+    is_success, join_wrapped, num, outcome, paper_variant, read_csv, scratch_dir,
 };
 
 fn path_str(p: &Path) -> String {
@@ -80,10 +80,11 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
     for (column, want) in [
         ("scenario", "paper"),
         ("objective", "min-time"),
-        ("guess", "spline"),
         ("formulation", "paper"),
         // the default solver: paper.toml sets no planner.solver, no --solver given
-        ("solver", "sqp"),
+        ("solver", "ipm"),
+        // the default portfolio: 8 starts
+        ("starts", "8"),
         ("nodes", "10"),
         // the automatic mesh: one segment below 20 points
         ("segments", "1"),
@@ -93,6 +94,10 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
     ] {
         assert_eq!(row[column], want, "{column}");
     }
+    // the reported plan is the winner's, from its guess
+    assert_eq!(row["guess"], row["winner"]);
+    assert!(num(row, "portfolio_time_s") >= num(row, "solve_time_s"));
+    assert_eq!(first_line(&out.join("starts.csv")), STARTS_HEADER);
     assert!(num(row, "iterations") >= 1.0);
     assert!(num(row, "solve_time_s") > 0.0);
     assert!(num(row, "max_violation") <= 1e-6, "{row:?}");
@@ -145,7 +150,13 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
     names.sort();
     assert_eq!(
         names,
-        [".auv-output", "plan.csv", "plan_dense.csv", "summary.csv"]
+        [
+            ".auv-output",
+            "plan.csv",
+            "plan_dense.csv",
+            "starts.csv",
+            "summary.csv"
+        ]
     );
 
     // warm start from the plan just written: same optimum, few iterations
@@ -207,6 +218,8 @@ fn summary_names_the_warm_start_of_the_final_solve() {
             "20",
             "--formulation",
             "paper",
+            "--starts",
+            "1",
             "--out",
         ];
         let o = path_str(&out);
@@ -369,6 +382,10 @@ fn plan_help_documents_outputs_and_default_directory() {
         "plan.csv",
         "plan_dense.csv",
         "summary.csv",
+        "starts.csv",
+        "--starts <K>",
+        "--threads <N>",
+        "--budget-s <S>",
         "3 it did not",
     ] {
         assert!(out.contains(needle), "plan --help lacks {needle:?}:\n{out}");
@@ -380,4 +397,78 @@ fn plan_help_documents_outputs_and_default_directory() {
         joined.contains(&format!("one row: {PLAN_SUMMARY_HEADER}\n")),
         "plan --help lists other summary.csv columns than {PLAN_SUMMARY_HEADER}:\n{out}"
     );
+}
+
+/// The multistart portfolio's promise on the paper scenario: with the default starts the
+/// minimum-time plan in the paper's formulation on one segment of 50 LG points reaches the
+/// best known optimum (53.039 s, IPOPT's best of 136 starts; the single plan from the
+/// spline guess ends at 53.105 s), and the plan is bit-identical on 1 and on 2 threads.
+#[test]
+fn the_default_portfolio_finds_the_best_known_minimum_time_on_any_thread_count() {
+    let dir = scratch_dir("plan-portfolio");
+    let mut plans = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.join(format!("threads-{threads}"));
+        let (code, stdout, stderr) = outcome(&auv(&[
+            "plan",
+            "scenarios/paper.toml",
+            "--objective",
+            "min-time",
+            "--formulation",
+            "paper",
+            "--segments",
+            "1",
+            "--threads",
+            threads,
+            "--out",
+            &path_str(&out),
+        ]));
+        assert_no_panic(&stdout, &stderr);
+        assert_eq!(code, Some(0), "{stdout}{stderr}");
+        let (_, summary) = read_csv(&out.join("summary.csv"));
+        let tf = num(&summary[0], "tf_s");
+        assert!(tf <= 53.05, "tf {tf} s with {threads} threads");
+        assert_eq!(summary[0]["starts"], "8");
+        // starts.csv: one winner, the one summary.csv names, with the plan's J
+        let (_, starts) = read_csv(&out.join("starts.csv"));
+        assert_eq!(starts.len(), 8);
+        let winners: Vec<_> = starts.iter().filter(|r| r["winner"] == "true").collect();
+        assert_eq!(winners.len(), 1);
+        assert_eq!(winners[0]["label"], summary[0]["winner"]);
+        assert_eq!(winners[0]["cost"], summary[0]["cost"]);
+        for r in &starts {
+            if is_success(&r["status"]) {
+                assert!(num(r, "cost") >= num(&summary[0], "cost"), "{r:?}");
+            }
+        }
+        // the first start is the single plan from the scenario's guess
+        assert_eq!(starts[0]["label"], "spline");
+        plans.push(std::fs::read(out.join("plan.csv")).expect("plan.csv"));
+    }
+    assert!(
+        plans[0] == plans[1],
+        "plan.csv differs between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn bad_portfolio_options_are_refused_before_planning() {
+    for (flag, value, says) in [
+        ("--starts", "257", "257"),
+        ("--budget-s", "0", "must be in (0, 86400] s"),
+        ("--budget-s", "nan", "must be in (0, 86400] s"),
+        ("--threads", "many", "many"),
+    ] {
+        let (code, stdout, stderr) = outcome(&auv(&[
+            "plan",
+            "scenarios/paper.toml",
+            flag,
+            value,
+            "--out",
+            "/nonexistent/never-written",
+        ]));
+        assert_no_panic(&stdout, &stderr);
+        assert_eq!(code, Some(2), "{flag} {value}: {stdout}{stderr}");
+        assert!(stderr.contains(flag) && stderr.contains(says), "{stderr}");
+    }
 }

@@ -97,6 +97,8 @@ fn guess_out_writes_start_nodes_goal_and_reads_back_as_a_guess() {
                 guess_arg,
                 "--segments",
                 "1",
+                "--starts",
+                "1",
                 "--out",
                 &path_str(o),
             ],

@@ -191,7 +191,7 @@ fn a_paper_formulation_plan_that_cuts_an_obstacle_is_reported() {
     assert_eq!(rows.len(), 2);
     assert!(is_success(&rows[0]["status"]), "{rows:?}");
     assert_eq!(rows[0]["formulation"], "paper");
-    assert_eq!(rows[0]["solver"], "sqp");
+    assert_eq!(rows[0]["solver"], "ipm");
     // the summary: the continuous path comes closer than the nodes do, inside an obstacle
     let path = num(&rows[0], "min_clearance_path_m");
     assert!(path < -0.05, "planner's path clearance {path} m");

@@ -1527,7 +1527,8 @@ mod tests {
 
     #[test]
     fn the_solver_is_one_of_its_names() {
-        assert_eq!(Scenario::paper().planner.solver, SolverKind::Sqp);
+        assert_eq!(Scenario::paper().planner.solver, SolverKind::Ipm);
+        assert_eq!(Scenario::paper().planner.starts, 0);
         for kind in SolverKind::ALL {
             let text = format!("{PAPER_TOML}\n[planner]\nsolver = \"{kind}\"\n");
             let sc = parse(&text).unwrap_or_else(|e| panic!("{kind}: {e}"));

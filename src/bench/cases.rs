@@ -251,19 +251,19 @@ mod tests {
             cs.iter()
                 .all(|c| c.options.formulation == Some(Formulation::Paper))
         );
-        // one solver for the whole run: the scenario's, or the one asked for
-        assert!(
-            cs.iter()
-                .all(|c| c.solver == SolverKind::Sqp && c.options.solver == Some(SolverKind::Sqp))
-        );
-        let ipm = BenchSettings {
-            solver: Some(SolverKind::Ipm),
-            ..settings
-        };
-        let cs = cases(&Scenario::paper(), &ipm).expect("cases");
+        // one solver for the whole run: the scenario's (the default, ipm), or the one asked for
         assert!(
             cs.iter()
                 .all(|c| c.solver == SolverKind::Ipm && c.options.solver == Some(SolverKind::Ipm))
+        );
+        let sqp = BenchSettings {
+            solver: Some(SolverKind::Sqp),
+            ..settings
+        };
+        let cs = cases(&Scenario::paper(), &sqp).expect("cases");
+        assert!(
+            cs.iter()
+                .all(|c| c.solver == SolverKind::Sqp && c.options.solver == Some(SolverKind::Sqp))
         );
     }
 

@@ -147,6 +147,15 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
             p.tol
         ),
     )?;
+    let starts = match p.starts {
+        0 => format!(
+            "automatic ({}: own guess, spline, linear, routes of further homotopy classes)",
+            planner::multistart::AUTO_STARTS
+        ),
+        1 => "1 (the single plan from initial_guess)".to_string(),
+        k => format!("{k} (own guess, spline, linear, routes of further homotopy classes)"),
+    };
+    row(out, "starts", starts)?;
     row(
         out,
         "straight line",
@@ -272,12 +281,19 @@ mod tests {
             "{s}"
         );
         assert!(
-            s.contains("solver:          sqp (max_iter 300, time limit 20 s, tol 1e-7)\n"),
+            s.contains("solver:          ipm (max_iter 300, time limit 20 s, tol 1e-7)\n"),
             "{s}"
         );
-        let mut ipm = Scenario::paper();
-        ipm.planner.solver = model::SolverKind::Ipm;
-        assert!(summary(&ipm).contains("solver:          ipm (max_iter 300"));
+        assert!(
+            s.contains("starts:          automatic (8: own guess"),
+            "{s}"
+        );
+        let mut sqp = Scenario::paper();
+        sqp.planner.solver = model::SolverKind::Sqp;
+        sqp.planner.starts = 1;
+        let s = summary(&sqp);
+        assert!(s.contains("solver:          sqp (max_iter 300"), "{s}");
+        assert!(s.contains("starts:          1 (the single plan"), "{s}");
     }
 
     #[test]

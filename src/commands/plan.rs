@@ -100,19 +100,30 @@ fn long_about() -> String {
     const SUMMARY: &str = "  summary.csv     one row: ";
     let summary = table::name_list(&summary::plan_columns(), SUMMARY.len(), 18, 80);
     let trajectory = table::header(&trajectory::COLUMNS);
+    const STARTS: &str = "  starts.csv      one row per start: ";
+    let starts = table::name_list(&report::starts::columns(), STARTS.len(), 18, 80);
     format!(
         "Plan a trajectory for one scenario and objective.\n\n\
-        Prints the solver status, SQP iterations, solve time, final time tf, the cost J, the \
+        By default the plan is the best of a multistart portfolio (--starts, the scenario's \
+        planner.starts; 0 = automatic, 8): the plan's own guess, the spline and linear \
+        guesses, then routes that pass the obstacles on other sides (further homotopy \
+        classes), planned in parallel on --threads threads; the successful plan with the \
+        smallest J wins (in the safe formulation only one the certifier finds clear). The \
+        plans are the same on any number of threads; --budget-s bounds the whole portfolio. \
+        --starts 1 plans the single plan from the guess.\n\n\
+        Prints each start's status and J (the winner marked *), then the plan's solver status, \
+        iterations, solve time, final time tf, the cost J, the \
         thrust energy, the mean surge thrust Tu, the minimum clearance at the nodes and over \
-        the continuous path, and the largest constraint violation. Writes three files into \
+        the continuous path, and the largest constraint violation. Writes four files into \
         the output directory:\n\n  \
         plan.csv        node values (start, every Legendre-Gauss point, goal)\n  \
         plan_dense.csv  the continuous solution sampled at 1000 equally spaced times\n\
-        {SUMMARY}{summary}\n\n\
+        {SUMMARY}{summary}\n\
+        {STARTS}{starts}\n\n\
         The directory is written under a temporary name next to it and renamed into place \
-        (the three files are replaced as one), with a marker file .auv-output. An existing \
+        (the four files are replaced as one), with a marker file .auv-output. An existing \
         directory is replaced whole when it is empty or an earlier `auv plan` output (its \
-        marker, or nothing but the three files); an output of another auv command only with \
+        marker, or nothing but those files); an output of another auv command only with \
         --force; a directory auv did not write, or one containing the scenario file or the \
         current directory, never.\n\n\
         warm_start names what the solve on the plan's own mesh started from: none (the \

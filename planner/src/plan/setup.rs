@@ -222,7 +222,7 @@ mod tests {
         )
         .expect("solve");
         let p = plan(&sc, &opts).expect("plan");
-        assert_eq!(p.solver, SolverKind::Sqp);
+        assert_eq!(p.solver, SolverKind::Ipm);
         assert_eq!(PlanStatus::Solver(res.status), p.status);
         assert_eq!(res.stats.n_iter, p.stats.n_iter);
         assert_eq!(res.stats.n_qp, p.stats.n_qp);
