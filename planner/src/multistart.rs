@@ -9,21 +9,34 @@
 //! 1. the plan's own guess ([`PlanOptions::guess`] or the scenario's `initial_guess`), so
 //!    one start is exactly today's single plan;
 //! 2. the spline guess (the shortest route around the obstacles) and the linear guess;
-//! 3. the spline guess along the shortest route of each further homotopy class, shortest
+//! 3. where the plan would start them from its coarse stage (`planner.coarse_nodes`: an
+//!    energy term, or minimum time from the linear guess), the same guesses without it
+//!    (`linear-direct`, `spline-direct`);
+//! 4. the spline guess along the shortest route of each further homotopy class, shortest
 //!    first ([`crate::guess::routes`]: the classes by their h-signature, with the margin the
-//!    spline guess keeps, none longer than [`MAX_ROUTE_STRETCH`] times the shortest).
+//!    spline guess keeps, none longer than [`MAX_ROUTE_STRETCH`] times the shortest),
+//!    without the coarse stage.
 //!
 //! [`plan_portfolio`] plans them in parallel (rayon, on `threads` threads) by
-//! [`plan()`](crate::plan()), each as a single plan would be (every stage and round, its own
-//! `planner.time_limit_s`), except that no start falls back from the linear guess to the
-//! spline guess (the spline is a start of its own) unless the spline is not among the
-//! starts. A plan is a candidate when it succeeded and the caller's `accept` check (the
-//! root crate's: the sim crate's certifier in the safe formulation) passes it; the winner is
-//! the candidate with the smallest J, ties to the earlier start. Every start is planned
-//! alone and the winner is chosen from the results in start order, so the outcome is the
-//! same on any number of threads; only a `budget` (starts not begun when it has passed are
-//! skipped, and starts begun get at most the budget left as their time limit) makes it
-//! depend on the machine's speed.
+//! [`plan()`](crate::plan()). The first start is planned exactly as the single plan (so the
+//! portfolio is never worse than it). The routes skip the coarse stage: its purpose,
+//! choosing the basin, is the route's own, and its 10-point solve pulls different guesses
+//! into one basin (paper scenario, joint objective, paper formulation: with it all 8 starts
+//! of an earlier portfolio ended at J = 338.462, without it at 7 distinct optima, the best
+//! 338.140). The coarse stage still pays from the linear guess for minimum time (shipped
+//! scenarios, paper formulation: cluttered 74.56 s with it, 74.90 s without; crossing
+//! 111.55 s against 111.90 s), hence both twins. Each start has its own
+//! `planner.time_limit_s` and runs its own safe rounds; no start falls back from the linear
+//! guess to the spline guess (the spline is a start of its own) unless the spline is not
+//! among the starts.
+//!
+//! A plan is a candidate when it succeeded and the caller's `accept` check (the root
+//! crate's: the sim crate's certifier in the safe formulation) passes it; the winner is the
+//! candidate with the smallest J, ties to the earlier start. Every start is planned alone
+//! and the winner is chosen from the results in start order, so the outcome is the same on
+//! any number of threads; only a `budget` (starts not begun when it has passed are skipped,
+//! and starts begun get at most the budget left as their time limit) makes it depend on the
+//! machine's speed.
 
 use std::time::{Duration, Instant};
 
@@ -31,7 +44,9 @@ use model::Scenario;
 
 use crate::error::PlannerError;
 use crate::guess::routes::{Rays, Route, distinct_routes};
-use crate::plan::{GuessChoice, Plan, PlanOptions, guess_choice, plan_single, spline_margin};
+use crate::plan::{
+    GuessChoice, Plan, PlanOptions, coarse_applies, guess_choice, plan_single, spline_margin,
+};
 
 /// The number of starts when `starts = 0` (automatic): on the paper scenario at N = 50 the
 /// portfolio's minimum-time plan reaches the best known optimum (its 4th route), and eight
@@ -80,6 +95,10 @@ impl PortfolioOptions {
 pub struct Start {
     /// The guess it plans from.
     pub choice: GuessChoice,
+    /// Whether it runs the coarse stage where the plan would (`planner.coarse_nodes`): the
+    /// first start and the `linear` and `spline` starts do; their `-direct` twins and the
+    /// routes do not.
+    pub coarse: bool,
     /// Its label in reports: the guess's (`linear`, `spline`, a file name) or `route-K`.
     pub label: String,
     /// The class of its guess's path ([`Rays::signature`], one digit per obstacle: 0 on the
@@ -130,25 +149,38 @@ pub fn starts(sc: &Scenario, opts: &PlanOptions, count: usize) -> Result<Vec<Sta
         Vec::new()
     };
     let first_class = routes.first().map(|r| class_string(&r.signature));
+    // whether the coarse stage runs for a guess (as the plan decides it)
+    let w2 = match &opts.objective {
+        Some(name) => sc.objective(name).map_or(0.0, |o| o.w2),
+        None => sc.objectives[0].w2,
+    };
+    let coarse_nodes = opts.coarse_nodes.unwrap_or(sc.planner.coarse_nodes);
+    let nodes = opts.nodes.unwrap_or(sc.nodes);
+    let staged = |c: &GuessChoice| coarse_applies(w2, c, coarse_nodes, nodes);
     let own = guess_choice(sc, opts);
-    let mut candidates = vec![own, GuessChoice::Spline, GuessChoice::Linear];
-    candidates.extend(
-        routes
-            .iter()
-            .enumerate()
-            .skip(1)
-            .map(|(k, r)| GuessChoice::Route {
-                waypoints: r.waypoints.clone(),
-                label: format!("route-{k}"),
-            }),
-    );
+    let mut candidates = vec![
+        (own, true),
+        (GuessChoice::Spline, true),
+        (GuessChoice::Linear, true),
+        (GuessChoice::Linear, false),
+        (GuessChoice::Spline, false),
+    ];
+    candidates.extend(routes.iter().enumerate().skip(1).map(|(k, r)| {
+        let route = GuessChoice::Route {
+            waypoints: r.waypoints.clone(),
+            label: format!("route-{k}"),
+        };
+        (route, false)
+    }));
     let rays = Rays::new(start, goal, &sc.obstacles);
     let mut out: Vec<Start> = Vec::new();
-    for choice in candidates {
+    for (choice, coarse) in candidates {
         if out.len() == count {
             break;
         }
-        if out.iter().any(|s| s.choice == choice) {
+        // without a coarse stage to skip, the twin is the same start
+        let coarse = coarse && staged(&choice);
+        if out.iter().any(|s| s.choice == choice && s.coarse == coarse) {
             continue;
         }
         let (label, class) = match &choice {
@@ -160,8 +192,15 @@ pub fn starts(sc: &Scenario, opts: &PlanOptions, count: usize) -> Result<Vec<Sta
                 Some(class_string(&rays.signature(waypoints))),
             ),
         };
+        let twin = matches!(choice, GuessChoice::Linear | GuessChoice::Spline);
+        let label = if twin && staged(&choice) && !coarse {
+            format!("{label}-direct")
+        } else {
+            label
+        };
         out.push(Start {
             choice,
+            coarse,
             label,
             class,
         });
@@ -284,6 +323,11 @@ pub fn plan_portfolio(
         };
         let o = PlanOptions {
             guess: Some(start.choice.clone()),
+            coarse_nodes: if start.coarse {
+                opts.coarse_nodes
+            } else {
+                Some(0)
+            },
             ..opts.clone()
         };
         let plan = plan_single(&sc_start, &o, fallback)?;
@@ -312,7 +356,11 @@ pub fn plan_portfolio(
     let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
     let mut winner: Option<usize> = None;
     for (k, r) in runs.iter().enumerate() {
-        let Some(p) = r.plan.as_ref().filter(|_| r.is_candidate()) else {
+        let Some(p) = r
+            .plan
+            .as_ref()
+            .filter(|p| r.is_candidate() && p.cost.is_finite())
+        else {
             continue;
         };
         let better = winner
@@ -367,18 +415,28 @@ mod tests {
         opts.guess = Some(GuessChoice::Linear);
         let s = starts(&sc, &opts, 8).expect("starts");
         assert_eq!(s.len(), 8);
-        assert_eq!(s[0].choice, GuessChoice::Linear);
-        assert_eq!(s[1].choice, GuessChoice::Spline);
+        // own guess first, with its coarse stage (minimum time from the linear guess on 20
+        // points), then the spline (no coarse stage for it), then the linear guess's twin
+        // without the coarse stage
+        assert_eq!((&s[0].choice, s[0].coarse), (&GuessChoice::Linear, true));
+        assert_eq!((&s[1].choice, s[1].coarse), (&GuessChoice::Spline, false));
+        assert_eq!((&s[2].choice, s[2].coarse), (&GuessChoice::Linear, false));
+        assert_eq!(s[2].label, "linear-direct");
         for (k, a) in s.iter().enumerate() {
             assert!(
-                s[..k]
-                    .iter()
-                    .all(|b| b.choice != a.choice && b.label != a.label)
+                s[..k].iter().all(|b| {
+                    (&b.choice, b.coarse) != (&a.choice, a.coarse) && b.label != a.label
+                })
             );
         }
+        assert!(
+            s[3..]
+                .iter()
+                .all(|x| !x.coarse && x.label.starts_with("route-"))
+        );
         // the routes' classes differ from each other and from the spline's
         let classes: Vec<&String> = s.iter().filter_map(|x| x.class.as_ref()).collect();
-        assert_eq!(classes.len(), 7);
+        assert_eq!(classes.len(), 6);
         for (k, c) in classes.iter().enumerate() {
             assert!(!classes[..k].contains(c), "{classes:?}");
         }

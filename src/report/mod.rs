@@ -182,7 +182,7 @@ pub fn portfolio_text(p: &planner::multistart::Portfolio) -> String {
                     .map_or(String::new(), |w| format!("  rejected: {w}"))
             ),
         };
-        let _ = writeln!(s, " {mark}{k:>3} {:<10} {what}", r.start.label);
+        let _ = writeln!(s, " {mark}{k:>3} {:<14} {what}", r.start.label);
     }
     s
 }

@@ -58,8 +58,17 @@ impl<'a> SummaryRow<'a> {
     }
 }
 
-/// The columns of a plan, the whole of `auv plan`'s summary.
-pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 22] {
+/// The columns of a plan, the whole of `auv plan`'s summary: its settings, how the
+/// portfolio chose it, its outcome.
+pub fn plan_columns<'a>() -> Vec<Column<SummaryRow<'a>>> {
+    let mut v = settings_columns().to_vec();
+    v.extend(portfolio_columns());
+    v.extend(outcome_columns());
+    v
+}
+
+/// The plan's settings: scenario, objective, guess, formulation, solver, mesh, warm start.
+fn settings_columns<'a>() -> [Column<SummaryRow<'a>>; 9] {
     [
         Column {
             name: "scenario",
@@ -126,6 +135,12 @@ pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 22] {
                     .map_or(String::new(), |n| n.to_string())
             },
         },
+    ]
+}
+
+/// How the multistart portfolio chose the plan.
+fn portfolio_columns<'a>() -> [Column<SummaryRow<'a>>; 3] {
+    [
         Column {
             name: "starts",
             unit: "",
@@ -147,6 +162,12 @@ pub fn plan_columns<'a>() -> [Column<SummaryRow<'a>>; 22] {
                   reported plan's own)",
             cell: |r| cell(r.portfolio.wall_time_s),
         },
+    ]
+}
+
+/// The plan's outcome: status, work, tf, J, energy, clearances, violation.
+fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 10] {
+    [
         Column {
             name: "status",
             unit: "",
@@ -280,7 +301,7 @@ pub fn tracker_columns<'a>() -> [Column<SummaryRow<'a>>; 8] {
 /// The columns of `auv run`'s and `auv paper`'s summary: [`plan_columns`] then
 /// [`tracker_columns`].
 pub fn run_columns<'a>() -> Vec<Column<SummaryRow<'a>>> {
-    let mut v = plan_columns().to_vec();
+    let mut v = plan_columns();
     v.extend(tracker_columns());
     v
 }

@@ -66,6 +66,7 @@ pub use rounds::SAFE_ROUNDS_MAX;
 use rounds::plan_rounds;
 pub use setup::{PlanSetup, initial_node_values, plan_setup};
 pub use solve::solve_nlp;
+pub(crate) use stages::coarse_applies;
 
 /// Which initial guess to start from.
 #[derive(Debug, Clone, PartialEq)]

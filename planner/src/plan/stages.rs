@@ -127,8 +127,14 @@ fn intermediate_plan(
 /// sweep and in 4 of the 5 fields, 1.3-16× faster, at a tf from 1.2 % below to 1.7 % above
 /// the fine solve's own (N = 50: 55.89 s in 0.59 s against 54.95 s in 8.8 s).
 fn coarse_wanted(r: &Resolved<'_>, coarse: usize) -> bool {
-    let objective_wants = r.w.1 > 0.0 || matches!(r.choice, GuessChoice::Linear);
-    coarse >= 3 && coarse < r.nodes && objective_wants && !matches!(r.choice, GuessChoice::File(_))
+    coarse_applies(r.w.1, &r.choice, coarse, r.nodes)
+}
+
+/// The rule of [`coarse_wanted`] on its inputs: the energy weight `w2`, the guess, the coarse
+/// stage's LG points and the plan's.
+pub(crate) fn coarse_applies(w2: f64, choice: &GuessChoice, coarse: usize, nodes: usize) -> bool {
+    let objective_wants = w2 > 0.0 || matches!(choice, GuessChoice::Linear);
+    coarse >= 3 && coarse < nodes && objective_wants && !matches!(choice, GuessChoice::File(_))
 }
 
 /// The coarse plan: one segment of `coarse` LG points, its own safe rounds (a coarse path
