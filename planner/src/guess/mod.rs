@@ -68,7 +68,7 @@ pub fn spline(sc: &Scenario, margin_m: f64) -> Guess {
 }
 
 /// The spline guess along the polyline `path` (start to goal, e.g. a [`routes::Route`]'s
-/// waypoints) instead of the shortest path, labelled `label`; see [`spline`].
+/// waypoints) instead of the shortest path, labelled `label`; see [`spline()`].
 pub fn spline_along(sc: &Scenario, path: &[[f64; 2]], label: &str) -> Guess {
     let b = &sc.bounds;
     // densify the polyline (a knot every ≤ 2 m) so the spline follows it
