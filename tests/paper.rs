@@ -68,6 +68,13 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
                 need(&d.join(f));
             }
         }
+        // the portfolio of each objective: its starts and their figure
+        for objective in ["min-time", "joint"] {
+            let d = out.join(formulation).join(format!("portfolio-{objective}"));
+            for f in ["starts.csv", "starts.png", "starts.svg"] {
+                need(&d.join(f));
+            }
+        }
         for stem in [
             "trajectories",
             "fig3a-mean-thrust",
@@ -130,6 +137,31 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
             );
         }
     }
+    // the portfolio's table: per formulation and objective its winner's J, never above the
+    // single starts' of the same objective; the price of safety from those J
+    let portfolio = md
+        .split("## The best plan: a multistart portfolio")
+        .nth(1)
+        .and_then(|s| s.split("### The price of safety").next())
+        .expect("a portfolio section");
+    let table_rows: Vec<&str> = portfolio
+        .lines()
+        .filter(|l| l.starts_with("| min-time |") || l.starts_with("| joint |"))
+        .collect();
+    assert_eq!(table_rows.len(), 4, "{portfolio}");
+    for l in &table_rows {
+        let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+        let best: f64 = cells[4].parse().expect("the portfolio's J");
+        for single in cells[3].split(", ") {
+            let j: f64 = single
+                .split(' ')
+                .next()
+                .and_then(|v| v.parse().ok())
+                .expect("a single start's J");
+            assert!(best <= j, "{l}");
+        }
+    }
+    assert!(md.contains("### The price of safety"), "{md}");
     // the certifier's findings are in the report: as many "path cuts" yes as certificates say
     let cuts = certs
         .iter()

@@ -175,10 +175,11 @@ fn portfolio(runs: &[PaperRun], portfolios: &[PortfolioRun]) -> String {
     let _ = writeln!(
         w,
         "One plan finds the local optimum next to its guess. The portfolio plans from its own \
-         guess, the spline and linear guesses and the shortest routes of further homotopy \
-         classes (the obstacles passed on other sides), in parallel, and keeps the best \
-         successful plan (in the safe formulation: one the certifier finds clear). \
-         `starts.csv` and `starts.png` in each directory show every start.\n"
+         guess, the spline and linear guesses (with and without the coarse stage where it \
+         applies) and the shortest routes of further homotopy classes (the obstacles passed \
+         on other sides), in parallel, and keeps the best successful plan (in the safe \
+         formulation: one the certifier finds clear). `starts.csv` and `starts.png` in each \
+         directory show every start.\n"
     );
     let _ = writeln!(
         w,
