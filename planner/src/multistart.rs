@@ -44,6 +44,7 @@ use model::Scenario;
 
 use crate::error::PlannerError;
 use crate::guess::routes::{Rays, Route, distinct_routes};
+use crate::guess::waypoints::shortest_path;
 use crate::plan::{
     GuessChoice, Plan, PlanOptions, coarse_applies, guess_choice, plan_single, spline_margin,
 };
@@ -134,21 +135,29 @@ pub fn starts(sc: &Scenario, opts: &PlanOptions, count: usize) -> Result<Vec<Sta
     let formulation = opts.formulation.unwrap_or(sc.planner.formulation);
     let (start, goal) = ([sc.start[0], sc.start[1]], [sc.goal[0], sc.goal[1]]);
     let b = &sc.bounds;
-    // one route more than starts: the first is the spline guess's own path
+    let (lo, hi) = ([b.x[0], b.y[0]], [b.x[1], b.y[1]]);
+    let margin = spline_margin(sc, formulation);
+    let rays = Rays::new(start, goal, &sc.obstacles);
+    // the spline guess's class: its path is a shortest route
+    let spline_path = shortest_path(start, goal, &sc.obstacles, margin, lo, hi);
+    let spline_class = rays.signature(&spline_path);
+    // one route more than starts: one is in the spline's class
     let routes: Vec<Route> = if count > 2 {
-        distinct_routes(
+        let all = distinct_routes(
             start,
             goal,
             &sc.obstacles,
-            spline_margin(sc, formulation),
-            ([b.x[0], b.y[0]], [b.x[1], b.y[1]]),
+            margin,
+            (lo, hi),
             count + 1,
             MAX_ROUTE_STRETCH,
-        )
+        );
+        all.into_iter()
+            .filter(|r| r.signature != spline_class)
+            .collect()
     } else {
         Vec::new()
     };
-    let first_class = routes.first().map(|r| class_string(&r.signature));
     // whether the coarse stage runs for a guess (as the plan decides it)
     let w2 = match &opts.objective {
         Some(name) => sc.objective(name).map_or(0.0, |o| o.w2),
@@ -165,14 +174,13 @@ pub fn starts(sc: &Scenario, opts: &PlanOptions, count: usize) -> Result<Vec<Sta
         (GuessChoice::Linear, false),
         (GuessChoice::Spline, false),
     ];
-    candidates.extend(routes.iter().enumerate().skip(1).map(|(k, r)| {
+    candidates.extend(routes.iter().enumerate().map(|(k, r)| {
         let route = GuessChoice::Route {
             waypoints: r.waypoints.clone(),
-            label: format!("route-{k}"),
+            label: format!("route-{}", k + 1),
         };
         (route, false)
     }));
-    let rays = Rays::new(start, goal, &sc.obstacles);
     let mut out: Vec<Start> = Vec::new();
     for (choice, coarse) in candidates {
         if out.len() == count {
@@ -185,7 +193,7 @@ pub fn starts(sc: &Scenario, opts: &PlanOptions, count: usize) -> Result<Vec<Sta
         }
         let (label, class) = match &choice {
             GuessChoice::Linear => ("linear".to_string(), None),
-            GuessChoice::Spline => ("spline".to_string(), first_class.clone()),
+            GuessChoice::Spline => ("spline".to_string(), Some(class_string(&spline_class))),
             GuessChoice::File(p) => (p.display().to_string(), None),
             GuessChoice::Route { waypoints, label } => (
                 label.clone(),

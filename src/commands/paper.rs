@@ -14,7 +14,7 @@ use model::{Formulation, Scenario};
 use planner::PlanOptions;
 use planner::multistart::PortfolioOptions;
 
-use super::args::PortfolioArgs;
+use super::args::{PortfolioArgs, SolverArg};
 use crate::exit::Status;
 
 /// Arguments of `auv paper`.
@@ -55,6 +55,11 @@ pub struct Args {
     #[arg(long)]
     pub force: bool,
 
+    /// NLP solver of every plan, the cases' and the portfolios' (default: the scenario's
+    /// `planner.solver`, ipm; `sqp` is the paper's method).
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
+
     /// The portfolio beside the paper's single starts (the cases themselves are single
     /// plans from the paper's guesses, whatever --starts says).
     #[command(flatten)]
@@ -82,6 +87,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
                 objective: Some(case.objective.to_string()),
                 guess: Some(case.guess.clone()),
                 formulation: Some(f),
+                solver: a.solver.map(Into::into),
                 ..Default::default()
             };
             let single = PortfolioOptions {
@@ -104,7 +110,13 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             });
         }
     }
-    let portfolios = portfolio_runs(staged.path(), &sc, &a.portfolio.options(&sc), &mut progress)?;
+    let portfolios = portfolio_runs(
+        staged.path(),
+        &sc,
+        a.solver.map(Into::into),
+        &a.portfolio.options(&sc),
+        &mut progress,
+    )?;
     progress.finish();
     let figs = comparison_figures(staged.path(), &sc, &runs)?;
     let results: Vec<pipeline::CaseResult> = runs.iter().map(|r| r.result.clone()).collect();
@@ -120,11 +132,13 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
 /// The objectives the portfolio plans, beside the paper's cases.
 const PORTFOLIO_OBJECTIVES: [&str; 2] = ["min-time", "joint"];
 
-/// Each objective in each formulation planned by the portfolio `po`; writes
+/// Each objective in each formulation planned by the portfolio `po` with `solver` (`None`:
+/// the scenario's); writes
 /// `<formulation>/portfolio-<objective>/{starts.csv, starts.png, starts.svg}` into `dir`.
 fn portfolio_runs(
     dir: &Path,
     sc: &Scenario,
+    solver: Option<model::SolverKind>,
     po: &PortfolioOptions,
     progress: &mut Progress,
 ) -> anyhow::Result<Vec<PortfolioRun>> {
@@ -136,6 +150,7 @@ fn portfolio_runs(
             let opts = PlanOptions {
                 objective: Some(objective.to_string()),
                 formulation: Some(f),
+                solver,
                 ..Default::default()
             };
             let planned = pipeline::plan_portfolio(sc, &opts, po)?;

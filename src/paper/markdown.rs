@@ -123,22 +123,23 @@ fn plans(runs: &[PaperRun]) -> String {
     let _ = writeln!(w, "## Plans\n");
     let _ = writeln!(
         w,
-        "| case | formulation | segments | status | iterations | solve time (s) | tf (s) | J \
+        "| case | formulation | solver | segments | status | iterations | solve time (s) | tf (s) | J \
          | mean Tu (N) | paper tf (s) | paper time (s) | paper mean Tu (N) | IPOPT tf (s) | IPOPT iterations \
          | IPOPT time (s) | IPOPT start |"
     );
     let _ = writeln!(
         w,
-        "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        "|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     );
     for r in runs {
         let p = &r.result.plan;
         let (c, pb, ip) = (&r.case, &r.case.published, &r.case.ipopt);
         let _ = writeln!(
             w,
-            "| {} | {} | {} | {} | {} | {:.2} | {:.3} | {:.3} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.2} | {:.3} | {:.3} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
             c.label,
             r.formulation.as_str(),
+            p.solver.as_str(),
             p.segments,
             p.status.as_str(),
             p.iterations,

@@ -122,13 +122,7 @@ impl PlaneLayout {
         &self,
         chart: &mut PlaneChart<'a, DB>,
     ) -> Result<(), DrawError> {
-        chart
-            .configure_series_labels()
-            .position(self.legend.position())
-            .label_font(legend_font())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.5))
-            .draw()?;
+        draw_legend_box(chart, self.legend.position())?;
         Ok(())
     }
 }

@@ -1,6 +1,10 @@
 //! Colours, sizes and fonts shared by the figures.
 
-use plotters::style::{RGBColor, TextStyle};
+use plotters::chart::{ChartContext, SeriesLabelPosition};
+use plotters::coord::CoordTranslate;
+use plotters::drawing::DrawingAreaErrorKind;
+use plotters::prelude::DrawingBackend;
+use plotters::style::{BLACK, Color, RGBColor, TextStyle, WHITE};
 
 use super::output::FONT;
 
@@ -77,4 +81,23 @@ pub(crate) fn tick_font() -> TextStyle<'static> {
 /// Legend entries.
 pub(crate) fn legend_font() -> TextStyle<'static> {
     (FONT, 15).into()
+}
+
+/// Draws the legend box of `chart`'s labelled series at `position`: the one look of every
+/// figure's legend.
+pub(crate) fn draw_legend_box<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(legend_font())
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.5))
+        .draw()
 }

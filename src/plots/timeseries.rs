@@ -210,13 +210,7 @@ impl Figure for TimeFigure<'_> {
                 }
             }
             if i == 0 {
-                chart
-                    .configure_series_labels()
-                    .position(self.legend.position())
-                    .label_font(legend_font())
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK.mix(0.5))
-                    .draw()?;
+                draw_legend_box(&mut chart, self.legend.position())?;
             }
         }
         Ok(())

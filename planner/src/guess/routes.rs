@@ -337,6 +337,19 @@ mod tests {
         ]
     }
 
+    /// The routes of the paper scenario's area with the obstacles grown by 0.6 m.
+    fn paper_routes(max_routes: usize, max_stretch: f64) -> Vec<Route> {
+        distinct_routes(
+            [0.0, 0.0],
+            [25.0, 25.0],
+            &paper(),
+            0.6,
+            ([0.0, 0.0], [30.0, 30.0]),
+            max_routes,
+            max_stretch,
+        )
+    }
+
     #[test]
     fn one_obstacle_gives_its_two_sides_then_nothing() {
         let obs = [Ellipse::circle([5.0, 0.0], 1.0)];
@@ -368,17 +381,8 @@ mod tests {
 
     #[test]
     fn routes_are_clear_distinct_ordered_and_their_signatures_hold() {
-        let obs = paper();
-        let margin = 0.6;
-        let routes = distinct_routes(
-            [0.0, 0.0],
-            [25.0, 25.0],
-            &obs,
-            margin,
-            ([0.0, 0.0], [30.0, 30.0]),
-            12,
-            3.0,
-        );
+        let (obs, margin) = (paper(), 0.6);
+        let routes = paper_routes(12, 3.0);
         assert!(routes.len() >= 8, "{} routes", routes.len());
         let rays = Rays::new([0.0, 0.0], [25.0, 25.0], &obs);
         for (k, r) in routes.iter().enumerate() {
@@ -410,17 +414,8 @@ mod tests {
     /// that class through the graph: checked against random clear polylines.
     #[test]
     fn no_random_path_of_a_class_is_shorter_than_its_route() {
-        let obs = paper();
-        let margin = 0.6;
-        let routes = distinct_routes(
-            [0.0, 0.0],
-            [25.0, 25.0],
-            &obs,
-            margin,
-            ([0.0, 0.0], [30.0, 30.0]),
-            usize::MAX,
-            1e9,
-        );
+        let (obs, margin) = (paper(), 0.6);
+        let routes = paper_routes(usize::MAX, 1e9);
         let mut state = 11_u64;
         let mut next = || {
             state = state
