@@ -123,7 +123,7 @@ pub struct Args {
     pub formulation: FormulationArg,
 
     /// NLP solver of every plan of the run [default: the base scenario's
-    /// planner.solver, sqp unless it says otherwise].
+    /// planner.solver, ipm unless it says otherwise].
     #[arg(long, value_enum)]
     pub solver: Option<SolverArg>,
 
