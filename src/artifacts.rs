@@ -72,7 +72,7 @@ pub fn write_case(
         written.push(write(&dir.join(track_file(run.metrics.mode)), &buf)?);
     }
     written.extend(figures::case_figures(dir, sc, title, case)?);
-    written.extend(write_starts(dir, sc, title, &case.starts)?);
+    written.extend(write_starts(dir, sc, title, &case.portfolio)?);
     Ok(written)
 }
 

@@ -17,7 +17,7 @@
 
 use anyhow::Context as _;
 use model::{Formulation, Hull, Scenario, State, Trajectory};
-use planner::multistart::{Portfolio, PortfolioOptions, PortfolioSummary};
+use planner::multistart::{Portfolio, PortfolioOptions};
 use planner::{Plan, PlanOptions};
 use sim::{Certificate, CertifySettings, HullShape, SimAuv};
 use tracker::{Mode, TrackResult, TrackSettings};
@@ -204,10 +204,8 @@ pub fn track(sc: &Scenario, reference: &Trajectory, mode: Mode) -> anyhow::Resul
 pub struct CaseResult {
     /// The plan (the portfolio's winner, or its first start's plan when none won).
     pub plan: Plan,
-    /// The portfolio it was chosen from, in a few numbers.
-    pub portfolio: PortfolioSummary,
-    /// Every start of the portfolio.
-    pub starts: Portfolio,
+    /// The portfolio it was chosen from: every start.
+    pub portfolio: Portfolio,
     /// The reference the path was certified and tracked with.
     pub reference: Trajectory,
     /// The certifier's findings.
@@ -308,8 +306,7 @@ pub fn run_case(
     }
     Ok(CaseResult {
         plan,
-        portfolio: portfolio.summary(),
-        starts: portfolio,
+        portfolio,
         reference,
         certification,
         tracks,

@@ -266,32 +266,6 @@ impl Portfolio {
     pub fn winner_label(&self) -> Option<&str> {
         self.winner.map(|k| self.runs[k].start.label.as_str())
     }
-
-    /// The portfolio in a few numbers, for summaries.
-    pub fn summary(&self) -> PortfolioSummary {
-        PortfolioSummary {
-            starts: self.runs.len(),
-            planned: self.runs.iter().filter(|r| r.plan.is_some()).count(),
-            winner: self.winner_label().map(str::to_string),
-            wall_time_s: self.wall_time_s,
-            threads: self.threads,
-        }
-    }
-}
-
-/// A portfolio in a few numbers ([`Portfolio::summary`]).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PortfolioSummary {
-    /// Starts in the portfolio.
-    pub starts: usize,
-    /// Starts that were planned (the others skipped by the budget).
-    pub planned: usize,
-    /// The winner's label.
-    pub winner: Option<String>,
-    /// Wall time of the whole portfolio, s.
-    pub wall_time_s: f64,
-    /// Threads it ran on.
-    pub threads: usize,
 }
 
 /// Plans the portfolio of `po.starts` starts for `opts` on `sc` (see the module doc);

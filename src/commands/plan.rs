@@ -219,8 +219,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     let nodes = report::trajectory::csv(&plan.node_trajectory()).context("formatting plan.csv")?;
     let dense = report::trajectory::csv(&plan.dense(pipeline::DENSE_CSV_SAMPLES))
         .context("formatting plan_dense.csv")?;
-    let summary =
-        report::summary::plan_csv(&plan, &portfolio.summary()).context("formatting summary.csv")?;
+    let summary = report::summary::plan_csv(&plan, &portfolio).context("formatting summary.csv")?;
     let starts = report::starts::csv(&portfolio).context("formatting starts.csv")?;
     let staged = output::StagedDir::new(&out, rules)?;
     for (name, content) in [

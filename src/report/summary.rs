@@ -9,7 +9,7 @@
 use std::io;
 
 use planner::Plan;
-use planner::multistart::PortfolioSummary;
+use planner::multistart::Portfolio;
 use tracker::{Mode, TrackMetrics};
 
 use super::cell;
@@ -23,7 +23,7 @@ pub struct SummaryRow<'a> {
     /// The plan.
     pub plan: &'a Plan,
     /// The portfolio it was chosen from.
-    pub portfolio: &'a PortfolioSummary,
+    pub portfolio: &'a Portfolio,
     /// The tracker mode of the row; `None` in `auv plan`'s summary (no tracker columns).
     pub mode: Option<Mode>,
     /// The metrics of the run; `None` when the plan was not tracked (its tracker columns are
@@ -33,7 +33,7 @@ pub struct SummaryRow<'a> {
 
 impl<'a> SummaryRow<'a> {
     /// The row of `auv plan`'s summary.
-    pub fn plan(plan: &'a Plan, portfolio: &'a PortfolioSummary) -> Self {
+    pub fn plan(plan: &'a Plan, portfolio: &'a Portfolio) -> Self {
         Self {
             plan,
             portfolio,
@@ -146,14 +146,14 @@ fn portfolio_columns<'a>() -> [Column<SummaryRow<'a>>; 3] {
             unit: "",
             doc: "starts of the multistart portfolio the plan was chosen from (1: a single \
                   plan); each is a row of `starts.csv`",
-            cell: |r| r.portfolio.starts.to_string(),
+            cell: |r| r.portfolio.runs.len().to_string(),
         },
         Column {
             name: "winner",
             unit: "",
             doc: "the start whose plan won (its label in `starts.csv`); empty when no start \
                   succeeded (the row is then the first start's plan)",
-            cell: |r| r.portfolio.winner.clone().unwrap_or_default(),
+            cell: |r| r.portfolio.winner_label().unwrap_or_default().to_string(),
         },
         Column {
             name: "portfolio_time_s",
@@ -310,7 +310,7 @@ pub fn run_columns<'a>() -> Vec<Column<SummaryRow<'a>>> {
 ///
 /// # Errors
 /// Only if the CSV writer fails (an internal error).
-pub fn plan_csv(plan: &Plan, portfolio: &PortfolioSummary) -> io::Result<Vec<u8>> {
+pub fn plan_csv(plan: &Plan, portfolio: &Portfolio) -> io::Result<Vec<u8>> {
     table::csv(&plan_columns(), [SummaryRow::plan(plan, portfolio)])
 }
 
