@@ -24,6 +24,7 @@ pub mod obstacle;
 pub mod params;
 pub mod plant;
 pub mod scenario;
+pub mod toml_file;
 pub mod trajectory;
 
 pub use angle::wrap_angle;

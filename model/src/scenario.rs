@@ -563,28 +563,7 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError`] naming the file, the field and the reason.
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        use std::io::Read as _;
-        let io = |source| ScenarioError::Io {
-            file: path.to_path_buf(),
-            source,
-        };
-        // read at most one byte more than allowed: a larger file is refused unread
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
-            .map_err(io)?;
-        if bytes.len() as u64 > MAX_FILE_BYTES {
-            return Err(ScenarioError::Invalid {
-                file: path.to_path_buf(),
-                field: ".".into(),
-                reason: format!(
-                    "the file is larger than {} bytes (1 MiB), the most a scenario file may be",
-                    MAX_FILE_BYTES
-                ),
-            });
-        }
-        let text = String::from_utf8(bytes)
-            .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
+        let text = crate::toml_file::read_text(path)?;
         Self::from_toml_str(&text, path)
     }
 
@@ -603,52 +582,7 @@ impl Scenario {
     /// [`ScenarioError::Parse`] for TOML syntax, types, missing or unknown keys;
     /// [`ScenarioError::Invalid`] for values out of range or inconsistent.
     pub fn from_toml_str(text: &str, file: &Path) -> Result<Self, ScenarioError> {
-        let line_of = |span: Option<std::ops::Range<usize>>| {
-            span.map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
-        };
-        let de = toml::Deserializer::parse(text).map_err(|e| {
-            let mut reason = format!("invalid TOML: {}", e.message());
-            // name the key a "duplicate key" error is about
-            if let Some(key) = e
-                .span()
-                .and_then(|s| text.get(s))
-                .map(str::trim)
-                .filter(|k| !k.is_empty() && e.message().starts_with("duplicate key"))
-            {
-                reason.push_str(&format!(" `{key}`"));
-            }
-            ScenarioError::Parse {
-                file: file.to_path_buf(),
-                field: ".".into(),
-                reason,
-                line: line_of(e.span()),
-            }
-        })?;
-        let sc: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            let reason = inner.message().to_string();
-            // serde reports a missing key at the table that lacks it; name the key itself
-            let top_level = path == "." || path.is_empty();
-            let (field, line) = match reason.strip_prefix("missing field `") {
-                Some(rest) => {
-                    let key = rest.split('`').next().unwrap_or("");
-                    if top_level {
-                        // the span would be the whole document: no useful line
-                        (key.to_string(), None)
-                    } else {
-                        (format!("{path}.{key}"), line_of(inner.span()))
-                    }
-                }
-                None => (path, line_of(inner.span())),
-            };
-            ScenarioError::Parse {
-                file: file.to_path_buf(),
-                field,
-                reason,
-                line,
-            }
-        })?;
+        let sc: Scenario = crate::toml_file::parse(text, file)?;
         sc.validate().map_err(|b| ScenarioError::Invalid {
             file: file.to_path_buf(),
             field: b.field,
