@@ -31,6 +31,7 @@ mod output;
 mod plane;
 mod starts;
 mod style;
+mod ticks;
 mod timeseries;
 mod trajectory;
 mod validate;
