@@ -13,7 +13,10 @@
 //!   every start of a multistart portfolio: converged starts thin and muted, failed starts
 //!   thin, dashed and lighter, the winner thick and strong on top;
 //! - [`bar_figure`]: one bar per scenario or objective, e.g. average thrust or speed
-//!   (Figures 4 and 5 type).
+//!   (Figures 4 and 5 type);
+//! - [`cdf_figure`]: the empirical distribution function of one value (solve time, cost, ...)
+//!   per sample of a Monte Carlo campaign, as step curves, on a linear or log x axis;
+//! - [`histogram_figure`]: the same samples as a histogram, side-by-side bars per bin.
 //!
 //! Input is checked before anything is drawn: an empty list of series, an empty or
 //! non-finite trajectory, a non-finite bound or value, or a directory that does not exist is a
@@ -25,6 +28,7 @@
 //! plotters once per process, so no system fonts (and no display) are needed.
 
 mod bars;
+mod distribution;
 mod error;
 mod geometry;
 mod output;
@@ -40,6 +44,7 @@ mod validate;
 mod test_util;
 
 pub use bars::{MAX_BARS, bar_figure};
+pub use distribution::{MAX_BINS, MAX_SAMPLES, bin_counts, cdf_figure, histogram_figure};
 pub use error::PlotError;
 pub use starts::{StartPath, starts_figure};
 pub use timeseries::{thrust_figure, velocity_figure};
@@ -54,6 +59,18 @@ pub struct Series<'a> {
     pub label: &'a str,
     /// The samples to draw; must pass [`Trajectory::check`].
     pub traj: &'a Trajectory,
+}
+
+/// One labelled sample of values of a [`cdf_figure`] or [`histogram_figure`], e.g. the solve
+/// times of one objective over a Monte Carlo campaign.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Legend label; the legend shows it with the count, `label (n = 37)` (just `n = 37`
+    /// when it is empty).
+    pub label: &'a str,
+    /// The values, in the unit named by the figure's x label; each must be finite (and > 0
+    /// on a log axis). May be empty when another sample of the figure is not.
+    pub values: &'a [f64],
 }
 
 /// One bar of a [`bar_figure`].

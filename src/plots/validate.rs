@@ -2,9 +2,9 @@
 
 use model::{Scenario, Trajectory};
 
-use super::Series;
 use super::error::PlotError;
 use super::output::OutputPaths;
+use super::{Sample, Series};
 
 /// Every series must be a valid trajectory ([`model::Trajectory::check`]: non-empty,
 /// consistent lengths, finite values, increasing times). `list` names the argument
@@ -77,4 +77,40 @@ pub(crate) fn check_range(out: &OutputPaths, what: &str, r: [f64; 2]) -> Result<
             format!("need lower < upper, got [{}, {}]", r[0], r[1]),
         ))
     }
+}
+
+/// The samples of a distribution figure: at least one and at most `max`, every value finite
+/// (and > 0 when `positive`, for a log axis), and not all of them empty. A bad value is named
+/// `samples[k] ("<label>").values[i]`.
+pub(crate) fn check_samples(
+    out: &OutputPaths,
+    samples: &[Sample<'_>],
+    max: usize,
+    positive: bool,
+) -> Result<(), PlotError> {
+    if samples.is_empty() {
+        return Err(out.invalid("samples", "no samples to draw"));
+    }
+    if samples.len() > max {
+        return Err(out.invalid(
+            "samples",
+            format!("{} samples, at most {max} can be drawn", samples.len()),
+        ));
+    }
+    for (k, s) in samples.iter().enumerate() {
+        let what = |i: usize| format!("samples[{k}] ({:?}).values[{i}]", s.label);
+        if let Some(i) = s.values.iter().position(|v| !v.is_finite()) {
+            return Err(out.invalid(what(i), format!("must be finite, got {}", s.values[i])));
+        }
+        if positive && let Some(i) = s.values.iter().position(|&v| v <= 0.0) {
+            return Err(out.invalid(
+                what(i),
+                format!("must be > 0 on a log x axis, got {}", s.values[i]),
+            ));
+        }
+    }
+    if samples.iter().all(|s| s.values.is_empty()) {
+        return Err(out.invalid("samples", "every sample is empty: no values to draw"));
+    }
+    Ok(())
 }
