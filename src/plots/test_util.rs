@@ -159,3 +159,29 @@ pub(crate) fn svg_texts(svg: &str) -> Vec<String> {
         })
         .collect()
 }
+
+/// The `<text>` elements with their anchor position: `(text, x, y)`.
+pub(crate) fn svg_text_positions(svg: &str) -> Vec<(String, f64, f64)> {
+    svg.match_indices("<text ")
+        .filter_map(|(i, _)| {
+            let rest = &svg[i + "<text ".len()..];
+            let open = rest.find('>')?;
+            let end = rest.find("</text>")?;
+            let tag = parse_attrs(&rest[..open]);
+            let text = rest[open + 1..end].trim().to_string();
+            Some((text, num(&tag, "x"), num(&tag, "y")))
+        })
+        .collect()
+}
+
+/// The `points` of a `<polyline>` or `<polygon>` tag from [`svg_tags`], as pixel pairs.
+pub(crate) fn points(tag: &[(String, String)]) -> Vec<(f64, f64)> {
+    attr(tag, "points")
+        .unwrap_or("")
+        .split_whitespace()
+        .filter_map(|p| {
+            let (x, y) = p.split_once(',')?;
+            Some((x.parse().ok()?, y.parse().ok()?))
+        })
+        .collect()
+}

@@ -591,6 +591,10 @@ fn non_finite_input_is_rejected() {
 fn missing_directory_is_an_error_naming_the_path() {
     let dir = TempDir::new("missing");
     let stem = dir.path().join("no/such/dir/fig");
+    let sample = Sample {
+        label: "a",
+        values: &[1.0, 2.0],
+    };
     let a = curve(20, 5.0, 1.0, 10.0, 1.0);
     let s = [Series {
         label: "a",
@@ -609,6 +613,8 @@ fn missing_directory_is_an_error_naming_the_path() {
                 value: 1.0,
             }],
         ),
+        cdf_figure(&stem, "", "x", &[sample], true),
+        histogram_figure(&stem, "", "x", &[sample], 5),
     ] {
         let e = r.expect_err("the directory does not exist");
         assert!(matches!(e, PlotError::Io { .. }), "{e:?}");
@@ -681,4 +687,311 @@ fn stem_extensions_and_names() {
     assert!(e.contains("does not name a file"), "{e}");
     let e = invalid_reason(velocity_figure(&dir.path().join(".."), "", &s));
     assert!(e.contains("does not name a file"), "{e}");
+}
+
+/// The pixel position of the tick label `text`: (x, y) of its anchor, which is the tick.
+fn tick_at(svg: &str, text: &str) -> (f64, f64) {
+    let hits: Vec<(f64, f64)> = svg_text_positions(svg)
+        .into_iter()
+        .filter(|t| t.0 == text)
+        .map(|t| (t.1, t.2))
+        .collect();
+    assert_eq!(hits.len(), 1, "one tick label {text:?}");
+    hits[0]
+}
+
+/// The points of the longest polyline in colour `c` (a data curve, not its legend mark).
+fn longest_polyline(svg: &str, c: RGBColor) -> Vec<(f64, f64)> {
+    svg_tags(svg, "polyline")
+        .into_iter()
+        .filter(|t| attr(t, "stroke") == Some(hex(c).as_str()))
+        .map(|t| points(&t))
+        .max_by_key(Vec::len)
+        .unwrap_or_default()
+}
+
+/// The vertical pieces of a step curve: (x, y before, y after) of each rise.
+fn rises(line: &[(f64, f64)]) -> Vec<(f64, f64, f64)> {
+    line.windows(2)
+        .filter(|w| (w[0].0 - w[1].0).abs() < 0.5 && (w[0].1 - w[1].1).abs() > 0.5)
+        .map(|w| (w[0].0, w[0].1, w[1].1))
+        .collect()
+}
+
+fn assert_near(got: f64, want: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= 1.0,
+        "{what}: {got} px, want {want} px"
+    );
+}
+
+#[test]
+fn cdf_figure_writes_both_files_with_a_legend_of_counts() {
+    let dir = TempDir::new("cdf");
+    let s = [
+        Sample {
+            label: "min-time",
+            values: &[0.4, 0.1, 0.2, 0.9],
+        },
+        Sample {
+            label: "joint",
+            values: &[0.3, 0.5, 0.3],
+        },
+        Sample {
+            label: "none",
+            values: &[],
+        },
+    ];
+    let stem = dir.path().join("solve-cdf");
+    let paths = cdf_figure(&stem, "Solve time", "solve time (s)", &s, false).expect("writes");
+    assert_eq!(paths[0], dir.path().join("solve-cdf.png"));
+    assert_eq!(paths[1], dir.path().join("solve-cdf.svg"));
+    assert_eq!(
+        dir.entries(),
+        ["solve-cdf.png", "solve-cdf.svg"],
+        "no temporaries left"
+    );
+    assert_png(&paths[0], (900, 700));
+    let svg = read_svg(&paths[1]);
+    assert!(svg.contains(r#"width="900" height="700""#));
+    // each non-empty sample: its curve and its legend mark; the empty one the mark only
+    assert_eq!(polylines(&svg, series_color(0)), 2);
+    assert_eq!(polylines(&svg, series_color(1)), 2);
+    assert_eq!(polylines(&svg, series_color(2)), 1);
+    let texts = svg_texts(&svg);
+    for want in [
+        "Solve time",
+        "solve time (s)",
+        "fraction of values ≤ x",
+        "min-time (n = 4)",
+        "joint (n = 3)",
+        "none (n = 0)",
+        "0.0",
+        "1.0",
+    ] {
+        assert_eq!(
+            texts.iter().filter(|t| *t == want).count(),
+            1,
+            "text {want:?} once in {texts:?}"
+        );
+    }
+}
+
+#[test]
+fn cdf_steps_rise_at_the_values_by_their_share() {
+    let dir = TempDir::new("cdf-steps");
+    let s = [Sample {
+        label: "a",
+        values: &[8.0, 4.0, 2.0, 4.0],
+    }];
+    let [_, svg] = cdf_figure(&dir.path().join("c"), "", "x (m)", &s, false).expect("writes");
+    let svg = read_svg(&svg);
+    let line = longest_polyline(&svg, series_color(0));
+    let (_, y0) = tick_at(&svg, "0.0");
+    let (_, y1) = tick_at(&svg, "1.0");
+    let level = |f: f64| y0 + f * (y1 - y0);
+    // flat at 0 from the left edge, at 1 to the right edge
+    let (first, last) = (line[0], line[line.len() - 1]);
+    assert_near(first.1, y0, "start level");
+    assert_near(last.1, y1, "end level");
+    assert!(
+        last.0 > tick_at(&svg, "8").0 + 10.0,
+        "runs on past the maximum"
+    );
+    // the first rise is at the minimum, 2 m; 4 m occurs twice
+    let r = rises(&line);
+    assert_eq!(r.len(), 3, "{line:?}");
+    for ((x, from, to), (at, f0, f1)) in
+        r.into_iter()
+            .zip([("2", 0.0, 0.25), ("4", 0.25, 0.75), ("8", 0.75, 1.0)])
+    {
+        assert_near(x, tick_at(&svg, at).0, &format!("rise at {at} m"));
+        assert_near(from, level(f0), &format!("level before {at} m"));
+        assert_near(to, level(f1), &format!("level after {at} m"));
+    }
+}
+
+#[test]
+fn cdf_on_a_log_axis_spaces_decades_evenly() {
+    let dir = TempDir::new("cdf-log");
+    let s = [Sample {
+        label: "t",
+        values: &[1000.0, 1.0, 10.0, 100.0],
+    }];
+    let [_, svg] = cdf_figure(&dir.path().join("c"), "", "t (ms)", &s, true).expect("writes");
+    let svg = read_svg(&svg);
+    let r = rises(&longest_polyline(&svg, series_color(0)));
+    let xs: Vec<f64> = r.iter().map(|q| q.0).collect();
+    assert_eq!(xs.len(), 4, "{r:?}");
+    for (x, at) in xs.iter().zip(["1", "10", "100", "1000"]) {
+        assert_near(*x, tick_at(&svg, at).0, &format!("rise at {at} ms"));
+    }
+    let gap = xs[1] - xs[0];
+    assert!(gap > 100.0, "{xs:?}");
+    assert_near(xs[2] - xs[1], gap, "second decade");
+    assert_near(xs[3] - xs[2], gap, "third decade");
+}
+
+/// The bars of a histogram in colour `c`, left to right, without the legend mark (14 px
+/// wide): `(x, y, width, height)` px.
+fn bars_of(svg: &str, c: RGBColor) -> Vec<[f64; 4]> {
+    let mut v: Vec<[f64; 4]> = svg_tags(svg, "rect")
+        .into_iter()
+        .filter(|t| attr(t, "fill") == Some(hex(c).as_str()))
+        .map(|t| {
+            [
+                num(&t, "x"),
+                num(&t, "y"),
+                num(&t, "width"),
+                num(&t, "height"),
+            ]
+        })
+        .filter(|r| r[2] > 20.0)
+        .collect();
+    v.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    v
+}
+
+#[test]
+fn histogram_bars_are_as_tall_as_their_counts() {
+    let dir = TempDir::new("hist");
+    let s = [
+        Sample {
+            label: "min-time",
+            values: &[0.0, 1.0, 1.0, 2.0, 2.0, 2.0, 3.0, 3.0, 3.0, 3.0],
+        },
+        Sample {
+            label: "none",
+            values: &[],
+        },
+        Sample {
+            label: "joint",
+            values: &[3.0],
+        },
+    ];
+    let paths =
+        histogram_figure(&dir.path().join("h"), "Cases", "solve time (s)", &s, 4).expect("writes");
+    assert_eq!(dir.entries(), ["h.png", "h.svg"]);
+    assert_png(&paths[0], (900, 700));
+    let svg = read_svg(&paths[1]);
+    let a = bars_of(&svg, series_color(0));
+    assert_eq!(a.len(), 4, "one bar per bin: {a:?}");
+    // bins [0, 0.75), [0.75, 1.5), [1.5, 2.25), [2.25, 3]: 1, 2, 3 and 4 cases
+    let (_, zero) = tick_at(&svg, "0");
+    for (bar, n) in a.iter().zip([1, 2, 3, 4]) {
+        assert_near(bar[1] + bar[3], zero, "bar foot");
+        assert_near(
+            bar[1],
+            tick_at(&svg, &n.to_string()).1,
+            &format!("top of {n}"),
+        );
+    }
+    // the single joint case is in the last bin, right beside min-time's bar
+    let b = bars_of(&svg, series_color(2));
+    assert_eq!(b.len(), 1, "{b:?}");
+    assert_near(b[0][0], a[3][0] + a[3][2], "side by side");
+    assert_near(b[0][1], tick_at(&svg, "1").1, "top of 1");
+    assert!(
+        bars_of(&svg, series_color(1)).is_empty(),
+        "nothing drawn of none"
+    );
+    let texts = svg_texts(&svg);
+    for want in [
+        "Cases",
+        "solve time (s)",
+        "cases",
+        "min-time (n = 10)",
+        "none (n = 0)",
+        "joint (n = 1)",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == want),
+            "no text {want:?} in {texts:?}"
+        );
+    }
+}
+
+#[test]
+fn histogram_of_equal_values_draws_one_bar_on_them() {
+    let dir = TempDir::new("hist-flat");
+    let s = [Sample {
+        label: "a",
+        values: &[5.0; 3],
+    }];
+    let [_, svg] = histogram_figure(&dir.path().join("h"), "", "x (m)", &s, 10).expect("writes");
+    let svg = read_svg(&svg);
+    let a = bars_of(&svg, series_color(0));
+    assert_eq!(a.len(), 1, "{a:?}");
+    assert_near(
+        a[0][0] + 0.5 * a[0][2],
+        tick_at(&svg, "5.0").0,
+        "bar centre",
+    );
+    assert_near(a[0][1], tick_at(&svg, "3").1, "top of 3");
+}
+
+#[test]
+fn distribution_figures_reject_bad_input_naming_the_field() {
+    let dir = TempDir::new("dist-bad");
+    let stem = dir.path().join("f");
+    let ok = [0.5, 1.0, 2.0];
+    let good = |values| Sample { label: "a", values };
+    type Figure = fn(&Path, &[Sample<'_>]) -> Result<[std::path::PathBuf; 2], PlotError>;
+    let cdf: Figure = |p, s| cdf_figure(p, "", "x", s, false);
+    let hist: Figure = |p, s| histogram_figure(p, "", "x", s, 10);
+    for (name, fig) in [("cdf", cdf), ("histogram", hist)] {
+        let e = invalid_reason(fig(&stem, &[]));
+        assert!(e.contains("samples: no samples"), "{name}: {e}");
+        assert!(
+            e.contains(&dir.path().join("f.png").display().to_string()),
+            "{e}"
+        );
+        let nine = [good(&ok); 9];
+        let e = invalid_reason(fig(&stem, &nine));
+        assert!(e.contains("9 samples, at most 8"), "{name}: {e}");
+        assert_eq!(MAX_SAMPLES, 8);
+        let e = invalid_reason(fig(&stem, &[good(&[]), good(&[])]));
+        assert!(e.contains("every sample is empty"), "{name}: {e}");
+        let bad = [0.1, 0.2, 0.3, 0.4, f64::NAN];
+        let joint = Sample {
+            label: "joint",
+            values: &bad,
+        };
+        let e = invalid_reason(fig(&stem, &[good(&ok), joint]));
+        assert!(
+            e.contains(r#"samples[1] ("joint").values[4]: must be finite, got NaN"#),
+            "{name}: {e}"
+        );
+        let e = invalid_reason(fig(&stem, &[good(&[f64::NEG_INFINITY])]));
+        assert!(e.contains(r#"samples[0] ("a").values[0]"#), "{name}: {e}");
+        let e = invalid_reason(fig(Path::new(""), &[good(&ok)]));
+        assert!(e.contains("does not name a file"), "{name}: {e}");
+        let e = invalid_reason(fig(&stem, &[good(&[-1.7e308, 1.7e308])]));
+        assert!(
+            e.contains("samples: the values are too large"),
+            "{name}: {e}"
+        );
+        // zero and negative values are fine on a linear axis
+        fig(&dir.path().join(name), &[good(&[-1.0, 0.0, 2.0])]).expect("linear axis");
+    }
+    let e = invalid_reason(cdf_figure(&stem, "", "x", &[good(&[1.0, 2.0, 0.0])], true));
+    assert!(
+        e.contains(r#"samples[0] ("a").values[2]: must be > 0 on a log x axis, got 0"#),
+        "{e}"
+    );
+    let e = invalid_reason(cdf_figure(&stem, "", "x", &[good(&[-3.0])], true));
+    assert!(e.contains(r#"samples[0] ("a").values[0]"#), "{e}");
+    for bins in [0, MAX_BINS + 1] {
+        let e = invalid_reason(histogram_figure(&stem, "", "x", &[good(&ok)], bins));
+        assert!(
+            e.contains("bins") && e.contains("need 1 to 200"),
+            "{bins}: {e}"
+        );
+    }
+    // nothing of the failed calls was written
+    assert_eq!(
+        dir.entries(),
+        ["cdf.png", "cdf.svg", "histogram.png", "histogram.svg"]
+    );
+    histogram_figure(&stem, "", "x", &[good(&ok)], MAX_BINS).expect("200 bins draw");
 }
