@@ -284,11 +284,22 @@ pub fn plan_portfolio(
     let t0 = Instant::now();
     let starts = starts(sc, opts, po.starts_wanted())?;
     let fallback = !starts.iter().any(|s| s.choice == GuessChoice::Spline);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(po.threads)
-        .build()
-        .map_err(|e| PlannerError::invalid("threads", e.to_string()))?;
-    let threads = pool.current_num_threads();
+    // one thread: no pool, so a caller that runs portfolios on its own rayon pool keeps
+    // its thread count (a worker blocked in another pool's `install` would take on more of
+    // its own pool's jobs meanwhile)
+    let pool = if po.threads == 1 {
+        None
+    } else {
+        Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(po.threads)
+                .build()
+                .map_err(|e| PlannerError::invalid("threads", e.to_string()))?,
+        )
+    };
+    let threads = pool
+        .as_ref()
+        .map_or(1, rayon::ThreadPool::current_num_threads);
     let rays = Rays::new(
         [sc.start[0], sc.start[1]],
         [sc.goal[0], sc.goal[1]],
@@ -331,10 +342,13 @@ pub fn plan_portfolio(
             rejected,
         })
     };
-    let results: Vec<Result<StartRun, PlannerError>> = pool.install(|| {
-        use rayon::prelude::*;
-        starts.into_par_iter().map(run_one).collect()
-    });
+    let results: Vec<Result<StartRun, PlannerError>> = match &pool {
+        None => starts.into_iter().map(run_one).collect(),
+        Some(pool) => pool.install(|| {
+            use rayon::prelude::*;
+            starts.into_par_iter().map(run_one).collect()
+        }),
+    };
     let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
     let mut winner: Option<usize> = None;
     for (k, r) in runs.iter().enumerate() {
