@@ -10,9 +10,14 @@ fn main() -> std::process::ExitCode {
         eprintln!("usage: field_toml SEED (a whole number)");
         return std::process::ExitCode::from(2);
     };
-    print!(
-        "{}",
-        auv::fields::scenario_toml(&auv::fields::random_field(seed))
-    );
-    std::process::ExitCode::SUCCESS
+    match auv::fields::scenario_toml(&auv::fields::random_field(seed)) {
+        Ok(text) => {
+            print!("{text}");
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: cannot write the field as TOML: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
 }
