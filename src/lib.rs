@@ -16,6 +16,7 @@
 
 pub mod artifacts;
 pub mod bench;
+pub mod campaign;
 pub mod error;
 pub mod fields;
 pub mod figures;

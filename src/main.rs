@@ -48,6 +48,7 @@ enum Command {
     Run(commands::run::Args),
     Paper(commands::paper::Args),
     Bench(commands::bench::Args),
+    Campaign(commands::campaign::Args),
     View(commands::view::Args),
 }
 
@@ -70,6 +71,7 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(args),
         Command::Paper(args) => commands::paper::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Campaign(args) => commands::campaign::run(args),
         Command::View(args) => commands::view::run(args),
     };
     exit::finish(result)

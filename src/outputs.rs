@@ -114,8 +114,34 @@ pub fn files() -> Vec<OutputFile> {
             "one row per configuration ([columns](#benchcsv))",
         ),
         file(
+            "`cases.csv`",
+            "campaign",
+            "one row per case × objective × guess × tracker: the campaign's columns, then \
+             those of `summary.csv` ([columns](#casescsv))",
+        ),
+        file(
+            "`campaign.md`",
+            "campaign",
+            "the spec in words, the rates (planned, hull clear, contradicted, arrived, \
+             collided), distribution quantiles, the figures, the worst cases with the commands \
+             that rerun them",
+        ),
+        file(
+            "`figures/*_cdf.png`, `single_gap_hist.png` (and `.svg`)",
+            "campaign",
+            "CDFs per objective of plan time, terminal error and simulated clearance per \
+             tracker; histogram of the single plan's gap to the portfolio's winner",
+        ),
+        file(
+            "`spec.toml`, `state.toml`, `cases/K.csv`",
+            "campaign",
+            "the campaign directory's own state: the spec byte for byte, the case count and \
+             shard, and each finished case's rows (what a resumed run skips and `merge` \
+             copies)",
+        ),
+        file(
             "`.auv-output`",
-            "plan, run, paper",
+            "plan, run, paper, campaign",
             "marker file naming the command and the `auv` version that wrote the directory \
              (`--force` replaces only a directory that holds it)",
         ),
@@ -130,7 +156,7 @@ struct CsvSection {
 }
 
 /// The CSV files' sections, in the order of [`files`].
-const CSV_SECTIONS: [CsvSection; 6] = [
+const CSV_SECTIONS: [CsvSection; 7] = [
     CsvSection {
         heading: "Trajectory files",
         text: "`plan.csv`, `plan_dense.csv` and the file of `auv plan --guess-out`: one row \
@@ -159,6 +185,16 @@ const CSV_SECTIONS: [CsvSection; 6] = [
                winner's plan (its `winner` column names it), or start 0's when no start \
                succeeded.",
         columns: || table::reference(&starts::columns()),
+    },
+    CsvSection {
+        heading: "cases.csv",
+        text: "One row per case × objective × guess × tracker of `auv campaign`, in case \
+               order: the campaign's columns below, then every column of \
+               [summary.csv](#summarycsv). The same spec gives the same file (the two time \
+               columns aside) on any thread count, resumed or not, in one run or merged from \
+               shards. A plan stopped by an internal error has its `error` cell set, status \
+               `error` and empty numbers.",
+        columns: || table::reference(&crate::campaign::rows::case_columns()),
     },
     CsvSection {
         heading: "certificates.csv",
@@ -226,6 +262,7 @@ mod tests {
         let md = markdown();
         let mut names: Vec<&str> = table::names(&trajectory::COLUMNS);
         names.extend(table::names(&summary::run_columns()));
+        names.extend(table::names(&crate::campaign::rows::case_columns()));
         names.extend(table::names(&certificates::COLUMNS));
         names.extend(table::names(&track::COLUMNS));
         names.extend(table::names(&bench::csv::COLUMNS));
@@ -254,6 +291,7 @@ mod tests {
     fn column_docs_fit_in_a_table_cell() {
         let mut docs: Vec<&str> = trajectory::COLUMNS.iter().map(|c| c.doc).collect();
         docs.extend(summary::run_columns().iter().map(|c| c.doc));
+        docs.extend(crate::campaign::rows::case_columns().iter().map(|c| c.doc));
         docs.extend(certificates::COLUMNS.iter().map(|c| c.doc));
         docs.extend(track::COLUMNS.iter().map(|c| c.doc));
         docs.extend(bench::csv::COLUMNS.iter().map(|c| c.doc));

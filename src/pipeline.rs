@@ -210,7 +210,8 @@ pub struct CaseResult {
     pub reference: Trajectory,
     /// The certifier's findings.
     pub certification: Certification,
-    /// One run per [`Mode::ALL`], in that order; empty when the plan did not converge.
+    /// One run per tracked mode ([`Mode::ALL`] in [`run_case`]), in that order; empty when
+    /// the plan did not converge.
     pub tracks: Vec<TrackResult>,
 }
 
@@ -292,6 +293,20 @@ pub fn run_case(
     po: &PortfolioOptions,
     on_stage: &mut dyn FnMut(Stage),
 ) -> anyhow::Result<CaseResult> {
+    run_case_in(sc, opts, po, &Mode::ALL, on_stage)
+}
+
+/// As [`run_case`], tracking in `modes` only (in that order).
+///
+/// # Errors
+/// Those of [`plan`], [`certify`] and [`track`].
+pub fn run_case_in(
+    sc: &Scenario,
+    opts: &PlanOptions,
+    po: &PortfolioOptions,
+    modes: &[Mode],
+    on_stage: &mut dyn FnMut(Stage),
+) -> anyhow::Result<CaseResult> {
     on_stage(Stage::Plan);
     let Planned { plan, portfolio } = plan_portfolio(sc, opts, po)?;
     let reference = reference(&plan);
@@ -299,7 +314,7 @@ pub fn run_case(
     let certification = certify(sc, &reference)?;
     let mut tracks = Vec::new();
     if plan.status.is_success() {
-        for mode in Mode::ALL {
+        for &mode in modes {
             on_stage(Stage::Track(mode));
             tracks.push(track(sc, &reference, mode)?);
         }

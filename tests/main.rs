@@ -4,6 +4,7 @@
 #![deny(clippy::float_cmp)]
 
 mod bench;
+mod campaign;
 mod cli;
 mod fields;
 mod limits;

@@ -1,4 +1,5 @@
-//! The safety campaign: seeded random fields ([`auv::fields`]) planned for both objectives
+//! The safety campaign: seeded random fields ([`auv::fields`]; the first cases of the shipped
+//! `campaigns/fields.toml`, `auv campaign`'s generator) planned for both objectives
 //! from both guesses in the default (safe) formulation. No plan that is `converged` or
 //! `acceptable` may touch an obstacle, by the certifier's proof on the planned path or in
 //! the PD-tracked simulation; at least 97 % of the plans succeed; and no plan, failed or
