@@ -6,7 +6,7 @@
 //! [`START_GOAL_FREE_M`] plus the safe clearance from every obstacle and at least half the
 //! shorter side apart, and N = 30-80 LG points. Vehicle, bounds, objectives (`min-time`,
 //! `joint`) and settings are the paper scenario's. The same seed always gives the same
-//! scenario (the crate's own [`SplitMix64`], no random-number dependency), so a failing
+//! scenario (the workspace's own [`SplitMix64`], no random-number dependency), so a failing
 //! case is rerun from its seed alone, or written out with [`model::Scenario`]'s TOML form.
 
 use model::{Ellipse, Scenario};

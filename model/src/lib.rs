@@ -1,6 +1,6 @@
 //! Shared vocabulary of the AUV trajectory planner: the horizontal-plane vehicle model, the
-//! elliptical obstacles, the scenario file format, sampled trajectories and the plant
-//! interface.
+//! elliptical obstacles, the scenario file format, sampled trajectories, the plant
+//! interface and a small seeded random-number generator ([`rng::SplitMix64`]).
 //!
 //! The model (paper §2, with the sway equation corrected to m_v):
 //!
@@ -23,6 +23,7 @@ pub mod golden;
 pub mod obstacle;
 pub mod params;
 pub mod plant;
+pub mod rng;
 pub mod scenario;
 pub mod trajectory;
 
@@ -33,6 +34,7 @@ pub use golden::{GoldenBracket, GoldenStop, golden_section};
 pub use obstacle::Ellipse;
 pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
+pub use rng::SplitMix64;
 pub use scenario::{
     Bounds, Formulation, GuessKind, Hull, MAX_NODES, MAX_STARTS, MIN_NODES, Objective, PlannerSpec,
     STAGE_NODES_RULE, STARTS_RULE, Scenario, SimSpec, SolverKind, TrackerSpec, is_plan_nodes,

@@ -3,7 +3,8 @@
 //! square area, from a fixed seed, with start and goal near opposite corners kept clear.
 //!
 //! The generator is deterministic: the obstacles depend only on the [`Layout`], the seed
-//! and the count, through the crate's own [`SplitMix64`] (no random-number dependency).
+//! and the count, through the workspace's own [`SplitMix64`] (`model::rng`; no
+//! random-number dependency).
 //! Obstacles are placed one after the other by rejection sampling from one random stream,
 //! so the first n obstacles of a field of m > n obstacles are the field of n obstacles:
 //! the scenarios of a sweep are nested.
@@ -23,40 +24,9 @@ use std::fmt;
 
 use model::{Ellipse, Scenario};
 
-/// The splitmix64 generator (Steele, Lea and Flood 2014; the seeding generator of the
-/// xoshiro family): a 64-bit state advanced by a constant, then mixed. Small, fast and
-/// fully determined by its seed, which is all a reproducible benchmark needs (it is not
-/// cryptographic).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct SplitMix64 {
-    state: u64,
-}
-
-impl SplitMix64 {
-    /// A generator started from `seed`.
-    pub fn new(seed: u64) -> Self {
-        Self { state: seed }
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// A uniform number in [0, 1) with 53 random bits.
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// A uniform number in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
+/// The splitmix64 generator, now [`model::rng::SplitMix64`]; re-exported here so that
+/// `auv::bench::obstacles::SplitMix64` keeps working.
+pub use model::rng::SplitMix64;
 
 /// Where obstacles may go. All lengths in metres.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -280,26 +250,6 @@ mod tests {
                 ]
             })
             .collect()
-    }
-
-    #[test]
-    fn splitmix64_matches_the_reference_sequence() {
-        // first outputs of the reference implementation for seed 1234567
-        let mut r = SplitMix64::new(1_234_567);
-        let got: Vec<u64> = (0..3).map(|_| r.next_u64()).collect();
-        assert_eq!(
-            got,
-            [
-                6_457_827_717_110_365_317,
-                3_203_168_211_198_807_973,
-                9_817_491_932_198_370_423
-            ]
-        );
-        let mut r = SplitMix64::new(7);
-        for _ in 0..1000 {
-            let x = r.next_f64();
-            assert!((0.0..1.0).contains(&x), "{x}");
-        }
     }
 
     #[test]
