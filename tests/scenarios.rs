@@ -134,6 +134,11 @@ const INVALID: &[(&str, &str, &str)] = &[
         "expected a whole number of LG points in 2..=400, got the string \"50\"",
     ),
     (
+        "noise_negative",
+        "sim.noise_position_m",
+        "a noise standard deviation must be in [0, 5] m, got -0.05",
+    ),
+    (
         "objective_bad_name",
         "objectives[1].name",
         "must be 1 to 64 characters of [a-z0-9_-]",

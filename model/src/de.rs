@@ -364,63 +364,69 @@ pub(crate) fn tables<'de, D: Deserializer<'de>, T: Table + Deserialize<'de>>(
     d.deserialize_seq(TablesOf::<T>(PhantomData))
 }
 
-/// Visitor of [`whole`].
-struct Whole {
+/// Visitor of [`whole`], for an unsigned integer type `T` (`usize` counts, `u64` seeds).
+struct Whole<T> {
     rule: &'static str,
+    out: PhantomData<T>,
 }
 
-impl Whole {
+impl<T> Whole<T> {
     fn fail(&self, what: &str) -> String {
         format!("expected {}, got {what}", self.rule)
     }
 }
 
-impl<'de> Visitor<'de> for Whole {
-    type Value = usize;
+impl<'de, T: TryFrom<i64> + TryFrom<u64>> Visitor<'de> for Whole<T> {
+    type Value = T;
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.rule)
     }
 
-    fn visit_i64<E: de::Error>(self, v: i64) -> Result<usize, E> {
-        usize::try_from(v).map_err(|_| E::custom(self.fail(&v.to_string())))
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<T, E> {
+        T::try_from(v).map_err(|_| E::custom(self.fail(&v.to_string())))
     }
 
-    fn visit_u64<E: de::Error>(self, v: u64) -> Result<usize, E> {
-        usize::try_from(v).map_err(|_| E::custom(self.fail(&v.to_string())))
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<T, E> {
+        T::try_from(v).map_err(|_| E::custom(self.fail(&v.to_string())))
     }
 
-    fn visit_f64<E: de::Error>(self, v: f64) -> Result<usize, E> {
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<T, E> {
         Err(E::custom(self.fail(&format!("{v:?}"))))
     }
 
-    fn visit_str<E: de::Error>(self, v: &str) -> Result<usize, E> {
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<T, E> {
         Err(E::custom(self.fail(&got(de::Unexpected::Str(v)))))
     }
 
-    fn visit_bool<E: de::Error>(self, v: bool) -> Result<usize, E> {
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<T, E> {
         Err(E::custom(self.fail(&v.to_string())))
     }
 
-    fn visit_seq<A: SeqAccess<'de>>(self, _: A) -> Result<usize, A::Error> {
+    fn visit_seq<A: SeqAccess<'de>>(self, _: A) -> Result<T, A::Error> {
         Err(de::Error::custom(self.fail("an array")))
     }
 
-    fn visit_map<A: MapAccess<'de>>(self, _: A) -> Result<usize, A::Error> {
+    fn visit_map<A: MapAccess<'de>>(self, _: A) -> Result<T, A::Error> {
         Err(de::Error::custom(self.fail("a table")))
     }
 }
 
-/// Reads a non-negative whole number; `rule` says what it counts and its range for the
-/// error message (`expected a whole number of LG points in 2..=400, got "50"`).
+/// Reads a non-negative whole number (a `usize` count or a `u64` seed); `rule` says what it
+/// counts and its range for the error message
+/// (`expected a whole number of LG points in 2..=400, got "50"`).
 ///
 /// # Errors
-/// A negative number, a fraction, or a value that is not a number.
-pub(crate) fn whole<'de, D: Deserializer<'de>>(
+/// A negative number, a fraction, a number too large for `T`, or a value that is not a
+/// number.
+pub(crate) fn whole<'de, D: Deserializer<'de>, T: TryFrom<i64> + TryFrom<u64>>(
     d: D,
     rule: &'static str,
-) -> Result<usize, D::Error> {
-    d.deserialize_any(Whole { rule })
+) -> Result<T, D::Error> {
+    d.deserialize_any(Whole {
+        rule,
+        out: PhantomData,
+    })
 }
 
 /// Visitor of [`name_of`].

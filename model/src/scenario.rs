@@ -341,6 +341,13 @@ fn starts_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> 
     crate::de::whole(d, STARTS_RULE)
 }
 
+/// What `sim.noise_seed` must be, as the parser states it.
+const SEED_RULE: &str = "a whole number >= 0 (the seed of the sensor noise)";
+
+fn seed_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+    crate::de::whole(d, SEED_RULE)
+}
+
 fn max_iter_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
     crate::de::whole(d, "a whole number of SQP iterations in 1..=100000")
 }
@@ -378,10 +385,28 @@ pub struct SimSpec {
     /// Factor on every hydrodynamic coefficient of the simulated vehicle (model mismatch;
     /// default 1).
     pub hydro_scale: f64,
+    /// Standard deviation of the zero-mean Gaussian measurement noise on x and on y (each)
+    /// that the PD tracker sees, m (default 0 = exact; at most [`MAX_NOISE_POSITION_M`]).
+    pub noise_position_m: f64,
+    /// Standard deviation of the measurement noise on the heading ψ, rad (default 0; at
+    /// most [`MAX_NOISE_HEADING_RAD`]).
+    pub noise_heading_rad: f64,
+    /// Standard deviation of the measurement noise on u and on v (each), m/s (default 0;
+    /// at most [`MAX_NOISE_VELOCITY_MPS`]).
+    pub noise_velocity_mps: f64,
+    /// Standard deviation of the measurement noise on the yaw rate r, rad/s (default 0; at
+    /// most [`MAX_NOISE_YAW_RATE_RADPS`]).
+    pub noise_yaw_rate_radps: f64,
+    /// Seed of the measurement noise's random stream (default 0): the same seed gives the
+    /// same noise, bit for bit. A whole number ≥ 0 (in a file at most 2⁶³ − 1, TOML's
+    /// largest integer).
+    #[serde(deserialize_with = "seed_de")]
+    pub noise_seed: u64,
 }
 
 impl crate::de::Table for SimSpec {
-    const KEYS: &'static str = "dt_s, current_mps, hydro_scale";
+    const KEYS: &'static str = "dt_s, current_mps, hydro_scale, noise_position_m, \
+        noise_heading_rad, noise_velocity_mps, noise_yaw_rate_radps, noise_seed";
 }
 
 impl Default for SimSpec {
@@ -390,7 +415,27 @@ impl Default for SimSpec {
             dt_s: 0.01,
             current_mps: [0.0, 0.0],
             hydro_scale: 1.0,
+            noise_position_m: 0.0,
+            noise_heading_rad: 0.0,
+            noise_velocity_mps: 0.0,
+            noise_yaw_rate_radps: 0.0,
+            noise_seed: 0,
         }
+    }
+}
+
+impl SimSpec {
+    /// True when every noise standard deviation is zero: the tracker measures the exact
+    /// state (the seed is then unused).
+    pub fn noise_is_zero(&self) -> bool {
+        [
+            self.noise_position_m,
+            self.noise_heading_rad,
+            self.noise_velocity_mps,
+            self.noise_yaw_rate_radps,
+        ]
+        .iter()
+        .all(|&s| s == 0.0)
     }
 }
 
@@ -515,6 +560,22 @@ pub const MAX_TIME_LIMIT_S: f64 = 86_400.0;
 
 /// Largest `sim.hydro_scale` (model mismatch factor); its inverse is the smallest.
 pub const MAX_HYDRO_SCALE: f64 = 10.0;
+
+/// Largest `sim.noise_position_m`, m: a poor acoustic position fix (USBL, LBL) is a few
+/// metres off; 5 m is a sixth of the paper's 30 m area.
+pub const MAX_NOISE_POSITION_M: f64 = 5.0;
+
+/// Largest `sim.noise_heading_rad`, rad (about 29°): a compass disturbed by the hull's
+/// steel is a few degrees off.
+pub const MAX_NOISE_HEADING_RAD: f64 = 0.5;
+
+/// Largest `sim.noise_velocity_mps`, m/s: half the paper vehicle's speed bound (a Doppler
+/// velocity log is good to about a centimetre per second).
+pub const MAX_NOISE_VELOCITY_MPS: f64 = 0.5;
+
+/// Largest `sim.noise_yaw_rate_radps`, rad/s: about the paper's yaw-rate bound π/6 (a
+/// rate gyro is far better).
+pub const MAX_NOISE_YAW_RATE_RADPS: f64 = 0.5;
 
 /// Largest damping rate × `sim.dt_s` the simulation accepts (RK4's stability limit on
 /// the negative real axis is about 2.79); see `Scenario::check_stiffness`.
@@ -1060,6 +1121,40 @@ impl Scenario {
                 ),
             ));
         }
+        for (field, sigma, max, unit) in [
+            (
+                "sim.noise_position_m",
+                s.noise_position_m,
+                MAX_NOISE_POSITION_M,
+                "m",
+            ),
+            (
+                "sim.noise_heading_rad",
+                s.noise_heading_rad,
+                MAX_NOISE_HEADING_RAD,
+                "rad",
+            ),
+            (
+                "sim.noise_velocity_mps",
+                s.noise_velocity_mps,
+                MAX_NOISE_VELOCITY_MPS,
+                "m/s",
+            ),
+            (
+                "sim.noise_yaw_rate_radps",
+                s.noise_yaw_rate_radps,
+                MAX_NOISE_YAW_RATE_RADPS,
+                "rad/s",
+            ),
+        ] {
+            finite(field, &[sigma])?;
+            if !(0.0..=max).contains(&sigma) {
+                return Err(bad(
+                    field,
+                    format!("a noise standard deviation must be in [0, {max}] {unit}, got {sigma}"),
+                ));
+            }
+        }
         self.check_stiffness()?;
         finite("tracker.kp", &self.tracker.kp)?;
         finite("tracker.kd", &self.tracker.kd)?;
@@ -1255,6 +1350,41 @@ mod tests {
             ),
             (|s| s.sim.hydro_scale = 0.09, "sim.hydro_scale", "[0.1, 10]"),
             (
+                |s| s.sim.noise_position_m = -0.1,
+                "sim.noise_position_m",
+                "must be in [0, 5] m, got -0.1",
+            ),
+            (
+                |s| s.sim.noise_position_m = 5.01,
+                "sim.noise_position_m",
+                "[0, 5] m",
+            ),
+            (
+                |s| s.sim.noise_heading_rad = 0.6,
+                "sim.noise_heading_rad",
+                "[0, 0.5] rad, got 0.6",
+            ),
+            (
+                |s| s.sim.noise_velocity_mps = -1e-9,
+                "sim.noise_velocity_mps",
+                "[0, 0.5] m/s",
+            ),
+            (
+                |s| s.sim.noise_yaw_rate_radps = 1.0,
+                "sim.noise_yaw_rate_radps",
+                "[0, 0.5] rad/s, got 1",
+            ),
+            (
+                |s| s.sim.noise_position_m = f64::NAN,
+                "sim.noise_position_m",
+                "finite",
+            ),
+            (
+                |s| s.sim.noise_yaw_rate_radps = f64::INFINITY,
+                "sim.noise_yaw_rate_radps",
+                "finite",
+            ),
+            (
                 |s| s.vehicle.y_vv = -1e7,
                 "vehicle.Yvv",
                 "damping too stiff for the simulation",
@@ -1353,6 +1483,11 @@ mod tests {
         sc.description = Some("d".repeat(MAX_DESCRIPTION_CHARS));
         sc.sim.current_mps = [3.0, 4.0];
         sc.sim.hydro_scale = MAX_HYDRO_SCALE;
+        sc.sim.noise_position_m = MAX_NOISE_POSITION_M;
+        sc.sim.noise_heading_rad = MAX_NOISE_HEADING_RAD;
+        sc.sim.noise_velocity_mps = MAX_NOISE_VELOCITY_MPS;
+        sc.sim.noise_yaw_rate_radps = MAX_NOISE_YAW_RATE_RADPS;
+        sc.sim.noise_seed = u64::MAX;
         sc.planner.max_iter = MAX_ITER_LIMIT;
         sc.planner.time_limit_s = MAX_TIME_LIMIT_S;
         sc.check(Path::new("t"))
@@ -1523,6 +1658,45 @@ mod tests {
                 "{field}: {e} lacks {fragment:?}"
             );
         }
+    }
+
+    #[test]
+    fn the_noise_keys_parse_and_default_to_exact_measurements() {
+        let sim = Scenario::paper().sim;
+        assert!(sim.noise_is_zero());
+        assert_eq!(sim.noise_seed, 0);
+        let text = format!(
+            "{PAPER_TOML}\n[sim]\nnoise_position_m = 0.05\nnoise_heading_rad = 0.01\n\
+             noise_velocity_mps = 0.02\nnoise_yaw_rate_radps = 0\nnoise_seed = 9223372036854775807\n"
+        );
+        let sim = parse(&text).expect("valid noise").sim;
+        assert_eq!(sim.noise_position_m.to_bits(), 0.05f64.to_bits());
+        assert_eq!(sim.noise_heading_rad.to_bits(), 0.01f64.to_bits());
+        assert_eq!(sim.noise_velocity_mps.to_bits(), 0.02f64.to_bits());
+        assert_eq!(sim.noise_yaw_rate_radps.to_bits(), 0.0f64.to_bits());
+        assert_eq!(sim.noise_seed, i64::MAX as u64);
+        assert!(!sim.noise_is_zero());
+        // only the seed: still exact
+        let text = format!("{PAPER_TOML}\n[sim]\nnoise_seed = 3\n");
+        assert!(parse(&text).expect("a seed alone").sim.noise_is_zero());
+        for (value, got) in [
+            ("-1", "-1"),
+            ("1.5", "1.5"),
+            ("\"7\"", "the string \"7\""),
+            ("true", "true"),
+        ] {
+            let text = format!("{PAPER_TOML}\n[sim]\nnoise_seed = {value}\n");
+            let e = parse(&text).expect_err(value);
+            assert_eq!(e.field(), Some("sim.noise_seed"), "{e}");
+            let want = format!("expected {SEED_RULE}, got {got}");
+            assert_eq!(e.reason(), Some(want.as_str()), "{e}");
+        }
+        let text = format!("{PAPER_TOML}\n[sim]\nnoise_heading_rad = -0.1\n");
+        let e = parse(&text).expect_err("negative noise");
+        assert_eq!(e.field(), Some("sim.noise_heading_rad"), "{e}");
+        let text = format!("{PAPER_TOML}\n[sim]\nnoise = 0.1\n");
+        let e = parse(&text).expect_err("unknown key");
+        assert_eq!(e.field(), Some("sim.noise"), "{e}");
     }
 
     #[test]
