@@ -16,6 +16,13 @@
 //! with gains from [`model::TrackerSpec`]. After the plan's final time an optional settling
 //! phase holds the final pose at rest with zero feed-forward ([`TrackSettings::settle_s`]).
 //!
+//! Sensor noise ([`SensorNoise`], [`TrackSettings::noise`], from the scenario's `sim.noise_*`
+//! keys): in PD the errors e_pose and e_vel are taken from a measured state, the true state
+//! plus independent zero-mean Gaussian noise on each of x, y, ψ, u, v, r, drawn afresh at
+//! every step from one seeded stream per run ([`noise`]). The recorded states, clearances
+//! and metrics are always the plant's true ones; open loop reads no measurement. With zero
+//! noise (the default) the measured state is the true state, bit for bit.
+//!
 //! The run is recorded ([`TrackSample`]) and summarised ([`TrackMetrics`]): terminal position
 //! and heading error, RMS and max cross-track error against the whole planned path polyline,
 //! time-aligned and along-track errors, min hull clearance per obstacle (from a
@@ -31,6 +38,7 @@
 pub mod clearance;
 pub mod error;
 pub mod metrics;
+pub mod noise;
 pub mod open_loop;
 pub mod pd;
 pub mod report;
@@ -40,6 +48,7 @@ pub mod track;
 pub use clearance::{CircumradiusClearance, Clearance, NoObstacles};
 pub use error::TrackError;
 pub use metrics::{PathPolyline, TerminalError, TrackMetrics, planned_energy};
+pub use noise::SensorNoise;
 pub use open_loop::PlanReference;
 pub use settings::{Mode, TrackSettings};
 pub use track::{TrackResult, TrackSample, track};

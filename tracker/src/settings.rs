@@ -6,6 +6,7 @@ use std::str::FromStr;
 use model::{Scenario, TrackerSpec};
 
 use crate::error::TrackError;
+use crate::noise::SensorNoise;
 
 /// How the thrust is computed at each plant step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -74,6 +75,9 @@ pub struct TrackSettings {
     /// Largest number of plant steps a run may take (default 1 000 000, i.e. 10 000 s at
     /// dt = 0.01 s); guards against a tiny step or a huge horizon exhausting memory.
     pub max_steps: usize,
+    /// Measurement noise of the state the PD corrector steers on (default zero: the exact
+    /// state); unused in open loop. See [`crate::noise`].
+    pub noise: SensorNoise,
 }
 
 impl Default for TrackSettings {
@@ -84,18 +88,20 @@ impl Default for TrackSettings {
             thrust_ub: [74.0; 3],
             settle_s: 0.0,
             max_steps: 1_000_000,
+            noise: SensorNoise::default(),
         }
     }
 }
 
 impl TrackSettings {
-    /// Gains from the scenario's `[tracker]` table and thrust bounds from its `[bounds]`;
-    /// everything else default.
+    /// Gains from the scenario's `[tracker]` table, thrust bounds from its `[bounds]` and
+    /// the sensor noise from its `[sim]` table (`sim.noise_*`); everything else default.
     pub fn from_scenario(scenario: &Scenario) -> Self {
         Self {
             gains: scenario.tracker,
             thrust_lb: scenario.bounds.thrust_lb,
             thrust_ub: scenario.bounds.thrust_ub,
+            noise: SensorNoise::from_spec(&scenario.sim),
             ..Self::default()
         }
     }
@@ -143,6 +149,22 @@ impl TrackSettings {
         }
         if self.max_steps == 0 {
             return bad("max_steps", "must be >= 1".into());
+        }
+        let n = &self.noise;
+        for (field, sigma, unit) in [
+            ("noise.position_m", n.position_m, "m"),
+            ("noise.heading_rad", n.heading_rad, "rad"),
+            ("noise.velocity_mps", n.velocity_mps, "m/s"),
+            ("noise.yaw_rate_radps", n.yaw_rate_radps, "rad/s"),
+        ] {
+            if !(sigma.is_finite() && sigma >= 0.0) {
+                return bad(
+                    field,
+                    format!(
+                        "a noise standard deviation must be finite and >= 0 {unit}, got {sigma}"
+                    ),
+                );
+            }
         }
         Ok(())
     }

@@ -5,6 +5,7 @@ use model::{Control, Plant, State, Trajectory};
 use crate::clearance::Clearance;
 use crate::error::TrackError;
 use crate::metrics::{PathPolyline, RunRecord, TrackMetrics, along_track_error_m};
+use crate::noise::Sensor;
 use crate::open_loop::{PlanReference, open_loop_demand};
 use crate::pd::{pd_demand, saturate};
 use crate::settings::{Mode, TrackSettings};
@@ -14,7 +15,8 @@ use crate::settings::{Mode, TrackSettings};
 pub struct TrackSample {
     /// Time on the plan's clock, s.
     pub t_s: f64,
-    /// Plant state at `t_s`.
+    /// Plant state at `t_s`: the true state, never the noisy measurement the PD corrector
+    /// steered on.
     pub state: State,
     /// Reference state at `t_s`.
     pub reference: State,
@@ -65,6 +67,16 @@ pub struct TrackResult {
 /// steps; before each step the tracker reads the state, computes the demand (feed-forward
 /// at the step midpoint, plus the PD correction in [`Mode::Pd`]), clips it to the thrust
 /// bounds and holds it for the step. Contacts are those the plant records during the run.
+///
+/// Sensor noise ([`TrackSettings::noise`], see [`crate::noise`]): in [`Mode::Pd`] the PD
+/// correction is computed from the measured state, the plant's state plus independent
+/// zero-mean Gaussian noise N(0, σ²) on each of x, y, ψ, u, v, r, drawn afresh at every
+/// step (the last sample's command included) from one
+/// [`SplitMix64`](model::rng::SplitMix64) stream started from the noise's seed at the start
+/// of the run, so the same seed gives the same run bit for bit. When every σ is zero
+/// nothing is drawn and the corrector sees the true state, exactly as without noise. The
+/// recorded [`TrackSample::state`], the clearances and every metric use the plant's true
+/// state. [`Mode::OpenLoop`] reads no measurement: noise does not change an open-loop run.
 ///
 /// # Errors
 /// [`TrackError::InvalidSettings`], [`TrackError::InvalidPlan`] (empty, single sample,
@@ -137,6 +149,8 @@ pub fn track<P: Plant + ?Sized>(
     let path = PathPolyline::from_trajectory(plan);
     let mut samples = Vec::with_capacity(n_steps + 1);
     let mut n_obstacles = None;
+    // one noise stream per run, drawn from only when the corrector reads the state
+    let mut sensor = Sensor::new(&settings.noise);
 
     for k in 0..=n_steps {
         let t_plant = plant.time_s();
@@ -159,7 +173,7 @@ pub fn track<P: Plant + ?Sized>(
             Mode::OpenLoop => open_loop_demand(&reference, t_s, dt_s),
             Mode::Pd => pd_demand(
                 &settings.gains,
-                &state,
+                &sensor.measure(&state),
                 &x_ref,
                 &reference.feedforward(t_s, dt_s),
             ),

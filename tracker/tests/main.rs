@@ -7,6 +7,7 @@
 mod errors;
 mod gain_study;
 mod metrics;
+mod noise;
 mod open_loop;
 mod pd;
 mod plants;
