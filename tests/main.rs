@@ -7,6 +7,7 @@ mod bench;
 mod cli;
 mod fields;
 mod limits;
+mod noise;
 mod output;
 mod outputs;
 mod paper;
