@@ -8,7 +8,7 @@
 //! every obstacle and from the area's edges, and at least half the shorter side apart, and
 //! N = 30-80 LG points. Vehicle, bounds, objectives (`min-time`, `joint`) and settings are
 //! those of the base scenario (the paper's). The same seed always gives the same scenario
-//! (the crate's own [`SplitMix64`], no random-number dependency), so a failing case is rerun
+//! (the workspace's own [`SplitMix64`], no random-number dependency), so a failing case is rerun
 //! from its seed alone, or written out with [`scenario_toml`].
 
 use model::{Ellipse, Scenario};

@@ -8,6 +8,7 @@ mod campaign;
 mod cli;
 mod fields;
 mod limits;
+mod noise;
 mod output;
 mod outputs;
 mod paper;
