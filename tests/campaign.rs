@@ -14,7 +14,7 @@ const SPEC: &str = "name = \"tiny\"\nseed = 500\ncases = 6\ntrackers = [\"pd\"]\
     [field]\nwidth_m = [25.0, 35.0]\nheight_m = [25.0, 35.0]\nobstacles = [2, 6]\n\
     nodes = [12, 18]\n\n\
     [plan]\nobjectives = [\"min-time\"]\nguesses = [\"spline\"]\nstarts = 2\n\n\
-    [disturbances]\ncurrent_mps = [0.0, 0.1]\nhydro_scale = [0.9, 1.1]\n";
+    [disturbances]\ncurrent_mps = [0.0, 0.1]\nhydro_scale = [0.9, 1.1]\nnoise_position_m = 0.02\n";
 
 /// The columns that hold wall-clock times: the only ones allowed to differ between runs.
 const TIME_COLUMNS: [&str; 2] = ["solve_time_s", "portfolio_time_s"];
@@ -216,18 +216,17 @@ fn a_killed_campaign_resumes_to_the_same_results() {
     let _ = child.kill();
     let _ = child.wait();
     let finished = done(&dir);
-    assert!(finished >= 2, "{finished} cases done before the kill");
-    if finished < 6 {
-        assert!(!dir.join("cases.csv").exists(), "no report before the end");
-    }
+    assert!(
+        (2..6).contains(&finished),
+        "{finished} cases done before the kill"
+    );
+    assert!(!dir.join("cases.csv").exists(), "no report before the end");
     let (code, _, stderr) = campaign(&[&s(&spec), "--threads", "1", "--out", &s(&dir)]);
     assert_eq!(code, Some(0), "{stderr}");
-    if finished < 6 {
-        assert!(
-            stderr.contains(&format!("resuming: {finished} of 6 cases already done")),
-            "{stderr}"
-        );
-    }
+    assert!(
+        stderr.contains(&format!("resuming: {finished} of 6 cases already done")),
+        "{stderr}"
+    );
     assert_eq!(cases_without_times(&dir), cases_without_times(&whole));
 
     // the directory now holds this campaign: another spec is refused, nothing deleted

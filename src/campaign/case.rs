@@ -3,7 +3,8 @@
 //! Case K of a spec with master seed S is the field of seed S + K (wrapping) drawn by the
 //! spec's [`crate::fields::FieldSpec`] on the spec's base scenario, named `<name>-K`; its
 //! disturbances (current speed and direction, hydrodynamic scale) come from a second stream
-//! of the same seed, so switching disturbances on or off leaves the fields as they were.
+//! of the same seed, so switching disturbances on or off leaves the fields as they were; the
+//! tracker's measurement noise has the spec's standard deviations and the case's seed.
 //! Two campaigns whose master seeds are fewer than `cases` apart share cases: give
 //! independent campaigns seeds far apart (0, 1 000 000, ...).
 
@@ -68,6 +69,12 @@ pub fn draw(spec: &Spec, index: usize) -> anyhow::Result<Case> {
         [0.0, 0.0]
     };
     scenario.sim.hydro_scale = rng.uniform(d.hydro_scale[0], d.hydro_scale[1]);
+    scenario.sim.noise_position_m = d.noise_position_m;
+    scenario.sim.noise_heading_rad = d.noise_heading_rad;
+    scenario.sim.noise_velocity_mps = d.noise_velocity_mps;
+    scenario.sim.noise_yaw_rate_radps = d.noise_yaw_rate_radps;
+    // scenario files hold integers up to 2^63 - 1
+    scenario.sim.noise_seed = seed & (i64::MAX as u64);
     scenario
         .check(std::path::Path::new("<campaign case>"))
         .map_err(|e| crate::error::invalid_input(format!("case {index}: {e}")))?;
@@ -118,7 +125,10 @@ mod tests {
             let field = crate::fields::random_field(40 + k as u64);
             assert_eq!(a.seed, 40 + k as u64);
             assert_eq!(a.scenario.obstacles, field.obstacles);
-            assert_eq!(a.scenario.start, field.start);
+            assert_eq!(
+                a.scenario.start.map(f64::to_bits),
+                field.start.map(f64::to_bits)
+            );
             assert_eq!(a.scenario.nodes, field.nodes);
             assert_eq!(a.scenario.name, format!("t-{k}"));
             assert_eq!(a.current_mps().to_bits(), 0.0f64.to_bits());
@@ -140,7 +150,7 @@ mod tests {
     fn an_exported_case_reads_back_as_the_same_scenario() {
         let s = spec(
             "[plan]\nsolver = \"sqp\"\nstarts = 3\n[disturbances]\ncurrent_mps = [0.2, 0.2]\n\
-             hydro_scale = [1.1, 1.3]\n",
+             hydro_scale = [1.1, 1.3]\nnoise_position_m = 0.02\n",
         );
         let case = draw(&s, 4).expect("case");
         let text = export(&s, &case).expect("toml");
@@ -148,5 +158,8 @@ mod tests {
         assert_eq!(format!("{back:?}"), format!("{:?}", case.scenario));
         assert_eq!(back.planner.solver, model::SolverKind::Sqp);
         assert_eq!(back.planner.starts, 3);
+        assert!((back.sim.noise_position_m - 0.02).abs() < 1e-15);
+        assert_eq!(back.sim.noise_seed, case.seed);
+        assert!(case.seed < i64::MAX as u64);
     }
 }

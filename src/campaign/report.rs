@@ -150,8 +150,16 @@ fn rate(a: usize, b: usize) -> String {
     format!("{a}/{b} ({:.1} %)", 100.0 * a as f64 / b as f64)
 }
 
+/// `lo-hi`.
+fn fmt_range([lo, hi]: [f64; 2]) -> String {
+    format!("{lo}-{hi}")
+}
+
 /// A number in four significant digits.
 fn short(x: f64) -> String {
+    if x.fract().abs() < f64::MIN_POSITIVE && x.abs() < 1e6 {
+        return format!("{x:.0}");
+    }
     if x != 0.0 && !(1e-3..1e4).contains(&x.abs()) {
         format!("{x:.3e}")
     } else {
@@ -216,11 +224,11 @@ pub fn write(dir: &Path, spec: &Spec, cases: usize) -> anyhow::Result<Findings> 
     let records = parse(&csv_bytes)?;
     let first_mode = spec.trackers[0].as_str();
     let found = findings(&records, first_mode);
-    let md = markdown(spec, cases, &records, &found);
     // figures first: the text files name them
     let staged = StagedDir::new(&dir.join("figures"), Rules::new("campaign", true))?;
-    figures(staged.path(), spec, &records)?;
+    let drawn = figures(staged.path(), spec, &records)?;
     staged.commit()?;
+    let md = markdown(spec, cases, &records, &found, &drawn);
     output::write_files(
         dir,
         &[("cases.csv", &csv_bytes), ("campaign.md", md.as_bytes())],
@@ -229,7 +237,9 @@ pub fn write(dir: &Path, spec: &Spec, cases: usize) -> anyhow::Result<Findings> 
 }
 
 /// The figures: solve-time CDF, PD terminal-error and clearance CDFs, gap histogram.
-fn figures(dir: &Path, spec: &Spec, records: &[Record]) -> anyhow::Result<()> {
+/// Returns the stems drawn (a figure of no values is not drawn).
+fn figures(dir: &Path, spec: &Spec, records: &[Record]) -> anyhow::Result<Vec<String>> {
+    let mut drawn = Vec::new();
     let first = spec.trackers[0].as_str();
     let by_objective = |col: &str, rows_of: &dyn Fn(&Record) -> bool| -> Vec<(String, Vec<f64>)> {
         spec.objectives
@@ -254,41 +264,41 @@ fn figures(dir: &Path, spec: &Spec, records: &[Record]) -> anyhow::Result<()> {
             })
             .collect();
         if samples.iter().all(|s| s.values.is_empty()) {
-            return Ok(());
+            return Ok(None);
         }
         plots::cdf_figure(&dir.join(stem), title, x, &samples, log)
-            .map(|_| ())
+            .map(|_| Some(stem.to_string()))
             .with_context(|| format!("drawing {stem}"))
     };
     let plan_level = |r: &Record| r.get("tracker") == first;
     let times = by_objective("portfolio_time_s", &|r| {
         plan_level(r) && r.num("portfolio_time_s").is_some_and(|t| t > 0.0)
     });
-    draw_cdf(
+    drawn.extend(draw_cdf(
         "solve_time_cdf",
         "Plan time (portfolio wall time)",
         "time (s)",
         &times,
         true,
-    )?;
+    )?);
     for mode in &spec.trackers {
         let m = mode.as_str();
         let err = by_objective("terminal_pos_err_m", &|r| r.get("tracker") == m);
-        draw_cdf(
+        drawn.extend(draw_cdf(
             &format!("terminal_error_{m}_cdf"),
             &format!("Terminal position error, {m} tracker"),
             "distance to the goal (m)",
             &err,
             false,
-        )?;
+        )?);
         let clear = by_objective("min_clearance_sim_m", &|r| r.get("tracker") == m);
-        draw_cdf(
+        drawn.extend(draw_cdf(
             &format!("clearance_{m}_cdf"),
             &format!("Smallest hull clearance in the simulation, {m} tracker"),
             "clearance (m)",
             &clear,
             false,
-        )?;
+        )?);
     }
     let gaps = by_objective("single_gap_pct", &plan_level);
     if gaps.iter().any(|(_, v)| !v.is_empty()) {
@@ -307,12 +317,19 @@ fn figures(dir: &Path, spec: &Spec, records: &[Record]) -> anyhow::Result<()> {
             20,
         )
         .context("drawing single_gap_hist")?;
+        drawn.push("single_gap_hist".into());
     }
-    Ok(())
+    Ok(drawn)
 }
 
 /// `campaign.md`.
-fn markdown(spec: &Spec, cases: usize, records: &[Record], f: &Findings) -> String {
+fn markdown(
+    spec: &Spec,
+    cases: usize,
+    records: &[Record],
+    f: &Findings,
+    figures: &[String],
+) -> String {
     let file = &spec.file;
     let p = &spec.base.planner;
     let mut s = String::new();
@@ -349,6 +366,31 @@ fn markdown(spec: &Spec, cases: usize, records: &[Record], f: &Findings) -> Stri
         names(&trackers),
         file.arrival_tol_m
     );
+    let d = &file.disturbances;
+    let _ = writeln!(
+        s,
+        "Disturbances of the simulation: current speed uniform in [{}, {}] m/s in a uniform \
+         direction; hydrodynamic coefficients times a factor uniform in [{}, {}]; the PD \
+         tracker's measurement noise, standard deviations {} m (x, y), {} rad (heading), {} \
+         m/s (u, v), {} rad/s (r). Field: {} m × {} m, {} to {} obstacles of semi-axes {} to \
+         {} m, N = {} to {}.\n",
+        d.current_mps[0],
+        d.current_mps[1],
+        d.hydro_scale[0],
+        d.hydro_scale[1],
+        d.noise_position_m,
+        d.noise_heading_rad,
+        d.noise_velocity_mps,
+        d.noise_yaw_rate_radps,
+        fmt_range(file.field.width_m),
+        fmt_range(file.field.height_m),
+        file.field.obstacles[0],
+        file.field.obstacles[1],
+        file.field.semi_axis_m[0],
+        file.field.semi_axis_m[1],
+        file.field.nodes[0],
+        file.field.nodes[1],
+    );
     let _ = writeln!(s, "## Rates\n");
     let _ = write!(
         s,
@@ -374,7 +416,9 @@ fn markdown(spec: &Spec, cases: usize, records: &[Record], f: &Findings) -> Stri
             )
         })
         .collect();
-    groups.push(("all".into(), records.iter().collect()));
+    if groups.len() > 1 {
+        groups.push(("all".into(), records.iter().collect()));
+    }
     let tol = file.arrival_tol_m;
     for (name, rs) in &groups {
         let plans: Vec<&&Record> = rs.iter().filter(|r| r.get("tracker") == first).collect();
@@ -439,11 +483,11 @@ fn markdown(spec: &Spec, cases: usize, records: &[Record], f: &Findings) -> Stri
             &format!("{name}: iterations"),
             values(plans(), "iterations"),
         );
-        dist_row(
-            &mut s,
-            &format!("{name}: single-plan gap (%)"),
-            values(ok(), "single_gap_pct"),
-        );
+        // one start has no gap to report
+        let gaps = values(ok(), "single_gap_pct");
+        if !gaps.is_empty() {
+            dist_row(&mut s, &format!("{name}: single-plan gap (%)"), gaps);
+        }
         dist_row(
             &mut s,
             &format!("{name}: path clearance (m)"),
@@ -473,13 +517,7 @@ fn markdown(spec: &Spec, cases: usize, records: &[Record], f: &Findings) -> Stri
          quantiles are nearest-rank.\n"
     );
     let _ = writeln!(s, "## Figures\n");
-    let mut figs = vec!["solve_time_cdf".to_string()];
-    for m in &trackers {
-        figs.push(format!("terminal_error_{m}_cdf"));
-        figs.push(format!("clearance_{m}_cdf"));
-    }
-    figs.push("single_gap_hist".into());
-    for fig in figs {
+    for fig in figures {
         let _ = writeln!(s, "![{fig}](figures/{fig}.png)");
     }
     worst_cases(&mut s, records, first, &trackers);
@@ -528,6 +566,9 @@ fn worst_cases(s: &mut String, records: &[Record], first: &str, trackers: &[Stri
                 a.1.total_cmp(&b.1)
             }
         });
+        if v.is_empty() {
+            return;
+        }
         let _ = writeln!(s, "\n### {title}\n");
         for (r, x) in v.iter().take(SHOWN) {
             let _ = writeln!(
@@ -623,4 +664,74 @@ pub fn merge(
     let merged = staged.commit()?;
     debug_assert_eq!(merged, out);
     Ok((spec, state.cases))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `cases.csv` of the columns the findings read: plans of cases 0-3 flown by two
+    /// trackers.
+    const CSV: &str = "case,objective,asked_guess,tracker,status,hull_clear,contradiction,error,\
+        terminal_pos_err_m\n\
+        0,joint,spline,pd,converged,true,,,0.01\n\
+        0,joint,spline,open-loop,converged,true,,,2.5\n\
+        1,joint,spline,pd,acceptable,false,\"f-1/joint (the certifier finds hull contact)\",,0.02\n\
+        1,joint,spline,open-loop,acceptable,false,\"f-1/joint (the certifier finds hull contact)\",,3\n\
+        2,joint,spline,pd,max_iterations,,,,\n\
+        2,joint,spline,open-loop,max_iterations,,,,\n\
+        3,joint,spline,pd,error,,,boom,\n\
+        3,joint,spline,open-loop,error,,,boom,\n";
+
+    #[test]
+    fn the_findings_count_plans_once_whatever_the_trackers() {
+        let records = parse(CSV.as_bytes()).expect("csv");
+        assert_eq!(records.len(), 8);
+        let f = findings(&records, "pd");
+        assert_eq!(
+            (f.plans, f.planned, f.hull_clear, f.contradicted, f.errors),
+            (4, 2, 1, 1, 1)
+        );
+        assert_eq!(records[0].num("terminal_pos_err_m"), Some(0.01));
+        assert_eq!(records[4].num("terminal_pos_err_m"), None);
+        assert_eq!(records[2].label(), "1 joint spline");
+        assert!(rerun(&records[2]).contains("--export-case 1 > case-1.toml"));
+    }
+
+    #[test]
+    fn quantiles_are_nearest_rank_and_numbers_short() {
+        let v: Vec<f64> = (1..=10).map(f64::from).collect();
+        assert_eq!(quantile(&v, 0.5).to_bits(), 5.0f64.to_bits());
+        assert_eq!(quantile(&v, 0.9).to_bits(), 9.0f64.to_bits());
+        assert_eq!(quantile(&v, 0.99).to_bits(), 10.0f64.to_bits());
+        assert_eq!(quantile(&v[..1], 0.01).to_bits(), 1.0f64.to_bits());
+        assert_eq!(short(66.0), "66");
+        assert_eq!(short(0.21563), "0.2156");
+        assert_eq!(short(1.0791), "1.079");
+        assert_eq!(short(3.9e-7), "3.900e-7");
+    }
+
+    #[test]
+    fn a_report_of_missing_cases_names_them() {
+        let dir = std::env::temp_dir().join(format!("auv-report-missing-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(dir.join("cases")).expect("dir");
+        for k in [0, 2] {
+            fs::write(case_file(&dir, k), "x\n").expect("case");
+        }
+        // a temporary file of a killed run is no case
+        fs::write(dir.join("cases/.1.csv.partial-77"), "x\n").expect("tmp");
+        let e = cases_csv(&dir, 4).expect_err("cases 1 and 3 are missing");
+        assert!(
+            e.to_string()
+                .contains("2 of 4 cases are not done (cases 1, 3)"),
+            "{e}"
+        );
+        let whole = cases_csv(&dir, 3).map(|_| ()).expect_err("case 1");
+        assert!(whole.to_string().contains("(cases 1)"), "{whole}");
+        fs::write(case_file(&dir, 1), "y\n").expect("case");
+        let text = String::from_utf8(cases_csv(&dir, 3).expect("all done")).expect("utf-8");
+        assert_eq!(text, format!("{}\nx\ny\nx\n", rows::header()));
+        let _ = fs::remove_dir_all(&dir);
+    }
 }

@@ -21,6 +21,7 @@
 //! [disturbances]           # drawn per case from its own stream (every key optional)
 //! current_mps = [0.0, 0.2] # current speed range; the direction is uniform
 //! hydro_scale = [0.9, 1.1] # model mismatch: factor on the hydrodynamic coefficients
+//! noise_position_m = 0.05  # the PD tracker's measurement noise (standard deviations)
 //! ```
 //!
 //! The base of every case is the built-in paper scenario (vehicle, hull, bounds on speed
@@ -103,6 +104,14 @@ pub struct Disturbances {
     pub current_mps: [f64; 2],
     /// Factor on every hydrodynamic coefficient of the simulated vehicle.
     pub hydro_scale: [f64; 2],
+    /// Standard deviation of the PD tracker's position measurement noise (x and y), m.
+    pub noise_position_m: f64,
+    /// Standard deviation of its heading noise, rad.
+    pub noise_heading_rad: f64,
+    /// Standard deviation of its surge and sway speed noise, m/s.
+    pub noise_velocity_mps: f64,
+    /// Standard deviation of its yaw-rate noise, rad/s.
+    pub noise_yaw_rate_radps: f64,
 }
 
 impl Default for Disturbances {
@@ -110,6 +119,10 @@ impl Default for Disturbances {
         Self {
             current_mps: [0.0, 0.0],
             hydro_scale: [1.0, 1.0],
+            noise_position_m: 0.0,
+            noise_heading_rad: 0.0,
+            noise_velocity_mps: 0.0,
+            noise_yaw_rate_radps: 0.0,
         }
     }
 }
@@ -204,6 +217,35 @@ impl Spec {
                 return Err(bad(
                     &format!("disturbances.{field}"),
                     format!("need {least} <= lo <= hi <= {most}, got [{lo}, {hi}]"),
+                ));
+            }
+        }
+        use model::scenario::{
+            MAX_NOISE_HEADING_RAD, MAX_NOISE_POSITION_M, MAX_NOISE_VELOCITY_MPS,
+            MAX_NOISE_YAW_RATE_RADPS,
+        };
+        for (field, v, most) in [
+            ("noise_position_m", d.noise_position_m, MAX_NOISE_POSITION_M),
+            (
+                "noise_heading_rad",
+                d.noise_heading_rad,
+                MAX_NOISE_HEADING_RAD,
+            ),
+            (
+                "noise_velocity_mps",
+                d.noise_velocity_mps,
+                MAX_NOISE_VELOCITY_MPS,
+            ),
+            (
+                "noise_yaw_rate_radps",
+                d.noise_yaw_rate_radps,
+                MAX_NOISE_YAW_RATE_RADPS,
+            ),
+        ] {
+            if !(v.is_finite() && (0.0..=most).contains(&v)) {
+                return Err(bad(
+                    &format!("disturbances.{field}"),
+                    format!("need a standard deviation in [0, {most}], got {v}"),
                 ));
             }
         }
@@ -398,6 +440,14 @@ mod tests {
             (
                 &format!("{MINIMAL}[disturbances]\nhydro_scale = [1.2, 1.1]\n"),
                 "disturbances.hydro_scale",
+            ),
+            (
+                &format!("{MINIMAL}[disturbances]\nnoise_position_m = -0.1\n"),
+                "disturbances.noise_position_m",
+            ),
+            (
+                &format!("{MINIMAL}[disturbances]\nnoise_heading_rad = 3.0\n"),
+                "disturbances.noise_heading_rad",
             ),
         ] {
             let e = parse(text).expect_err(text);
