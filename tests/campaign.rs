@@ -329,3 +329,51 @@ fn the_test_campaigns_fields_are_the_shipped_campaigns_cases() {
         );
     }
 }
+
+/// The shipped random-field campaign's first twenty cases (80 plans): exit 0, no plan
+/// reported safe is contradicted, at least 97 % plan, and the PD runs that end beyond the
+/// spec's tolerance (fewer than the five the report lists) are among its worst cases.
+#[test]
+fn the_shipped_field_campaign_runs_clean_on_twenty_cases() {
+    let dir = scratch_dir("campaign-fields-20");
+    let spec = repo_path("campaigns/fields.toml");
+    let (code, stdout, stderr) = campaign(&[&s(&spec), "--cases", "20", "--out", &s(&dir)]);
+    assert_eq!(code, Some(0), "{stdout}\n{stderr}");
+    let (_, rows) = read_csv(&dir.join("cases.csv"));
+    assert_eq!(rows.len(), 80, "20 cases x 2 objectives x 2 guesses x pd");
+    let planned: Vec<_> = rows
+        .iter()
+        .filter(|r| matches!(r["status"].as_str(), "converged" | "acceptable"))
+        .collect();
+    assert!(
+        planned.len() * 100 >= 97 * rows.len(),
+        "{} of 80 planned",
+        planned.len()
+    );
+    for r in &planned {
+        assert_eq!(r["hull_clear"], "true", "{r:?}");
+        assert!(
+            r["contradiction"].is_empty() && r["collisions"] == "0",
+            "{r:?}"
+        );
+    }
+    let md = std::fs::read_to_string(dir.join("campaign.md")).expect("campaign.md");
+    let far: Vec<_> = planned
+        .iter()
+        .filter(|r| r["terminal_pos_err_m"].parse::<f64>().expect("error") > 0.1)
+        .collect();
+    assert!(
+        far.len() <= 5,
+        "{} PD runs end more than 0.1 m off",
+        far.len()
+    );
+    for r in far {
+        assert!(
+            md.contains(&format!(
+                "case {} {} {}",
+                r["case"], r["objective"], r["asked_guess"]
+            )),
+            "{r:?} is not among the worst cases"
+        );
+    }
+}
