@@ -27,8 +27,8 @@ use clap::{Parser, Subcommand};
         Vehicles Based on Gauss Pseudospectral Method\", Sensors 23(4), 2350, 2023).",
     after_help = "Exit status: 0 success, 1 internal failure, 2 invalid input (scenario file or \
         arguments), 3 plan did not converge or is unsafe (status unsafe: its continuous path could \
-        not be proved clear), 4 a plan reported safe touches an obstacle in `auv run` or `auv \
-        paper` (certifier or PD-tracked run).\n\n\
+        not be proved clear), 4 a plan reported safe touches an obstacle in `auv run`, `auv \
+        paper` or `auv campaign` (certifier or PD-tracked run).\n\n\
         Start with:\n    auv check scenarios/*.toml\n    auv paper\n\n\
         See docs/SCENARIOS.md for the scenario format and docs/OUTPUTS.md for the files \
         written."
