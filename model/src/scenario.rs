@@ -1252,7 +1252,6 @@ mod tests {
     #[test]
     fn settings_out_of_range_are_invalid() {
         let base = Scenario::paper();
-        type Edit = fn(&mut Scenario);
         let cases: Vec<(Edit, &str, &str)> = vec![
             (|s| s.planner.segments = 26, "planner.segments", "nodes/2"),
             (|s| s.planner.segments = 50, "planner.segments", "nodes/2"),
@@ -1283,41 +1282,6 @@ mod tests {
                 "at most 5 m/s",
             ),
             (|s| s.sim.hydro_scale = 0.09, "sim.hydro_scale", "[0.1, 10]"),
-            (
-                |s| s.sim.noise_position_m = -0.1,
-                "sim.noise_position_m",
-                "must be in [0, 5] m, got -0.1",
-            ),
-            (
-                |s| s.sim.noise_position_m = 5.01,
-                "sim.noise_position_m",
-                "[0, 5] m",
-            ),
-            (
-                |s| s.sim.noise_heading_rad = 0.6,
-                "sim.noise_heading_rad",
-                "[0, 0.5] rad, got 0.6",
-            ),
-            (
-                |s| s.sim.noise_velocity_mps = -1e-9,
-                "sim.noise_velocity_mps",
-                "[0, 0.5] m/s",
-            ),
-            (
-                |s| s.sim.noise_yaw_rate_radps = 1.0,
-                "sim.noise_yaw_rate_radps",
-                "[0, 0.5] rad/s, got 1",
-            ),
-            (
-                |s| s.sim.noise_position_m = f64::NAN,
-                "sim.noise_position_m",
-                "finite",
-            ),
-            (
-                |s| s.sim.noise_yaw_rate_radps = f64::INFINITY,
-                "sim.noise_yaw_rate_radps",
-                "finite",
-            ),
             (
                 |s| s.vehicle.y_vv = -1e7,
                 "vehicle.Yvv",
@@ -1401,6 +1365,14 @@ mod tests {
             (|s| s.goal[5] = 1.0, "goal[5]", "outside bounds.r"),
             (|s| s.vehicle.x_udot = 200.0, "vehicle.Xudot", "> 0"),
         ];
+        assert_each_invalid(&base, cases);
+    }
+
+    /// An edit of a scenario.
+    type Edit = fn(&mut Scenario);
+
+    /// Each edit of `base` makes it invalid, naming the field, with the fragment in the reason.
+    fn assert_each_invalid(base: &Scenario, cases: Vec<(Edit, &str, &str)>) {
         for (edit, field, fragment) in cases {
             let mut sc = base.clone();
             edit(&mut sc);
@@ -1408,6 +1380,49 @@ mod tests {
             assert_eq!(f, field, "reason was {r:?}");
             assert!(r.contains(fragment), "{field}: {r:?} lacks {fragment:?}");
         }
+    }
+
+    #[test]
+    fn sensor_noise_out_of_range_is_invalid() {
+        let base = Scenario::paper();
+        let cases: Vec<(Edit, &str, &str)> = vec![
+            (
+                |s| s.sim.noise_position_m = -0.1,
+                "sim.noise_position_m",
+                "must be in [0, 5] m, got -0.1",
+            ),
+            (
+                |s| s.sim.noise_position_m = 5.01,
+                "sim.noise_position_m",
+                "[0, 5] m",
+            ),
+            (
+                |s| s.sim.noise_heading_rad = 0.6,
+                "sim.noise_heading_rad",
+                "[0, 0.5] rad, got 0.6",
+            ),
+            (
+                |s| s.sim.noise_velocity_mps = -1e-9,
+                "sim.noise_velocity_mps",
+                "[0, 0.5] m/s",
+            ),
+            (
+                |s| s.sim.noise_yaw_rate_radps = 1.0,
+                "sim.noise_yaw_rate_radps",
+                "[0, 0.5] rad/s, got 1",
+            ),
+            (
+                |s| s.sim.noise_position_m = f64::NAN,
+                "sim.noise_position_m",
+                "finite",
+            ),
+            (
+                |s| s.sim.noise_yaw_rate_radps = f64::INFINITY,
+                "sim.noise_yaw_rate_radps",
+                "finite",
+            ),
+        ];
+        assert_each_invalid(&base, cases);
     }
 
     #[test]

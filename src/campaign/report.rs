@@ -322,14 +322,8 @@ fn figures(dir: &Path, spec: &Spec, records: &[Record]) -> anyhow::Result<Vec<St
     Ok(drawn)
 }
 
-/// `campaign.md`.
-fn markdown(
-    spec: &Spec,
-    cases: usize,
-    records: &[Record],
-    f: &Findings,
-    figures: &[String],
-) -> String {
+/// The head of `campaign.md`: title, description, the spec in words.
+fn intro(spec: &Spec, cases: usize, plans: usize, trackers: &[String]) -> String {
     let file = &spec.file;
     let p = &spec.base.planner;
     let mut s = String::new();
@@ -343,11 +337,6 @@ fn markdown(
         .iter()
         .map(|g| g.as_str().to_string())
         .collect();
-    let trackers: Vec<String> = spec
-        .trackers
-        .iter()
-        .map(|m| m.as_str().to_string())
-        .collect();
     let _ = writeln!(
         s,
         "{cases} cases from master seed {} (case K is the field of seed {} + K), each planned \
@@ -359,11 +348,11 @@ fn markdown(
         file.seed,
         names(&spec.objectives),
         names(&guesses),
-        f.plans,
+        plans,
         p.solver.as_str(),
         p.formulation.as_str(),
         p.starts,
-        names(&trackers),
+        names(trackers),
         file.arrival_tol_m
     );
     let d = &file.disturbances;
@@ -391,20 +380,24 @@ fn markdown(
         file.field.nodes[0],
         file.field.nodes[1],
     );
-    let _ = writeln!(s, "## Rates\n");
-    let _ = write!(
-        s,
-        "| objective | plans | planned | hull clear | contradicted |"
-    );
-    for m in &trackers {
-        let _ = write!(s, " {m} arrived | {m} collided |");
-    }
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "|---|---:|---:|---:|---:|{}",
-        "---:|---:|".repeat(trackers.len())
-    );
+    s
+}
+
+/// `campaign.md`.
+fn markdown(
+    spec: &Spec,
+    cases: usize,
+    records: &[Record],
+    f: &Findings,
+    figures: &[String],
+) -> String {
+    let file = &spec.file;
+    let trackers: Vec<String> = spec
+        .trackers
+        .iter()
+        .map(|m| m.as_str().to_string())
+        .collect();
+    let mut s = intro(spec, cases, f.plans, &trackers);
     let first = trackers[0].as_str();
     let mut groups: Vec<(String, Vec<&Record>)> = spec
         .objectives
@@ -419,6 +412,20 @@ fn markdown(
     if groups.len() > 1 {
         groups.push(("all".into(), records.iter().collect()));
     }
+    let _ = writeln!(s, "## Rates\n");
+    let _ = write!(
+        s,
+        "| objective | plans | planned | hull clear | contradicted |"
+    );
+    for m in &trackers {
+        let _ = write!(s, " {m} arrived | {m} collided |");
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "|---|---:|---:|---:|---:|{}",
+        "---:|---:|".repeat(trackers.len())
+    );
     let tol = file.arrival_tol_m;
     for (name, rs) in &groups {
         let plans: Vec<&&Record> = rs.iter().filter(|r| r.get("tracker") == first).collect();
@@ -467,45 +474,61 @@ fn markdown(
          `auv campaign` exit 4. Internal errors: {}.\n",
         f.errors
     );
+    distributions(&mut s, &groups, first, &trackers);
+    let _ = writeln!(s, "## Figures\n");
+    for fig in figures {
+        let _ = writeln!(s, "![{fig}](figures/{fig}.png)");
+    }
+    worst_cases(&mut s, records, first, &trackers);
+    s
+}
+
+/// The distributions table of `campaign.md`.
+fn distributions(
+    s: &mut String,
+    groups: &[(String, Vec<&Record>)],
+    first: &str,
+    trackers: &[String],
+) {
     let _ = writeln!(s, "## Distributions\n");
     let _ = writeln!(s, "| quantity | n | min | p50 | p90 | p99 | max |");
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|");
-    for (name, rs) in &groups {
+    for (name, rs) in groups {
         let plans = || rs.iter().copied().filter(|r| r.get("tracker") == first);
         let ok = || plans().filter(|r| r.planned());
         dist_row(
-            &mut s,
+            s,
             &format!("{name}: plan time (s)"),
             values(plans(), "portfolio_time_s"),
         );
         dist_row(
-            &mut s,
+            s,
             &format!("{name}: iterations"),
             values(plans(), "iterations"),
         );
         // one start has no gap to report
         let gaps = values(ok(), "single_gap_pct");
         if !gaps.is_empty() {
-            dist_row(&mut s, &format!("{name}: single-plan gap (%)"), gaps);
+            dist_row(s, &format!("{name}: single-plan gap (%)"), gaps);
         }
         dist_row(
-            &mut s,
+            s,
             &format!("{name}: path clearance (m)"),
             values(ok(), "min_clearance_path_m"),
         );
-        for m in &trackers {
+        for m in trackers {
             let runs = || {
                 rs.iter()
                     .copied()
                     .filter(|r| r.get("tracker") == m && r.planned())
             };
             dist_row(
-                &mut s,
+                s,
                 &format!("{name}: {m} terminal error (m)"),
                 values(runs(), "terminal_pos_err_m"),
             );
             dist_row(
-                &mut s,
+                s,
                 &format!("{name}: {m} sim clearance (m)"),
                 values(runs(), "min_clearance_sim_m"),
             );
@@ -516,12 +539,6 @@ fn markdown(
         "\nPlan time is the portfolio's wall time on one thread (cases run in parallel); \
          quantiles are nearest-rank.\n"
     );
-    let _ = writeln!(s, "## Figures\n");
-    for fig in figures {
-        let _ = writeln!(s, "![{fig}](figures/{fig}.png)");
-    }
-    worst_cases(&mut s, records, first, &trackers);
-    s
 }
 
 /// The worst cases: failures, the slowest, the largest terminal errors, the closest

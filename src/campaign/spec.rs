@@ -198,57 +198,7 @@ impl Spec {
         s.field
             .validate()
             .map_err(|b| bad(&format!("field.{}", b.field), b.reason))?;
-        let d = &s.disturbances;
-        for (field, [lo, hi], least, most) in [
-            (
-                "current_mps",
-                d.current_mps,
-                0.0,
-                model::scenario::MAX_CURRENT_MPS,
-            ),
-            (
-                "hydro_scale",
-                d.hydro_scale,
-                1.0 / model::scenario::MAX_HYDRO_SCALE,
-                model::scenario::MAX_HYDRO_SCALE,
-            ),
-        ] {
-            if !(lo.is_finite() && hi.is_finite() && least <= lo && lo <= hi && hi <= most) {
-                return Err(bad(
-                    &format!("disturbances.{field}"),
-                    format!("need {least} <= lo <= hi <= {most}, got [{lo}, {hi}]"),
-                ));
-            }
-        }
-        use model::scenario::{
-            MAX_NOISE_HEADING_RAD, MAX_NOISE_POSITION_M, MAX_NOISE_VELOCITY_MPS,
-            MAX_NOISE_YAW_RATE_RADPS,
-        };
-        for (field, v, most) in [
-            ("noise_position_m", d.noise_position_m, MAX_NOISE_POSITION_M),
-            (
-                "noise_heading_rad",
-                d.noise_heading_rad,
-                MAX_NOISE_HEADING_RAD,
-            ),
-            (
-                "noise_velocity_mps",
-                d.noise_velocity_mps,
-                MAX_NOISE_VELOCITY_MPS,
-            ),
-            (
-                "noise_yaw_rate_radps",
-                d.noise_yaw_rate_radps,
-                MAX_NOISE_YAW_RATE_RADPS,
-            ),
-        ] {
-            if !(v.is_finite() && (0.0..=most).contains(&v)) {
-                return Err(bad(
-                    &format!("disturbances.{field}"),
-                    format!("need a standard deviation in [0, {most}], got {v}"),
-                ));
-            }
-        }
+        check_disturbances(&s.disturbances).map_err(|(field, reason)| bad(&field, reason))?;
         let mut base = Scenario::paper();
         let p = &s.plan;
         if let Some(n) = p.starts {
@@ -321,6 +271,61 @@ impl Spec {
     pub fn plans_per_case(&self) -> usize {
         self.objectives.len() * self.guesses.len()
     }
+}
+
+/// Checks the `[disturbances]` ranges: the offending key and why.
+fn check_disturbances(d: &Disturbances) -> Result<(), (String, String)> {
+    for (field, [lo, hi], least, most) in [
+        (
+            "current_mps",
+            d.current_mps,
+            0.0,
+            model::scenario::MAX_CURRENT_MPS,
+        ),
+        (
+            "hydro_scale",
+            d.hydro_scale,
+            1.0 / model::scenario::MAX_HYDRO_SCALE,
+            model::scenario::MAX_HYDRO_SCALE,
+        ),
+    ] {
+        if !(lo.is_finite() && hi.is_finite() && least <= lo && lo <= hi && hi <= most) {
+            return Err((
+                format!("disturbances.{field}"),
+                format!("need {least} <= lo <= hi <= {most}, got [{lo}, {hi}]"),
+            ));
+        }
+    }
+    use model::scenario::{
+        MAX_NOISE_HEADING_RAD, MAX_NOISE_POSITION_M, MAX_NOISE_VELOCITY_MPS,
+        MAX_NOISE_YAW_RATE_RADPS,
+    };
+    for (field, v, most) in [
+        ("noise_position_m", d.noise_position_m, MAX_NOISE_POSITION_M),
+        (
+            "noise_heading_rad",
+            d.noise_heading_rad,
+            MAX_NOISE_HEADING_RAD,
+        ),
+        (
+            "noise_velocity_mps",
+            d.noise_velocity_mps,
+            MAX_NOISE_VELOCITY_MPS,
+        ),
+        (
+            "noise_yaw_rate_radps",
+            d.noise_yaw_rate_radps,
+            MAX_NOISE_YAW_RATE_RADPS,
+        ),
+    ] {
+        if !(v.is_finite() && (0.0..=most).contains(&v)) {
+            return Err((
+                format!("disturbances.{field}"),
+                format!("need a standard deviation in [0, {most}], got {v}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Parses a non-empty list of distinct names with `parse`.
