@@ -377,3 +377,44 @@ fn the_shipped_field_campaign_runs_clean_on_twenty_cases() {
         );
     }
 }
+
+/// A campaign whose plan, safe for its model, collides under PD through an unmodelled
+/// current (case 2 of the shipped `campaigns/disturbed.toml`, as case 0 of seed 1000002):
+/// exit 4, the contradiction in `cases.csv` and among the worst cases of `campaign.md`.
+#[test]
+fn a_contradicted_safe_plan_makes_the_campaign_exit_4() {
+    let root = scratch_dir("campaign-unsafe");
+    let shipped =
+        std::fs::read_to_string(repo_path("campaigns/disturbed.toml")).expect("disturbed.toml");
+    let text = shipped
+        .replace("seed = 1000000", "seed = 1000002")
+        .replace("cases = 100", "cases = 1")
+        .replace("trackers = [\"pd\", \"open-loop\"]", "trackers = [\"pd\"]")
+        .replace(
+            "objectives = [\"min-time\", \"joint\"]",
+            "objectives = [\"min-time\"]",
+        );
+    assert_ne!(text, shipped);
+    let spec = write_spec(&root, &text);
+    let dir = root.join("out");
+    let (code, stdout, stderr) = campaign(&[&s(&spec), "--out", &s(&dir)]);
+    let (_, rows) = read_csv(&dir.join("cases.csv"));
+    assert_eq!(rows.len(), 1);
+    let said = &rows[0]["contradiction"];
+    assert!(
+        said.contains("the pd run has"),
+        "{:?}\n{stdout}\n{stderr}",
+        rows[0]
+    );
+    assert_eq!(code, Some(4), "{stdout}\n{stderr}");
+    assert!(
+        stderr.contains("1 plans reported safe are contradicted"),
+        "{stderr}"
+    );
+    let md = std::fs::read_to_string(dir.join("campaign.md")).expect("campaign.md");
+    assert!(md.contains("### Not planned or contradicted (1)"), "{md}");
+    assert!(
+        md.contains("contradicted: disturbed-0/min-time (the pd run has"),
+        "{md}"
+    );
+}
