@@ -1,5 +1,6 @@
 //! Gauss pseudospectral transcription.
 
+pub mod accuracy;
 pub mod diff_matrix;
 pub mod dynamics;
 pub mod mesh;
@@ -8,6 +9,7 @@ pub mod samples;
 pub mod solution;
 pub mod transcription;
 
+pub use accuracy::{MeshError, mesh_error};
 pub use diff_matrix::LgBasis;
 pub use dynamics::{AuvDynamics, Dynamics};
 pub use mesh::Mesh;

@@ -145,11 +145,16 @@ impl ContinuousSolution {
     pub fn control_at(&self, t_s: f64, out: &mut [f64]) {
         let t = t_s.clamp(0.0, self.tf_s);
         let s = self.mesh.segment_at(t, self.tf_s, &self.seg_bounds_s);
-        let n = self.bases[s].n();
         let (t0, t1) = (self.seg_bounds_s[s], self.seg_bounds_s[s + 1]);
-        let tau = 2.0 * (t - t0) / (t1 - t0) - 1.0;
-        let lg = &self.bases[s].support[1..];
-        let c = self.mesh.first(s);
+        self.segment_control_at(s, 2.0 * (t - t0) / (t1 - t0) - 1.0, out);
+    }
+
+    /// Control on segment `k`'s interpolant at τ ∈ [−1, 1] (the one [`Self::control_at`]
+    /// uses inside the segment, clamped to the control bounds if they were given).
+    pub fn segment_control_at(&self, k: usize, tau: f64, out: &mut [f64]) {
+        let n = self.bases[k].n();
+        let lg = &self.bases[k].support[1..];
+        let c = self.mesh.first(k);
         let nodes = &self.node_u[c..c + n];
         #[allow(clippy::float_cmp)] // exact hit of a node: the barycentric formula divides by 0
         if let Some(j) = lg.iter().position(|&x| x == tau) {
@@ -158,7 +163,7 @@ impl ContinuousSolution {
             out.iter_mut().for_each(|v| *v = 0.0);
             let mut den = 0.0;
             for j in 0..n {
-                let c = self.lg_bary[s][j] / (tau - lg[j]);
+                let c = self.lg_bary[k][j] / (tau - lg[j]);
                 den += c;
                 for (o, u) in out.iter_mut().zip(&nodes[j]) {
                     *o += c * u;
