@@ -38,5 +38,5 @@ pub mod testing;
 pub use error::PlannerError;
 pub use plan::{
     GuessChoice, Plan, PlanOptions, PlanSetup, PlanStatus, SafeRound, WarmStart,
-    initial_node_values, plan, plan_setup,
+    initial_node_values, plan, plan_dynamics, plan_setup,
 };

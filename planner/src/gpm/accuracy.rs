@@ -203,10 +203,8 @@ mod tests {
                 "segment {k}: {got} vs {want}"
             );
         }
-        assert_eq!(
-            drift.max,
-            drift.per_segment.iter().copied().fold(0.0, f64::max)
-        );
+        let largest = drift.per_segment.iter().copied().fold(0.0, f64::max);
+        assert_eq!(drift.max.to_bits(), largest.to_bits());
     }
 
     /// A state polynomial of degree n + 1 that the nodes cannot represent: the estimate sees

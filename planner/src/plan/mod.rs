@@ -64,7 +64,7 @@ pub(crate) use resolve::{guess_choice, spline_margin};
 pub use resolve::{ipm_settings_from, planning_thrust_bounds, sqp_settings_from};
 pub use rounds::SAFE_ROUNDS_MAX;
 use rounds::plan_rounds;
-pub use setup::{PlanSetup, initial_node_values, plan_setup};
+pub use setup::{PlanSetup, initial_node_values, plan_dynamics, plan_setup};
 pub use solve::solve_nlp;
 pub(crate) use stages::coarse_applies;
 
@@ -268,6 +268,13 @@ pub struct Plan {
     /// Largest constraint violation of the NLP (scaled: state defects divided by the
     /// state's bound magnitude; obstacle h is dimensionless).
     pub max_violation: f64,
+    /// Largest relative ODE residual of the continuous solution over the mesh segments
+    /// (GPOPS-II's error estimate, [`crate::gpm::mesh_error`]: the state polynomial against
+    /// the integral of the transcription's own dynamics along it); NaN when it could not be
+    /// computed (a non-finite number on the way).
+    pub max_ode_error: f64,
+    /// The same estimate per segment (empty when `max_ode_error` is NaN).
+    pub segment_ode_errors: Vec<f64>,
     /// Continuous solution.
     pub solution: ContinuousSolution,
     /// Statistics of the last solve.

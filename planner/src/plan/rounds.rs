@@ -16,7 +16,7 @@ use super::stages::{Start, earlier_stage};
 use super::{Plan, PlanOptions, PlanStatus, SafeRound, WarmStart};
 use crate::clearance::PathScan;
 use crate::error::PlannerError;
-use crate::gpm::{AuvDynamics, ContinuousSolution, GpmTranscription, PathPoint};
+use crate::gpm::{AuvDynamics, ContinuousSolution, GpmTranscription, PathPoint, mesh_error};
 use crate::guess::Guess;
 use crate::nlp::Nlp;
 use crate::sqp::SqpResult;
@@ -189,6 +189,10 @@ fn finish_plan(sc: &Scenario, round: Round, h: PlanHeader, rounds: Vec<SafeRound
     let mean_tu_n = sol.node_u.iter().map(|u| u[0]).sum::<f64>() / sol.node_u.len() as f64;
     let r = h.vehicle_radius_m;
     let clear = Clearances::of(&scan, r);
+    let (max_ode_error, segment_ode_errors) = match mesh_error(&sol, &tr.problem().dynamics) {
+        Some(e) => (e.max, e.per_segment),
+        None => (f64::NAN, Vec::new()),
+    };
     Plan {
         scenario: sc.name.clone(),
         objective: h.objective,
@@ -213,6 +217,8 @@ fn finish_plan(sc: &Scenario, round: Round, h: PlanHeader, rounds: Vec<SafeRound
         min_clearance_path_lower_m: clear.path_lower_m,
         clearance_per_obstacle_m: clear.per_obstacle_m,
         max_violation: res.infeasibility,
+        max_ode_error,
+        segment_ode_errors,
         solution: sol,
         stats: res.stats,
         history: res.history,

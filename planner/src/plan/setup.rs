@@ -119,6 +119,22 @@ pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajecto
     Ok(node_rows(&ContinuousSolution::new(&tr.unpack(&z0))))
 }
 
+/// The dynamics every transcription of the scenario collocates: the vehicle's model with
+/// the drag smoothed by `planner.drag_eps` (|v| v itself when it is 0).
+pub fn plan_dynamics(sc: &Scenario) -> AuvDynamics {
+    let drag = if sc.planner.drag_eps > 0.0 {
+        DragForm::Smooth {
+            eps: sc.planner.drag_eps,
+        }
+    } else {
+        DragForm::Abs
+    };
+    AuvDynamics(model::AuvModel {
+        params: sc.vehicle,
+        drag,
+    })
+}
+
 /// The OCP of a scenario with these obstacles (inflated by the caller).
 fn ocp(
     sc: &Scenario,
@@ -127,19 +143,9 @@ fn ocp(
     formulation: Formulation,
 ) -> OcpProblem<AuvDynamics> {
     let (u_lb, u_ub) = planning_thrust_bounds(sc, formulation);
-    let drag = if sc.planner.drag_eps > 0.0 {
-        DragForm::Smooth {
-            eps: sc.planner.drag_eps,
-        }
-    } else {
-        DragForm::Abs
-    };
     let (x_lb, x_ub) = sc.bounds.state_bounds();
     OcpProblem {
-        dynamics: AuvDynamics(model::AuvModel {
-            params: sc.vehicle,
-            drag,
-        }),
+        dynamics: plan_dynamics(sc),
         x0: sc.start.to_vec(),
         xf: sc.goal.to_vec(),
         x_lb: x_lb.to_vec(),
