@@ -64,6 +64,7 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
         "clearance nodes:",
         "clearance path:",
         "max violation:",
+        "max ODE error:",
     ] {
         assert!(stdout.contains(label), "stdout lacks {label:?}:\n{stdout}");
     }
@@ -101,6 +102,9 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
     assert!(num(row, "iterations") >= 1.0);
     assert!(num(row, "solve_time_s") > 0.0);
     assert!(num(row, "max_violation") <= 1e-6, "{row:?}");
+    // a min-time plan on 10 points: a bang-bang thrust no polynomial resolves (about 0.3)
+    let ode = num(row, "max_ode_error");
+    assert!(ode.is_finite() && ode > 0.0, "{row:?}");
     // min time: J = tf, Tu mostly at its bound
     assert_eq!(num(row, "cost").to_bits(), num(row, "tf_s").to_bits());
     assert!(num(row, "mean_tu_n") > 0.0 && num(row, "mean_tu_n") <= 74.0 + 1e-6);

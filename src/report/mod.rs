@@ -111,7 +111,7 @@ pub fn plan_text(plan: &Plan) -> String {
         ),
         None => plan.status.as_str().to_string(),
     };
-    let rows: [(&str, String); 11] = [
+    let rows: [(&str, String); 12] = [
         ("status", status),
         ("iterations", plan.iterations.to_string()),
         ("warm start", warm_start),
@@ -129,6 +129,7 @@ pub fn plan_text(plan: &Plan) -> String {
             show_clearance(plan.min_clearance_path_m) + &reserve,
         ),
         ("max violation", format!("{:.3e}", plan.max_violation)),
+        ("max ODE error", format!("{:.3e}", plan.max_ode_error)),
     ];
     let _ = writeln!(
         s,

@@ -166,7 +166,7 @@ fn portfolio_columns<'a>() -> [Column<SummaryRow<'a>>; 3] {
 }
 
 /// The plan's outcome: status, work, tf, J, energy, clearances, violation.
-fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 10] {
+fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 11] {
     [
         Column {
             name: "status",
@@ -231,6 +231,13 @@ fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 10] {
             doc: "largest constraint violation of the NLP (scaled: state defects over the \
                   state's bound magnitude; the obstacle function is dimensionless)",
             cell: |r| cell(r.plan.max_violation),
+        },
+        Column {
+            name: "max_ode_error",
+            unit: "",
+            doc: "largest relative ODE residual of the continuous solution over the segments \
+                  (GPOPS-II's error estimate)",
+            cell: |r| cell(r.plan.max_ode_error),
         },
     ]
 }
