@@ -22,7 +22,7 @@ mod worker;
 use std::path::{Path, PathBuf};
 
 use model::{Control, Formulation, GuessKind, Scenario, State};
-use planner::{GuessChoice, PlanOptions};
+use planner::PlanOptions;
 use tracker::Mode;
 
 use crate::pipeline::{self, CaseResult};
@@ -70,10 +70,7 @@ impl Selection {
     pub fn options(&self) -> PlanOptions {
         PlanOptions {
             objective: Some(self.objective.clone()),
-            guess: Some(match self.guess {
-                GuessKind::Linear => GuessChoice::Linear,
-                GuessKind::Spline => GuessChoice::Spline,
-            }),
+            guess: Some(self.guess.into()),
             nodes: Some(self.nodes),
             formulation: Some(self.formulation),
             ..Default::default()

@@ -2,7 +2,7 @@
 //! before anything is planned.
 
 use model::{Formulation, GuessKind, Scenario, SolverKind};
-use planner::{GuessChoice, PlanOptions};
+use planner::PlanOptions;
 
 use super::obstacles;
 use super::settings::{BenchSettings, Sweep};
@@ -173,10 +173,7 @@ fn options(
 ) -> PlanOptions {
     PlanOptions {
         objective: Some(objective.to_string()),
-        guess: Some(match guess {
-            GuessKind::Linear => GuessChoice::Linear,
-            GuessKind::Spline => GuessChoice::Spline,
-        }),
+        guess: Some(guess.into()),
         nodes: Some(nodes),
         segments: (s.segments > 0).then_some(s.segments),
         formulation: Some(s.formulation),

@@ -23,8 +23,8 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use model::GuessKind;
+use planner::PlanOptions;
 use planner::multistart::PortfolioOptions;
-use planner::{GuessChoice, PlanOptions};
 use rayon::prelude::*;
 
 use super::case::{self, Case};
@@ -95,9 +95,14 @@ fn state_cases(text: &str) -> Option<usize> {
         .and_then(|v| v.trim().parse().ok())
 }
 
+/// `K.csv`: the file of case K in `DIR/cases`.
+fn case_file_name(k: usize) -> String {
+    format!("{k}.csv")
+}
+
 /// `DIR/cases/K.csv`.
 pub fn case_file(dir: &Path, k: usize) -> PathBuf {
-    dir.join("cases").join(format!("{k}.csv"))
+    dir.join("cases").join(case_file_name(k))
 }
 
 /// The cases with a file in `DIR/cases` (names `K.csv`; temporary files are skipped).
@@ -225,10 +230,7 @@ fn fly(spec: &Spec, case: &Case) -> (Vec<u8>, CaseTally) {
         for &guess in &spec.guesses {
             let opts = PlanOptions {
                 objective: Some(objective.clone()),
-                guess: Some(match guess {
-                    GuessKind::Linear => GuessChoice::Linear,
-                    GuessKind::Spline => GuessChoice::Spline,
-                }),
+                guess: Some(guess.into()),
                 ..Default::default()
             };
             let r = pipeline::run_case_in(
@@ -290,14 +292,7 @@ pub fn run_cases(
             let t0 = Instant::now();
             let case = case::draw(spec, k)?;
             let (csv, tally) = fly(spec, &case);
-            let file = case_file(dir, k);
-            let cases = dir.join("cases");
-            let name = file
-                .file_name()
-                .and_then(|n| n.to_str())
-                .unwrap_or_default()
-                .to_string();
-            output::write_files(&cases, &[(&name, &csv)])?;
+            output::write_files(&dir.join("cases"), &[(&case_file_name(k), &csv)])?;
             let _one = report.lock().unwrap_or_else(|e| e.into_inner());
             on_done(k, tally, t0.elapsed().as_secs_f64());
             Ok(())

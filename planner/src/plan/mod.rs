@@ -87,6 +87,16 @@ pub enum GuessChoice {
     },
 }
 
+impl From<model::GuessKind> for GuessChoice {
+    /// The built-in guess of a scenario's `initial_guess`.
+    fn from(kind: model::GuessKind) -> Self {
+        match kind {
+            model::GuessKind::Linear => GuessChoice::Linear,
+            model::GuessKind::Spline => GuessChoice::Spline,
+        }
+    }
+}
+
 impl GuessChoice {
     /// Parses `linear`, `spline`, or a path to a CSV file.
     pub fn parse(s: &str) -> Self {

@@ -106,10 +106,9 @@ pub(crate) fn spline_margin(sc: &Scenario, formulation: Formulation) -> f64 {
 
 /// The initial guess `opts` choose, or the scenario's.
 pub(crate) fn guess_choice(sc: &Scenario, opts: &PlanOptions) -> GuessChoice {
-    opts.guess.clone().unwrap_or(match sc.initial_guess {
-        model::GuessKind::Linear => GuessChoice::Linear,
-        model::GuessKind::Spline => GuessChoice::Spline,
-    })
+    opts.guess
+        .clone()
+        .unwrap_or_else(|| GuessChoice::from(sc.initial_guess))
 }
 
 /// Resolves `opts` against `sc` (objective, formulation, mesh, settings) and builds the
