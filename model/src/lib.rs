@@ -37,8 +37,8 @@ pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
 pub use rng::SplitMix64;
 pub use scenario::{
-    Bounds, Formulation, GuessKind, Hull, MAX_NODES, MAX_STARTS, MIN_NODES, Objective, PlannerSpec,
-    STAGE_NODES_RULE, STARTS_RULE, Scenario, SimSpec, SolverKind, TrackerSpec, is_plan_nodes,
-    is_stage_nodes,
+    Bounds, Formulation, GuessKind, Hull, MAX_NODES, MAX_STARTS, MIN_NODES, MeshKind, Objective,
+    PlannerSpec, STAGE_NODES_RULE, STARTS_RULE, Scenario, SimSpec, SolverKind, TrackerSpec,
+    is_plan_nodes, is_stage_nodes,
 };
 pub use trajectory::Trajectory;

@@ -93,6 +93,43 @@ impl std::fmt::Display for SolverKind {
     }
 }
 
+/// How the planner chooses its mesh (`planner.mesh`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshKind {
+    /// The default: the mesh of `nodes` and `planner.segments`, solved once.
+    #[default]
+    Fixed,
+    /// Adaptive refinement (`planner::plan`, `refine.rs`): from the fixed mesh, segments whose
+    /// ODE error estimate exceeds `planner.mesh_tol` get more points or are split, and the
+    /// plan is solved again, until the estimate meets the tolerance or a limit.
+    Adaptive,
+}
+
+impl MeshKind {
+    /// Every mesh kind, in the order error messages and help texts list them.
+    pub const ALL: [MeshKind; 2] = [MeshKind::Fixed, MeshKind::Adaptive];
+
+    /// Lowercase name as used in files, on the command line and in reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MeshKind::Fixed => "fixed",
+            MeshKind::Adaptive => "adaptive",
+        }
+    }
+
+    /// The mesh kind of a name ([`MeshKind::as_str`]), if there is one.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.as_str() == name)
+    }
+}
+
+impl std::fmt::Display for MeshKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// State bounds and thrust bounds (`[bounds]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -263,12 +300,18 @@ pub struct PlannerSpec {
     pub drag_eps: f64,
     /// Nominal speed used to size the initial guess's tf, m/s (default 0.5).
     pub guess_speed_mps: f64,
+    /// `"fixed"` (the default) or `"adaptive"` mesh refinement ([`MeshKind`]).
+    #[serde(deserialize_with = "mesh_de")]
+    pub mesh: MeshKind,
+    /// Adaptive mesh: the largest relative ODE error estimate per segment the refinement
+    /// aims at, in (0, 0.1] (default 1e-6; `planner::gpm::mesh_error`).
+    pub mesh_tol: f64,
 }
 
 impl crate::de::Table for PlannerSpec {
     const KEYS: &'static str = "formulation, margin_m, thrust_reserve, segments, coarse_nodes, \
         intermediate_nodes, solver, starts, max_iter, time_limit_s, tol, tf_bounds_s, drag_eps, \
-        guess_speed_mps";
+        guess_speed_mps, mesh, mesh_tol";
 }
 
 /// Fewest LG points of a plan (`nodes`, `--nodes`, a segment of the mesh).
@@ -332,6 +375,15 @@ fn stage_nodes_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Er
 const SOLVER_RULE: &str = "one of \"sqp\" (sequential quadratic programming), \"ipm\" \
     (interior point)";
 
+/// What `planner.mesh` must be, as the parser states it.
+const MESH_RULE: &str = "one of \"fixed\" (the mesh of nodes and segments), \"adaptive\" \
+    (refined until planner.mesh_tol)";
+
+/// `planner.mesh`: a mesh kind's name, else an error listing the names.
+fn mesh_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<MeshKind, D::Error> {
+    crate::de::name_of(d, MESH_RULE, MeshKind::parse)
+}
+
 /// `planner.solver`: a solver's name, else an error listing the names.
 fn solver_de<'de, D: serde::Deserializer<'de>>(d: D) -> Result<SolverKind, D::Error> {
     crate::de::name_of(d, SOLVER_RULE, SolverKind::parse)
@@ -369,6 +421,8 @@ impl Default for PlannerSpec {
             tf_bounds_s: [1.0, 10000.0],
             drag_eps: 0.0,
             guess_speed_mps: 0.5,
+            mesh: MeshKind::Fixed,
+            mesh_tol: 1e-6,
         }
     }
 }
@@ -1012,6 +1066,13 @@ impl Scenario {
                 return Err(bad(field, format!("{STAGE_NODES_RULE}, got {n}")));
             }
         }
+        finite("planner.mesh_tol", &[p.mesh_tol])?;
+        if !(p.mesh_tol > 0.0 && p.mesh_tol <= 0.1) {
+            return Err(bad(
+                "planner.mesh_tol",
+                format!("must be in (0, 0.1], got {}", p.mesh_tol),
+            ));
+        }
         finite("planner.guess_speed_mps", &[p.guess_speed_mps])?;
         if p.guess_speed_mps <= 0.0 {
             return Err(bad(
@@ -1250,11 +1311,30 @@ mod tests {
     }
 
     #[test]
+    fn the_adaptive_mesh_is_read_with_its_tolerance() {
+        let sc = Scenario::from_toml_str(
+            &format!("{PAPER_TOML}\n[planner]\nmesh = \"adaptive\"\nmesh_tol = 1e-5\n"),
+            Path::new("adaptive.toml"),
+        )
+        .expect("valid");
+        assert_eq!(sc.planner.mesh, MeshKind::Adaptive);
+        assert!((sc.planner.mesh_tol - 1e-5).abs() < 1e-20);
+        assert_eq!(Scenario::paper().planner.mesh, MeshKind::Fixed);
+    }
+
+    #[test]
     fn settings_out_of_range_are_invalid() {
         let base = Scenario::paper();
         let cases: Vec<(Edit, &str, &str)> = vec![
             (|s| s.planner.segments = 26, "planner.segments", "nodes/2"),
             (|s| s.planner.segments = 50, "planner.segments", "nodes/2"),
+            (|s| s.planner.mesh_tol = 0.0, "planner.mesh_tol", "(0, 0.1]"),
+            (|s| s.planner.mesh_tol = 0.2, "planner.mesh_tol", "(0, 0.1]"),
+            (
+                |s| s.planner.mesh_tol = f64::NAN,
+                "planner.mesh_tol",
+                "finite",
+            ),
             (
                 |s| s.planner.coarse_nodes = 2,
                 "planner.coarse_nodes",
@@ -1583,6 +1663,11 @@ mod tests {
                 .replace("[[objectives]]", "[[objectives_]]"),
                 "objectives",
                 "must be an array of tables, each with keys name, w1, w2, got a single table",
+            ),
+            (
+                format!("{PAPER_TOML}\n[planner]\nmesh = \"dense\"\n"),
+                "planner.mesh",
+                "one of \"fixed\"",
             ),
             (
                 format!("{PAPER_TOML}\n[planner]\nintermediate_nodes = -3\n"),

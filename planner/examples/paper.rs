@@ -118,6 +118,7 @@ fn options(args: &[String]) -> Result<(Scenario, PlanOptions), String> {
         // the scenario's (sqp unless it says otherwise); the settings above are the SQP's
         solver: None,
         sqp: Some(s),
+        ..Default::default()
     };
     Ok((sc, opts))
 }

@@ -37,6 +37,6 @@ pub mod testing;
 
 pub use error::PlannerError;
 pub use plan::{
-    GuessChoice, Plan, PlanOptions, PlanSetup, PlanStatus, SafeRound, WarmStart,
-    initial_node_values, plan, plan_dynamics, plan_setup,
+    GuessChoice, MeshRound, Plan, PlanOptions, PlanSetup, PlanStatus, Refinement, RefinementEnd,
+    SafeRound, WarmStart, initial_node_values, plan, plan_dynamics, plan_setup,
 };

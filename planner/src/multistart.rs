@@ -46,7 +46,8 @@ use crate::error::PlannerError;
 use crate::guess::routes::{Rays, Route, distinct_routes};
 use crate::guess::waypoints::shortest_path;
 use crate::plan::{
-    GuessChoice, Plan, PlanOptions, coarse_applies, guess_choice, plan_single, spline_margin,
+    GuessChoice, Plan, PlanOptions, Refinement, RefinementEnd, coarse_applies, guess_choice,
+    plan_single, refine_if_adaptive, spline_margin,
 };
 
 /// The number of starts when `starts = 0` (automatic): on the paper scenario at N = 50 the
@@ -314,16 +315,7 @@ pub fn plan_portfolio(
                 rejected: None,
             });
         };
-        let o = PlanOptions {
-            guess: Some(start.choice.clone()),
-            coarse_nodes: if start.coarse {
-                opts.coarse_nodes
-            } else {
-                Some(0)
-            },
-            ..opts.clone()
-        };
-        let plan = plan_single(&sc_start, &o, fallback)?;
+        let plan = plan_single(&sc_start, &start_options(opts, &start), fallback)?;
         let path: Vec<[f64; 2]> = plan
             .node_trajectory()
             .states
@@ -366,12 +358,66 @@ pub fn plan_portfolio(
             winner = Some(k);
         }
     }
+    let mut runs = runs;
+    if let Some(w) = winner {
+        refine_winner(sc, opts, po, t0, &mut runs[w], accept)?;
+    }
     Ok(Portfolio {
         runs,
         winner,
         wall_time_s: t0.elapsed().as_secs_f64(),
         threads,
     })
+}
+
+/// The options of the plan of `start`.
+fn start_options(opts: &PlanOptions, start: &Start) -> PlanOptions {
+    PlanOptions {
+        guess: Some(start.choice.clone()),
+        coarse_nodes: if start.coarse {
+            opts.coarse_nodes
+        } else {
+            Some(0)
+        },
+        ..opts.clone()
+    }
+}
+
+/// The winner's plan refined when the mesh is adaptive (`planner.mesh`; the starts compete
+/// on the fixed mesh, only the winner is refined), in the budget left. A refined plan that
+/// `accept` refuses is dropped for the plan before, whose refinement then ends
+/// [`RefinementEnd::Rejected`].
+fn refine_winner(
+    sc: &Scenario,
+    opts: &PlanOptions,
+    po: &PortfolioOptions,
+    t0: Instant,
+    run: &mut StartRun,
+    accept: &(dyn Fn(&Plan) -> Result<(), String> + Sync),
+) -> Result<(), PlannerError> {
+    let Some(sc_w) = budgeted(sc, po.budget, t0) else {
+        return Ok(());
+    };
+    let Some(p) = run.plan.take() else {
+        return Ok(());
+    };
+    let refined = refine_if_adaptive(
+        &sc_w,
+        &start_options(opts, &run.start),
+        p.clone(),
+        Instant::now(),
+    )?;
+    run.plan = Some(match (&refined.refinement, accept(&refined)) {
+        (Some(_), Ok(())) | (None, _) => refined,
+        (Some(r), Err(_)) => Plan {
+            refinement: Some(Refinement {
+                end: RefinementEnd::Rejected,
+                ..r.clone()
+            }),
+            ..p
+        },
+    });
+    Ok(())
 }
 
 /// The scenario a start plans on: `sc` itself without a budget; with one, `sc` with its

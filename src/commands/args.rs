@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use auv::error::invalid_input;
-use model::{Formulation, Scenario, SolverKind};
+use model::{Formulation, MeshKind, Scenario, SolverKind};
 use planner::GuessChoice;
 
 /// `--formulation` values.
@@ -39,6 +39,48 @@ impl From<SolverArg> for SolverKind {
             SolverArg::Sqp => SolverKind::Sqp,
             SolverArg::Ipm => SolverKind::Ipm,
         }
+    }
+}
+
+/// `--mesh` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MeshArg {
+    /// The mesh of the nodes and segments, solved once.
+    Fixed,
+    /// Refined until the ODE error estimate meets --mesh-tol (planner::plan, refine.rs).
+    Adaptive,
+}
+
+impl From<MeshArg> for MeshKind {
+    fn from(m: MeshArg) -> Self {
+        match m {
+            MeshArg::Fixed => MeshKind::Fixed,
+            MeshArg::Adaptive => MeshKind::Adaptive,
+        }
+    }
+}
+
+/// `--mesh` and `--mesh-tol`, shared by `plan` and `run`.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct MeshArgs {
+    /// Fixed mesh, or adaptive refinement of the plan until its ODE error estimate meets
+    /// --mesh-tol (default: the scenario's `planner.mesh`, fixed unless it says otherwise).
+    #[arg(long, value_enum)]
+    pub mesh: Option<MeshArg>,
+
+    /// Adaptive mesh: the largest relative ODE error per segment to refine to, in (0, 0.1]
+    /// (default: the scenario's `planner.mesh_tol`, 1e-6).
+    #[arg(long, value_name = "TOL", value_parser = mesh_tol, allow_hyphen_values = true)]
+    pub mesh_tol: Option<f64>,
+}
+
+/// Parses `--mesh-tol`: a number in (0, 0.1].
+fn mesh_tol(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
+    if v > 0.0 && v <= 0.1 {
+        Ok(v)
+    } else {
+        Err(format!("must be in (0, 0.1], got {s}"))
     }
 }
 

@@ -130,10 +130,13 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
         ),
     )?;
     // a checked scenario's segments are in 1..=nodes/2
-    let mesh = match planner::gpm::Mesh::for_nodes(sc.nodes, sc.planner.segments) {
+    let mut mesh = match planner::gpm::Mesh::for_nodes(sc.nodes, sc.planner.segments) {
         Ok(m) => m.describe(),
         Err(e) => e.to_string(),
     };
+    if sc.planner.mesh == model::MeshKind::Adaptive {
+        mesh += &format!(", refined to an ODE error of {:e}", sc.planner.mesh_tol);
+    }
     row(out, "mesh", mesh)?;
     let p = &sc.planner;
     row(

@@ -8,7 +8,7 @@ use auv::report::{summary, trajectory};
 use auv::{output, pipeline, report, table};
 use planner::PlanOptions;
 
-use super::args::{self, FormulationArg, PortfolioArgs, SolverArg};
+use super::args::{self, FormulationArg, MeshArgs, PortfolioArgs, SolverArg};
 use crate::exit::{self, Status};
 
 /// Arguments of `auv plan`.
@@ -74,6 +74,9 @@ pub struct Args {
 
     #[command(flatten)]
     pub portfolio: PortfolioArgs,
+
+    #[command(flatten)]
+    pub mesh: MeshArgs,
 
     /// Write the initial guess at the transcription's nodes to this CSV (columns and rows
     /// as plan.csv: start, every LG point, goal) instead of planning: the point the solve
@@ -191,6 +194,8 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         intermediate_nodes: a.intermediate_nodes,
         formulation: a.formulation.map(Into::into),
         solver: a.solver.map(Into::into),
+        mesh_kind: a.mesh.mesh.map(Into::into),
+        mesh_tol: a.mesh.mesh_tol,
         ..Default::default()
     };
     if let Some(file) = &a.guess_out {

@@ -14,7 +14,7 @@ use auv::table;
 use model::Scenario;
 use planner::PlanOptions;
 
-use super::args::{self, PortfolioArgs, SolverArg};
+use super::args::{self, MeshArgs, PortfolioArgs, SolverArg};
 use crate::exit::{self, Status};
 
 /// Arguments of `auv run`.
@@ -48,6 +48,9 @@ pub struct Args {
 
     #[command(flatten)]
     pub portfolio: PortfolioArgs,
+
+    #[command(flatten)]
+    pub mesh: MeshArgs,
 
     /// Output directory [default: reports/run].
     #[arg(long, value_name = "DIR", default_value = "reports/run")]
@@ -153,6 +156,8 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             objective: Some(objective.clone()),
             guess: guess.clone(),
             solver: a.solver.map(Into::into),
+            mesh_kind: a.mesh.mesh.map(Into::into),
+            mesh_tol: a.mesh.mesh_tol,
             ..Default::default()
         };
         let po = a.portfolio.options(sc);

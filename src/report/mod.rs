@@ -111,7 +111,7 @@ pub fn plan_text(plan: &Plan) -> String {
         ),
         None => plan.status.as_str().to_string(),
     };
-    let rows: [(&str, String); 12] = [
+    let mut rows: Vec<(&str, String)> = vec![
         ("status", status),
         ("iterations", plan.iterations.to_string()),
         ("warm start", warm_start),
@@ -131,6 +131,9 @@ pub fn plan_text(plan: &Plan) -> String {
         ("max violation", format!("{:.3e}", plan.max_violation)),
         ("max ODE error", format!("{:.3e}", plan.max_ode_error)),
     ];
+    if let Some(r) = &plan.refinement {
+        rows.push(("mesh", mesh_text(r)));
+    }
     let _ = writeln!(
         s,
         "{} / {}: guess {}, formulation {}, solver {}, {} nodes in {} segment{}",
@@ -147,6 +150,26 @@ pub fn plan_text(plan: &Plan) -> String {
         let _ = writeln!(s, "  {:<18}{value}", format!("{label}:"));
     }
     s
+}
+
+/// An adaptive mesh's refinement in a line: the re-solves, the meshes' sizes and estimates,
+/// and how it ended.
+fn mesh_text(r: &planner::Refinement) -> String {
+    let steps: Vec<String> = r
+        .rounds
+        .iter()
+        .map(|m| format!("{}/{} {:.1e}", m.nodes, m.segments, m.max_ode_error))
+        .collect();
+    let end = match r.end {
+        planner::RefinementEnd::Met => format!("tolerance {:.0e} met", r.tol),
+        other => format!("tolerance {:.0e} not met: {}", r.tol, other.as_str()),
+    };
+    format!(
+        "adaptive, {} re-solve{} (points/segments error: {}); {end}",
+        r.resolves(),
+        if r.resolves() == 1 { "" } else { "s" },
+        steps.join(" -> ")
+    )
 }
 
 /// The portfolio's starts for people: a line on the whole, then one per start (none for a

@@ -166,7 +166,7 @@ fn portfolio_columns<'a>() -> [Column<SummaryRow<'a>>; 3] {
 }
 
 /// The plan's outcome: status, work, tf, J, energy, clearances, violation.
-fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 11] {
+fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 12] {
     [
         Column {
             name: "status",
@@ -238,6 +238,18 @@ fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 11] {
             doc: "largest relative ODE residual of the continuous solution over the segments \
                   (GPOPS-II's error estimate)",
             cell: |r| cell(r.plan.max_ode_error),
+        },
+        Column {
+            name: "mesh_rounds",
+            unit: "",
+            doc: "adaptive mesh (`planner.mesh`, `--mesh`): re-solves on refined meshes; 0 for                   a fixed mesh (`nodes` and `segments` are the final mesh's)",
+            cell: |r| {
+                r.plan
+                    .refinement
+                    .as_ref()
+                    .map_or(0, planner::Refinement::resolves)
+                    .to_string()
+            },
         },
     ]
 }

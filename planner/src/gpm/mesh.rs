@@ -10,6 +10,10 @@
 //! exactly, and every time below is computed as the equal-segment formulas always were;
 //! unequal segments (sizes differing by one) let any N be cut into segments of about ten
 //! points instead of one dense polynomial when N is prime.
+//!
+//! A mesh of adaptive refinement ([`Mesh::with_breaks`]) gives every segment its own width
+//! instead: segment k spans [tf b_k, tf b_{k+1}] for breaks 0 = b_0 < … < b_K = 1, whatever
+//! its point count, so α_k = b_{k+1} − b_k and s_k = b_k / α_k.
 
 use crate::error::PlannerError;
 
@@ -38,14 +42,17 @@ pub fn auto_segments(nodes: usize) -> usize {
     (nodes / auto_segment_points(nodes)).max(1)
 }
 
-/// A mesh: the LG-point count of every segment.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// A mesh: the LG-point count of every segment, and its width.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
     points: Vec<usize>,
     /// c_k for k = 0..=K (c_K = N).
     first: Vec<usize>,
-    /// Every segment has the same number of points.
+    /// Every segment has the same number of points and the same width.
     uniform: bool,
+    /// Breaks b_0 = 0 < … < b_K = 1 (fractions of [0, tf]) when the widths are not the
+    /// point shares ([`Mesh::with_breaks`]).
+    breaks: Option<Vec<f64>>,
 }
 
 impl Mesh {
@@ -75,7 +82,56 @@ impl Mesh {
             points,
             first,
             uniform,
+            breaks: None,
         })
+    }
+
+    /// The mesh with these per-segment point counts and segment k spanning the fraction
+    /// [b_k, b_{k+1}] of [0, tf] (`breaks` has K + 1 entries from 0 to 1, increasing).
+    ///
+    /// # Errors
+    /// [`PlannerError::InvalidInput`] as [`Self::new`], or for breaks that are not K + 1
+    /// finite increasing numbers from exactly 0 to exactly 1.
+    pub fn with_breaks(points: Vec<usize>, breaks: Vec<f64>) -> Result<Self, PlannerError> {
+        let mut m = Self::new(points)?;
+        // exactly 0 and 1: the first segment starts at t = 0 and the last ends at tf
+        #[allow(clippy::float_cmp)]
+        let ends =
+            breaks.len() == m.segments() + 1 && breaks[0] == 0.0 && breaks[m.segments()] == 1.0;
+        let ok = ends && breaks.windows(2).all(|w| w[0] < w[1] && w[1].is_finite());
+        if !ok {
+            return Err(PlannerError::invalid(
+                "mesh breaks",
+                format!(
+                    "need {} increasing fractions from 0 to 1, got {breaks:?}",
+                    m.segments() + 1
+                ),
+            ));
+        }
+        m.uniform = false;
+        m.breaks = Some(breaks);
+        Ok(m)
+    }
+
+    /// The breaks b_0 = 0 < … < b_K = 1 of the segments, as fractions of [0, tf].
+    pub fn breaks(&self) -> Vec<f64> {
+        match &self.breaks {
+            Some(b) => b.clone(),
+            None => {
+                let n = self.total() as f64;
+                let mut b: Vec<f64> = self.first.iter().map(|&c| c as f64 / n).collect();
+                if let Some(last) = b.last_mut() {
+                    *last = 1.0;
+                }
+                b
+            }
+        }
+    }
+
+    /// Whether the segment widths are set apart from the point counts
+    /// ([`Self::with_breaks`]).
+    pub fn has_breaks(&self) -> bool {
+        self.breaks.is_some()
     }
 
     /// `nodes` LG points cut into `segments` segments whose sizes differ by at most one (the
@@ -135,7 +191,8 @@ impl Mesh {
     }
 
     /// The mesh in words: "5 segments of 10 LG points", "7 segments: 3 of 11 and 4 of 10 LG
-    /// points" (sizes in decreasing order).
+    /// points" (sizes in decreasing order; ", widths refined" after it for a mesh with
+    /// breaks).
     pub fn describe(&self) -> String {
         let k = self.segments();
         if self.is_uniform() {
@@ -152,12 +209,19 @@ impl Mesh {
             .iter()
             .map(|&n| format!("{} of {n}", self.points.iter().filter(|&&m| m == n).count()))
             .collect();
-        format!("{k} segments: {} LG points", parts.join(" and "))
+        let widths = if self.has_breaks() {
+            ", widths refined"
+        } else {
+            ""
+        };
+        format!("{k} segments: {} LG points{widths}", parts.join(" and "))
     }
 
-    /// Segment k's share of [0, tf], α_k = n_k / N.
+    /// Segment k's share of [0, tf], α_k = n_k / N (b_{k+1} − b_k with breaks).
     pub fn alpha(&self, k: usize) -> f64 {
-        if self.is_uniform() {
+        if let Some(b) = &self.breaks {
+            b[k + 1] - b[k]
+        } else if self.is_uniform() {
             1.0 / self.segments() as f64
         } else {
             self.points[k] as f64 / self.total() as f64
@@ -166,7 +230,9 @@ impl Mesh {
 
     /// Start of segment k in units of its own length, s_k = c_k / n_k.
     fn start_units(&self, k: usize) -> f64 {
-        if self.is_uniform() {
+        if let Some(b) = &self.breaks {
+            b[k] / (b[k + 1] - b[k])
+        } else if self.is_uniform() {
             k as f64
         } else {
             self.first[k] as f64 / self.points[k] as f64
@@ -175,18 +241,32 @@ impl Mesh {
 
     /// Time at τ ∈ [−1, 1] of segment k for final time `tf_s`, s.
     pub fn time_s(&self, tf_s: f64, k: usize, tau: f64) -> f64 {
+        if let Some(b) = &self.breaks {
+            return tf_s * (b[k] + (b[k + 1] - b[k]) * 0.5 * (tau + 1.0));
+        }
         tf_s * self.alpha(k) * (self.start_units(k) + 0.5 * (tau + 1.0))
     }
 
     /// Segment boundaries t_0 = 0 < … < t_K = tf for final time `tf_s`, s.
     pub fn bounds_s(&self, tf_s: f64) -> Vec<f64> {
         let k = self.segments();
-        if self.is_uniform() {
+        if let Some(b) = &self.breaks {
+            b.iter().map(|&f| tf_s * f).collect()
+        } else if self.is_uniform() {
             (0..=k).map(|i| tf_s * i as f64 / k as f64).collect()
         } else {
             let n = self.total() as f64;
             self.first.iter().map(|&c| tf_s * c as f64 / n).collect()
         }
+    }
+
+    /// The segment holding time `t_s` of [0, tf] (as [`Self::segment_at`]) and the position
+    /// τ ∈ [−1, 1] of `t_s` in it, for final time `tf_s`.
+    pub fn locate(&self, t_s: f64, tf_s: f64) -> (usize, f64) {
+        let b = self.bounds_s(tf_s);
+        let k = self.segment_at(t_s, tf_s, &b);
+        let tau = 2.0 * (t_s - b[k]) / (b[k + 1] - b[k]) - 1.0;
+        (k, tau.clamp(-1.0, 1.0))
     }
 
     /// The segment holding time `t_s` of [0, tf] (the later one at a boundary; the last at

@@ -45,6 +45,26 @@ impl ContinuousSolution {
     pub fn new(v: &NodeValues) -> Self {
         let mesh = Mesh::new(v.seg_controls.iter().map(Vec::len).collect())
             .expect("node values of a transcription mesh");
+        Self::on_mesh(v, mesh)
+    }
+
+    /// Builds the continuous solution from node values on `mesh` (the mesh of the
+    /// transcription they come from, whose segment widths [`Self::new`] cannot know when it
+    /// has breaks, [`Mesh::with_breaks`]).
+    ///
+    /// # Panics
+    /// If `mesh` has other point counts than the values' segments (values that come from
+    /// the transcription of `mesh` never do).
+    pub fn on_mesh(v: &NodeValues, mesh: Mesh) -> Self {
+        assert!(
+            mesh.points().len() == v.seg_controls.len()
+                && mesh
+                    .points()
+                    .iter()
+                    .zip(&v.seg_controls)
+                    .all(|(&n, u)| n == u.len()),
+            "invariant: node values of this mesh"
+        );
         let mut bases: Vec<LgBasis> = Vec::with_capacity(mesh.segments());
         let mut lg_bary: Vec<Vec<f64>> = Vec::with_capacity(mesh.segments());
         for &n in mesh.points() {

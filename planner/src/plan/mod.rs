@@ -20,6 +20,11 @@
 //!    the time limit, or whose coarse stage cannot clear its path, is planned again from the
 //!    spline guess ([`Plan::fallback_from`]).
 //!
+//! 5. Refinement (`refine.rs`, `planner.mesh = "adaptive"`): a successful plan's mesh is
+//!    refined where its ODE error estimate exceeds `planner.mesh_tol` and the plan solved
+//!    again by steps 1 and 3 from the one before, until the estimate meets it
+//!    ([`Refinement`]).
+//!
 //! An earlier stage is itself planned by steps 1-3, on its own fewer points.
 //!
 //! Clearance is measured from the vehicle's reference point: the signed Euclidean distance
@@ -43,6 +48,7 @@
 //! `planner.time_limit_s` bounds the whole plan (every stage, round and fallback).
 
 mod clearance;
+mod refine;
 mod resolve;
 mod rounds;
 mod setup;
@@ -52,13 +58,17 @@ mod stages;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use model::{Formulation, Scenario, SolverKind, Trajectory};
+use model::{Formulation, MeshKind, Scenario, SolverKind, Trajectory};
 
 use crate::error::PlannerError;
-use crate::gpm::ContinuousSolution;
+use crate::gpm::{ContinuousSolution, Mesh, PathPoint};
 use crate::sqp::{IterRecord, SqpSettings, SqpStats, SqpStatus};
 
 pub use clearance::{PATH_POINT_EXTRA_M, PROOF_TOL_M, SAFE_TOL_M};
+pub(crate) use refine::refine_if_adaptive;
+pub use refine::{
+    MESH_ROUNDS_MAX, MeshRefiner, MeshRound, REFINE_POINTS, Refinement, RefinementEnd,
+};
 use resolve::plan_time_limit;
 pub(crate) use resolve::{guess_choice, spline_margin};
 pub use resolve::{ipm_settings_from, planning_thrust_bounds, sqp_settings_from};
@@ -130,6 +140,13 @@ pub struct PlanOptions {
     pub solver: Option<SolverKind>,
     /// SQP settings (default: from `[planner]`); read when the solver is the SQP.
     pub sqp: Option<SqpSettings>,
+    /// Fixed or adaptive mesh (default: `planner.mesh`).
+    pub mesh_kind: Option<MeshKind>,
+    /// Adaptive mesh: the ODE error the refinement aims at (default: `planner.mesh_tol`).
+    pub mesh_tol: Option<f64>,
+    /// An explicit mesh of the plan's own solve, in place of `nodes` and `segments` (a
+    /// refined mesh; earlier stages keep their own).
+    pub mesh: Option<Mesh>,
 }
 
 /// One solve of the safe-formulation loop.
@@ -164,6 +181,12 @@ pub enum WarmStart {
         /// LG points of the intermediate plan.
         nodes: usize,
     },
+    /// Adaptive mesh: the plan on the mesh before this one's refinement, of `nodes` LG
+    /// points.
+    Refinement {
+        /// LG points of the mesh before.
+        nodes: usize,
+    },
 }
 
 impl WarmStart {
@@ -173,6 +196,7 @@ impl WarmStart {
             WarmStart::None => "none",
             WarmStart::Coarse { .. } => "coarse",
             WarmStart::MeshSequence { .. } => "mesh_sequence",
+            WarmStart::Refinement { .. } => "refinement",
         }
     }
 
@@ -180,7 +204,9 @@ impl WarmStart {
     pub fn nodes(self) -> Option<usize> {
         match self {
             WarmStart::None => None,
-            WarmStart::Coarse { nodes } | WarmStart::MeshSequence { nodes } => Some(nodes),
+            WarmStart::Coarse { nodes }
+            | WarmStart::MeshSequence { nodes }
+            | WarmStart::Refinement { nodes } => Some(nodes),
         }
     }
 }
@@ -285,6 +311,10 @@ pub struct Plan {
     pub max_ode_error: f64,
     /// The same estimate per segment (empty when `max_ode_error` is NaN).
     pub segment_ode_errors: Vec<f64>,
+    /// Adaptive mesh: the refinement that led to this plan (`None` for a fixed mesh).
+    pub refinement: Option<Refinement>,
+    /// Safe formulation: the obstacle constraints between the LG points of the last round.
+    pub path_points: Vec<PathPoint>,
     /// Continuous solution.
     pub solution: ContinuousSolution,
     /// Statistics of the last solve.
@@ -339,7 +369,9 @@ fn node_rows(s: &ContinuousSolution) -> Trajectory {
 /// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
 /// settings. A solve that does not converge is **not** an error: check `status`.
 pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
-    plan_single(sc, opts, true)
+    let t_start = Instant::now();
+    let p = plan_single(sc, opts, true)?;
+    refine_if_adaptive(sc, opts, p, t_start)
 }
 
 /// [`plan()`], with the fallback from the linear guess to the spline guess (safe

@@ -147,7 +147,11 @@ pub(super) fn resolve<'a>(
             ),
         ));
     }
-    let mesh = Mesh::for_nodes(nodes, opts.segments.unwrap_or(sc.planner.segments))?;
+    let mesh = match &opts.mesh {
+        Some(m) => m.clone(),
+        None => Mesh::for_nodes(nodes, opts.segments.unwrap_or(sc.planner.segments))?,
+    };
+    let nodes = mesh.total();
     let mut settings = opts.sqp.clone().unwrap_or_else(|| sqp_settings_from(sc));
     // InertiaTest::Auto: without an energy term the thrust enters the Lagrangian linearly,
     // its reduced Hessian is singular along singular arcs, and the KKT inertia test's small

@@ -44,6 +44,43 @@ pub(super) fn plan_rounds(
             Start::From(g, warm_start, iterations) => (g, warm_start, iterations),
             Start::GiveUp(p) => return Ok(*p),
         };
+    rounds_from(
+        sc,
+        &r,
+        &RoundsStart {
+            g,
+            warm_start,
+            earlier_iterations,
+            path_points: Vec::new(),
+        },
+        safe_rounds,
+        deadline,
+        t_start,
+    )
+}
+
+/// What the rounds of a plan start from: the guess of the first round, what it is, the
+/// iterations spent before, and path points to impose from the first round on (a refined
+/// mesh keeps the constraints its plan needed between the nodes).
+pub(super) struct RoundsStart {
+    pub(super) g: Guess,
+    pub(super) warm_start: WarmStart,
+    pub(super) earlier_iterations: usize,
+    pub(super) path_points: Vec<PathPoint>,
+}
+
+/// The rounds of the plan `r` on its mesh from `start` (module docs), at most `safe_rounds`
+/// solves in the safe formulation, by `deadline`; `t_start` is when the plan began.
+pub(super) fn rounds_from(
+    sc: &Scenario,
+    r: &Resolved<'_>,
+    start: &RoundsStart,
+    safe_rounds: usize,
+    deadline: Instant,
+    t_start: Instant,
+) -> Result<Plan, PlannerError> {
+    let (g, warm_start, earlier_iterations) =
+        (&start.g, start.warm_start, start.earlier_iterations);
     let max_rounds = if r.formulation == Formulation::Safe {
         safe_rounds.max(1)
     } else {
@@ -51,12 +88,12 @@ pub(super) fn plan_rounds(
     };
     // every obstacle inflated by the clearance at the LG points; between them, constraints
     // at the path's dips of the rounds before (inflated a little more, PATH_POINT_EXTRA_M)
-    let mut path_points: Vec<PathPoint> = Vec::new();
+    let mut path_points: Vec<PathPoint> = start.path_points.clone();
     let mut rounds = Vec::new();
     let mut warm: Option<Warm> = None;
     let mut iterations = earlier_iterations;
     loop {
-        let round = solve_round(sc, &r, &g, &path_points, warm.as_mut(), deadline)?;
+        let round = solve_round(sc, r, g, &path_points, warm.as_mut(), deadline)?;
         iterations += round.res.stats.n_iter;
         rounds.push(SafeRound {
             path_points: path_points.len(),
@@ -91,7 +128,7 @@ pub(super) fn plan_rounds(
             check_finite(&plan)?;
             return Ok(plan);
         }
-        path_points.extend(new_path_points(&round.scan, &sc.obstacles, &r));
+        path_points.extend(new_path_points(&round.scan, &sc.obstacles, r));
         warm = Some(Warm {
             z: round.res.z,
             y_eq: round.res.y_eq,
@@ -150,7 +187,7 @@ fn solve_round(
         time_limit,
     )?;
     let values = tr.unpack(&res.z);
-    let sol = ContinuousSolution::new(&values)
+    let sol = ContinuousSolution::on_mesh(&values, tr.mesh().clone())
         .with_control_bounds(&tr.problem().u_lb, &tr.problem().u_ub);
     let scan = scan_path(&sol, &sc.obstacles, r.clearance);
     let proved_clear = proved_clear(&scan, r.clearance);
@@ -224,6 +261,8 @@ fn finish_plan(sc: &Scenario, round: Round, h: PlanHeader, rounds: Vec<SafeRound
         history: res.history,
         rounds,
         fallback_from: None,
+        refinement: None,
+        path_points: tr.path_points().to_vec(),
     }
 }
 

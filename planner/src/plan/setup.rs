@@ -116,7 +116,10 @@ pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajecto
     let r = resolve(sc, opts)?;
     let (tr, z0) = transcribe(sc, &r, &r.g, Vec::new(), None)?;
     // pack/unpack: the values exactly as the solver sees them (start and goal fixed)
-    Ok(node_rows(&ContinuousSolution::new(&tr.unpack(&z0))))
+    Ok(node_rows(&ContinuousSolution::on_mesh(
+        &tr.unpack(&z0),
+        tr.mesh().clone(),
+    )))
 }
 
 /// The dynamics every transcription of the scenario collocates: the vehicle's model with
