@@ -1,6 +1,7 @@
 //! Gauss pseudospectral transcription.
 
 pub mod accuracy;
+pub mod costate;
 pub mod diff_matrix;
 pub mod dynamics;
 pub mod mesh;
@@ -10,6 +11,7 @@ pub mod solution;
 pub mod transcription;
 
 pub use accuracy::{MeshError, mesh_error};
+pub use costate::Costates;
 pub use diff_matrix::LgBasis;
 pub use dynamics::{AuvDynamics, Dynamics};
 pub use mesh::Mesh;

@@ -196,10 +196,12 @@ pub struct GpmTranscription<D> {
     mesh: Mesh,
     /// Per segment, the LG basis of its n_k points.
     bases: Vec<LgBasis>,
-    x_scale: Vec<f64>,
+    /// Per state, the scale of its variable and of its collocation and quadrature rows.
+    pub(super) x_scale: Vec<f64>,
     u_scale: Vec<f64>,
     tf_scale: f64,
-    obj_scale: f64,
+    /// The objective's scale, 1/cost_ref (the NLP objective is J·obj_scale).
+    pub(super) obj_scale: f64,
     jx_rows: Vec<Vec<usize>>,
     ju_rows: Vec<Vec<usize>>,
     path_points: Vec<PathPoint>,
@@ -423,7 +425,7 @@ impl<D: Dynamics> GpmTranscription<D> {
     }
     /// Base index of LG point i (0-based; i = n_k is the end state) of segment k: the
     /// segments before it hold c_k LG points and k end states.
-    fn node(&self, k: usize, i: usize) -> usize {
+    pub(super) fn node(&self, k: usize, i: usize) -> usize {
         (self.mesh.first(k) + i) * self.nxu() + k * self.nx()
     }
     /// Base index of the start state of segment k, if it is a variable.
@@ -442,7 +444,7 @@ impl<D: Dynamics> GpmTranscription<D> {
             Some(self.node(k, self.points(k)))
         }
     }
-    fn alpha(&self, k: usize) -> f64 {
+    pub(super) fn alpha(&self, k: usize) -> f64 {
         self.mesh.alpha(k)
     }
     fn tf(&self, z: &[f64]) -> f64 {
@@ -451,12 +453,12 @@ impl<D: Dynamics> GpmTranscription<D> {
             None => self.tf_scale,
         }
     }
-    fn state_at(&self, z: &[f64], base: usize, out: &mut [f64]) {
+    pub(super) fn state_at(&self, z: &[f64], base: usize, out: &mut [f64]) {
         for s in 0..self.nx() {
             out[s] = z[base + s] * self.x_scale[s];
         }
     }
-    fn control_at(&self, z: &[f64], base: usize, out: &mut [f64]) {
+    pub(super) fn control_at(&self, z: &[f64], base: usize, out: &mut [f64]) {
         let nx = self.nx();
         for c in 0..self.nu() {
             out[c] = z[base + nx + c] * self.u_scale[c];
@@ -637,10 +639,11 @@ impl<D: Dynamics> GpmTranscription<D> {
 
     /// Collocation row of state s at LG point i of segment k (the segments before it have
     /// c_k collocation and k quadrature row blocks).
-    fn row_col(&self, k: usize, i: usize, s: usize) -> usize {
+    pub(super) fn row_col(&self, k: usize, i: usize, s: usize) -> usize {
         (self.mesh.first(k) + k + i) * self.nx() + s
     }
-    fn row_quad(&self, k: usize, s: usize) -> usize {
+    /// Quadrature row of state s of segment k.
+    pub(super) fn row_quad(&self, k: usize, s: usize) -> usize {
         self.row_col(k, self.points(k), s)
     }
     fn row_obs(&self, k: usize, i: usize, o: usize) -> usize {
