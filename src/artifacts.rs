@@ -3,17 +3,19 @@
 //! ```text
 //! <dir>/plan.csv              node values               (report::trajectory::COLUMNS)
 //! <dir>/plan_dense.csv        Plan::dense(1000)         (same columns)
+//! <dir>/costates.csv          costates, H, σ at the LG points (report::costates::columns)
 //! <dir>/track_open-loop.csv   tracked run, open loop    (report::track::COLUMNS)
 //! <dir>/track_pd.csv          tracked run, PD           (report::track::COLUMNS)
 //! <dir>/trajectory.{png,svg}  plane with obstacles, hull outlines, planned and tracked paths
 //! <dir>/thrust.{png,svg}      planned and PD-applied thrust against time
 //! <dir>/velocity.{png,svg}    planned and PD-tracked u, v, r against time
+//! <dir>/costates.{png,svg}    H (with −w1), λx, λy at the LG points
 //! <dir>/starts.csv            the portfolio's starts    (report::starts::columns)
 //! <dir>/starts.{png,svg}      every start's planned path, the winner highlighted
 //! ```
 //!
-//! A plan that did not converge gets `plan.csv`, `plan_dense.csv` and the figures of the
-//! plan only (it is not tracked).
+//! A plan that did not converge gets `plan.csv`, `plan_dense.csv`, `costates.csv` and the
+//! figures of the plan only (it is not tracked).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -63,9 +65,11 @@ pub fn write_case(
     let nodes = trajectory::csv(&case.plan.node_trajectory()).context("formatting plan.csv")?;
     let dense = trajectory::csv(&case.plan.dense(pipeline::DENSE_CSV_SAMPLES))
         .context("formatting plan_dense.csv")?;
+    let costates = report::costates::csv(&case.plan).context("formatting costates.csv")?;
     let mut written = vec![
         write(&dir.join("plan.csv"), &nodes)?,
         write(&dir.join("plan_dense.csv"), &dense)?,
+        write(&dir.join("costates.csv"), &costates)?,
     ];
     for run in &case.tracks {
         let buf = track::csv(&run.samples).context("formatting a tracked run")?;

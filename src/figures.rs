@@ -2,8 +2,9 @@
 //!
 //! Per case ([`case_figures`]): `trajectory` (obstacles, hull outlines along the plan, the
 //! planned path and both tracked paths), `thrust` (planned and PD-applied Tu, Tv, Tr with
-//! the bounds) and `velocity` (planned and PD-tracked u, v, r). Tracked runs are thinned to
-//! at most [`MAX_TRACK_SAMPLES`] samples for drawing.
+//! the bounds), `velocity` (planned and PD-tracked u, v, r) and `costates` (the Hamiltonian
+//! with −w1, λx and λy at the LG points; not drawn for a plan without costates). Tracked
+//! runs are thinned to at most [`MAX_TRACK_SAMPLES`] samples for drawing.
 
 use std::path::{Path, PathBuf};
 
@@ -24,7 +25,7 @@ pub fn hull_every_s(tf_s: f64) -> f64 {
 }
 
 /// The per-case file stems, without extension.
-pub const CASE_FIGURES: [&str; 3] = ["trajectory", "thrust", "velocity"];
+pub const CASE_FIGURES: [&str; 4] = ["trajectory", "thrust", "velocity", "costates"];
 
 /// Draws the figures of one case into `dir`; returns the files written.
 ///
@@ -95,6 +96,20 @@ pub fn case_figures(
         plots::velocity_figure(&dir.join("velocity"), &format!("{title}: velocities"), &ts)
             .context("drawing the velocity figure")?,
     );
+    if let Some(c) = &case.plan.costates {
+        let xy: Vec<[f64; 2]> = c.node_lambda.iter().map(|l| [l[0], l[1]]).collect();
+        written.extend(
+            plots::costate_figure(
+                &dir.join("costates"),
+                &format!("{title}: Hamiltonian and costates"),
+                &case.plan.solution.node_t_s,
+                &c.hamiltonian,
+                &xy,
+                case.plan.weights.0,
+            )
+            .context("drawing the costate figure")?,
+        );
+    }
     Ok(written)
 }
 

@@ -5,7 +5,7 @@
 //! committed file differs from [`markdown`], and `UPDATE_OUTPUTS=1 cargo test --test e2e
 //! outputs` rewrites it.
 
-use crate::report::{certificates, starts, summary, track, trajectory};
+use crate::report::{certificates, costates, starts, summary, track, trajectory};
 use crate::table;
 use crate::{bench, pipeline};
 
@@ -43,6 +43,12 @@ pub fn files() -> Vec<OutputFile> {
                 pipeline::DENSE_CSV_SAMPLES
             ),
         },
+        file(
+            "`<case>/costates.csv`",
+            "plan, run, paper",
+            "the plan's costates, Hamiltonian, switching functions and minimum-principle gap \
+             at its LG points ([columns](#costatescsv))",
+        ),
         file(
             "`FILE.csv` of `--guess-out`",
             "plan",
@@ -89,6 +95,12 @@ pub fn files() -> Vec<OutputFile> {
             "`<case>/thrust.png`, `velocity.png` (and `.svg`)",
             "run, paper",
             "planned and PD-applied thrust, planned and PD-tracked u, v, r against time",
+        ),
+        file(
+            "`<case>/costates.png`, `.svg`",
+            "run, paper",
+            "the Hamiltonian (with −w1, its value at the optimum) and the costates λx, λy at \
+             the LG points against time",
         ),
         file(
             "`paper.md`",
@@ -156,7 +168,7 @@ struct CsvSection {
 }
 
 /// The CSV files' sections, in the order of [`files`].
-const CSV_SECTIONS: [CsvSection; 7] = [
+const CSV_SECTIONS: [CsvSection; 8] = [
     CsvSection {
         heading: "Trajectory files",
         text: "`plan.csv`, `plan_dense.csv` and the file of `auv plan --guess-out`: one row \
@@ -185,6 +197,16 @@ const CSV_SECTIONS: [CsvSection; 7] = [
                winner's plan (its `winner` column names it), or start 0's when no start \
                succeeded.",
         columns: || table::reference(&starts::columns()),
+    },
+    CsvSection {
+        heading: "costates.csv",
+        text: "One row per LG point of the plan, in time order: the costates mapped from \
+               the last solve's multipliers (`planner::gpm::Costates`), the Hamiltonian, the \
+               switching functions and the minimum-principle gap (docs/NUMERICS.md, \
+               \"Costates and the Hamiltonian\"). \"cost\" is the unit of J: seconds when w1 \
+               = 1 weighs tf. A plan without costates (a non-finite number on the way) has \
+               the header only; a number that is not finite is an empty cell.",
+        columns: || table::reference(&costates::columns()),
     },
     CsvSection {
         heading: "cases.csv",

@@ -7,6 +7,7 @@ mod adaptive;
 mod bench;
 mod campaign;
 mod cli;
+mod costates;
 mod fields;
 mod limits;
 mod noise;
@@ -151,7 +152,7 @@ pub const TRAJECTORY_HEADER: &str = "t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,tu_
 /// The exact header of `auv plan`'s summary.csv.
 pub const PLAN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,solver,nodes,segments,\
 warm_start,warm_start_nodes,starts,winner,portfolio_time_s,status,iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\
-min_clearance_path_m,max_violation,max_ode_error,mesh_rounds";
+min_clearance_path_m,max_violation,max_ode_error,hamiltonian_spread,min_principle_gap,mesh_rounds";
 
 /// The exact header of starts.csv.
 pub const STARTS_HEADER: &str = "start,label,guess_class,plan_class,status,rejected,iterations,\
@@ -160,7 +161,7 @@ solve_time_s,tf_s,cost,min_clearance_path_m,winner";
 /// The exact header of `auv run`'s and `auv paper`'s summary.csv.
 pub const RUN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,solver,nodes,segments,\
 warm_start,warm_start_nodes,starts,winner,portfolio_time_s,status,iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\
-min_clearance_path_m,max_violation,max_ode_error,mesh_rounds,tracker,terminal_pos_err_m,terminal_heading_err_rad,\
+min_clearance_path_m,max_violation,max_ode_error,hamiltonian_spread,min_principle_gap,mesh_rounds,tracker,terminal_pos_err_m,terminal_heading_err_rad,\
 rms_cross_track_m,max_cross_track_m,min_clearance_sim_m,collisions,energy_used";
 
 /// A help text with its wrapped lists joined: a line break after a comma, and the next

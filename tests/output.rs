@@ -213,7 +213,7 @@ fn a_killed_run_leaves_a_staging_directory_that_the_next_run_removes() {
 }
 
 #[test]
-fn plan_replaces_its_three_files_as_one_directory() {
+fn plan_replaces_its_files_as_one_directory() {
     let dir = scratch_dir("out-plan");
     let scenario = quick_scenario(&dir);
     let s = path_str(&scenario);
@@ -232,6 +232,7 @@ fn plan_replaces_its_three_files_as_one_directory() {
         names(&out),
         [
             ".auv-output",
+            "costates.csv",
             "plan.csv",
             "plan_dense.csv",
             "starts.csv",
@@ -271,6 +272,7 @@ fn plan_replaces_its_three_files_as_one_directory() {
     assert_eq!(
         names(&out),
         [
+            "costates.csv",
             "notes.txt",
             "plan.csv",
             "plan_dense.csv",
@@ -292,6 +294,7 @@ fn plan_replaces_its_three_files_as_one_directory() {
         names(&out),
         [
             ".auv-output",
+            "costates.csv",
             "plan.csv",
             "plan_dense.csv",
             "starts.csv",

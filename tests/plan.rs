@@ -156,6 +156,7 @@ fn plan_writes_nodes_dense_and_summary_with_exact_headers() {
         names,
         [
             ".auv-output",
+            "costates.csv",
             "plan.csv",
             "plan_dense.csv",
             "starts.csv",

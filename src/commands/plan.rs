@@ -105,6 +105,8 @@ fn long_about() -> String {
     let trajectory = table::header(&trajectory::COLUMNS);
     const STARTS: &str = "  starts.csv      one row per start: ";
     let starts = table::name_list(&report::starts::columns(), STARTS.len(), 18, 80);
+    const COSTATES: &str = "  costates.csv    one row per LG point: ";
+    let costates = table::name_list(&report::costates::columns(), COSTATES.len(), 18, 80);
     format!(
         "Plan a trajectory for one scenario and objective.\n\n\
         By default the plan is the best of a multistart portfolio (--starts, the scenario's \
@@ -117,14 +119,16 @@ fn long_about() -> String {
         Prints each start's status and J (the winner marked *), then the plan's solver status, \
         iterations, solve time, final time tf, the cost J, the \
         thrust energy, the mean surge thrust Tu, the minimum clearance at the nodes and over \
-        the continuous path, and the largest constraint violation. Writes four files into \
-        the output directory:\n\n  \
+        the continuous path, the largest constraint violation, the ODE error estimate, the \
+        Hamiltonian's spread and the minimum-principle gap (and with --mesh adaptive the \
+        refinement's rounds). Writes five files into the output directory:\n\n  \
         plan.csv        node values (start, every Legendre-Gauss point, goal)\n  \
         plan_dense.csv  the continuous solution sampled at 1000 equally spaced times\n\
         {SUMMARY}{summary}\n\
-        {STARTS}{starts}\n\n\
+        {STARTS}{starts}\n\
+        {COSTATES}{costates}\n\n\
         The directory is written under a temporary name next to it and renamed into place \
-        (the four files are replaced as one), with a marker file .auv-output. An existing \
+        (the five files are replaced as one), with a marker file .auv-output. An existing \
         directory is replaced whole when it is empty or an earlier `auv plan` output (its \
         marker, or nothing but those files); an output of another auv command only with \
         --force; a directory auv did not write, or one containing the scenario file or the \
@@ -148,7 +152,13 @@ fn long_about() -> String {
 }
 
 /// The files `auv plan` writes.
-const PLAN_FILES: [&str; 4] = ["plan.csv", "plan_dense.csv", "summary.csv", "starts.csv"];
+const PLAN_FILES: [&str; 5] = [
+    "plan.csv",
+    "plan_dense.csv",
+    "summary.csv",
+    "starts.csv",
+    "costates.csv",
+];
 
 /// Runs `auv plan`.
 ///
@@ -226,12 +236,14 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         .context("formatting plan_dense.csv")?;
     let summary = report::summary::plan_csv(&plan, &portfolio).context("formatting summary.csv")?;
     let starts = report::starts::csv(&portfolio).context("formatting starts.csv")?;
+    let costates = report::costates::csv(&plan).context("formatting costates.csv")?;
     let staged = output::StagedDir::new(&out, rules)?;
     for (name, content) in [
         (PLAN_FILES[0], &nodes[..]),
         (PLAN_FILES[1], &dense[..]),
         (PLAN_FILES[2], &summary[..]),
         (PLAN_FILES[3], &starts[..]),
+        (PLAN_FILES[4], &costates[..]),
     ] {
         let path = staged.path().join(name);
         std::fs::write(&path, content)
@@ -243,7 +255,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     write!(stdout, "{}", report::plan_text(&plan)).context("writing to stdout")?;
     writeln!(
         stdout,
-        "  wrote             {}/{{plan.csv, plan_dense.csv, summary.csv, starts.csv}}",
+        "  wrote             {}/{{plan.csv, plan_dense.csv, summary.csv, starts.csv, costates.csv}}",
         out.display()
     )
     .context("writing to stdout")?;

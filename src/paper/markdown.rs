@@ -165,6 +165,49 @@ fn plans(runs: &[PaperRun]) -> String {
     w
 }
 
+/// Pontryagin's conditions for every case: the Hamiltonian from the costates the multipliers
+/// map to, its mean against −w1, its spread, the minimum-principle gap, and the ODE error of
+/// the continuous solution.
+fn optimality(runs: &[PaperRun]) -> String {
+    let mut w = String::new();
+    let _ = writeln!(w, "\n### Optimality and accuracy of each plan\n");
+    let _ = writeln!(
+        w,
+        "| case | formulation | mean H + w1 | H spread | minimum-principle gap | max ODE error |"
+    );
+    let _ = writeln!(w, "|---|---|---:|---:|---:|---:|");
+    for r in runs {
+        let p = &r.result.plan;
+        let mean = p
+            .costates
+            .as_ref()
+            .map_or(f64::NAN, |c| c.mean_hamiltonian + p.weights.0);
+        let _ = writeln!(
+            w,
+            "| {} | {} | {:.1e} | {:.2e} | {:.1e} | {:.1e} |",
+            r.case.label,
+            r.formulation.as_str(),
+            mean,
+            p.hamiltonian_spread(),
+            p.min_principle_gap(),
+            p.max_ode_error
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nThe costates come from the NLP's multipliers (the Gauss pseudospectral costate \
+         mapping). At an optimum of the continuous problem H is constant and equals −w1, and \
+         the thrust minimizes H within its bounds at every node (gap 0, relative to the scale \
+         of H). The mean is −w1 to the solver's tolerance whatever the mesh; H jumps where an \
+         obstacle constraint is active at a node, by the constraint's multiplier times the \
+         rate the path approaches the obstacle there, which is most of the spread \
+         (docs/NUMERICS.md, \"Costates and the Hamiltonian\"). The ODE error is the largest \
+         relative residual of the continuous solution per segment; `--mesh adaptive` refines \
+         it down to a tolerance."
+    );
+    w
+}
+
 /// The portfolio's plans beside the single starts of the same objective and formulation,
 /// and the price of safety (the best J in the safe formulation against the paper's).
 fn portfolio(runs: &[PaperRun], portfolios: &[PortfolioRun]) -> String {
@@ -483,6 +526,7 @@ pub fn markdown(
         intro(command),
         sources(),
         plans(runs),
+        optimality(runs),
         portfolio(runs, portfolios),
         guess_comparison(runs),
         means(runs),
@@ -524,6 +568,13 @@ mod tests {
             "![a caption](figures/x.png)".into(),
             "paper/s2-min-time-linear/".into(),
             format!("{:.4}", case.tracks[1].metrics.terminal().pos_err_m),
+            // the optimality check of every case
+            format!(
+                "| {:.2e} | {:.1e} | {:.1e} |",
+                p.hamiltonian_spread(),
+                p.min_principle_gap(),
+                p.max_ode_error
+            ),
         ] {
             assert!(md.contains(&needle), "paper.md lacks {needle:?}:\n{md}");
         }

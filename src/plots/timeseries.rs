@@ -1,4 +1,5 @@
-//! Three stacked panels against time: thrust (paper Figure 2) and velocities (Figure 3).
+//! Three stacked panels against time: thrust (paper Figure 2), velocities (Figure 3), and the
+//! Hamiltonian with the position costates.
 
 use std::path::{Path, PathBuf};
 
@@ -69,6 +70,53 @@ pub fn velocity_figure(
     time_figure(&out, title, series, panels)
 }
 
+/// Draws the Hamiltonian and the position costates of a plan against time in three stacked
+/// panels, H (with −w1, its value at the optimum, dashed), λx and λy, and writes
+/// `<stem>.png` and `<stem>.svg` (900 × 700 px). `t_s` are the LG points' times, `h` and
+/// `lambda_xy` the values there (docs/NUMERICS.md, "Costates and the Hamiltonian").
+///
+/// # Errors
+/// [`PlotError::InvalidInput`] for fewer than two points, lengths that differ, times that do
+/// not increase or a value that is not finite, or a `stem` that names no file;
+/// [`PlotError::Io`] / [`PlotError::Draw`] as for every figure.
+pub fn costate_figure(
+    stem: &Path,
+    title: &str,
+    t_s: &[f64],
+    h: &[f64],
+    lambda_xy: &[[f64; 2]],
+    w1: f64,
+) -> Result<[PathBuf; 2], PlotError> {
+    let out = OutputPaths::from_stem(stem)?;
+    check_finite(&out, "w1", &[w1])?;
+    if h.len() != t_s.len() || lambda_xy.len() != t_s.len() {
+        return Err(out.invalid("h", "one value per time is needed"));
+    }
+    // the values ride in a trajectory's state slots, so the panels read them as the other
+    // figures read theirs
+    let traj = Trajectory {
+        t_s: t_s.to_vec(),
+        states: h
+            .iter()
+            .zip(lambda_xy)
+            .map(|(&h, l)| [h, l[0], l[1], 0.0, 0.0, 0.0])
+            .collect(),
+        controls: vec![[0.0; 3]; t_s.len()],
+    };
+    let series = [Series {
+        label: "at the LG points",
+        traj: &traj,
+    }];
+    let panels = [
+        Panel::new("H (cost/s)", |tr, k| tr.states[k][0])
+            .with_bounds(-w1, -w1)
+            .with_bounds_label("-w1"),
+        Panel::new("λx (cost/m)", |tr, k| tr.states[k][1]),
+        Panel::new("λy (cost/m)", |tr, k| tr.states[k][2]),
+    ];
+    time_figure(&out, title, &series, panels)
+}
+
 /// One panel: what it shows and how to read it from a trajectory sample.
 struct Panel {
     /// Axis description with unit.
@@ -77,6 +125,8 @@ struct Panel {
     value: fn(&Trajectory, usize) -> f64,
     /// Lower and upper bound lines, if any.
     bounds: Option<[f64; 2]>,
+    /// The legend's name of the bound lines.
+    bounds_label: &'static str,
     /// Value range drawn (filled in by [`time_figure`]).
     y: [f64; 2],
 }
@@ -87,12 +137,18 @@ impl Panel {
             y_desc,
             value,
             bounds: None,
+            bounds_label: "bounds",
             y: [0.0, 1.0],
         }
     }
 
     fn with_bounds(mut self, lo: f64, hi: f64) -> Self {
         self.bounds = Some([lo, hi]);
+        self
+    }
+
+    fn with_bounds_label(mut self, label: &'static str) -> Self {
+        self.bounds_label = label;
         self
     }
 
@@ -193,7 +249,7 @@ impl Figure for TimeFigure<'_> {
                         bound_style,
                     ))?;
                     if i == 0 && j == 0 {
-                        anno.label("bounds").legend(move |(x, y)| {
+                        anno.label(panel.bounds_label).legend(move |(x, y)| {
                             EmptyElement::at((x, y))
                                 + PathElement::new(vec![(0, 0), (7, 0)], bound_style)
                                 + PathElement::new(vec![(11, 0), (18, 0)], bound_style)

@@ -4,6 +4,7 @@
 //! - [`trajectory`] — `plan.csv`, `plan_dense.csv` and `auv plan --guess-out`;
 //! - [`summary`] — `summary.csv` of `auv plan`, `auv run` and `auv paper`;
 //! - [`certificates`] — `certificates.csv`;
+//! - [`costates`] — `costates.csv`, the plan's costates and Hamiltonian at its LG points;
 //! - [`starts`] — `starts.csv`, the starts of a multistart portfolio;
 //! - [`track`] — `track_open-loop.csv` and `track_pd.csv`.
 //!
@@ -12,6 +13,7 @@
 //! scenario without obstacles, the tracker metrics of a plan that was not tracked.
 
 pub mod certificates;
+pub mod costates;
 pub mod starts;
 pub mod summary;
 pub mod track;
@@ -131,6 +133,18 @@ pub fn plan_text(plan: &Plan) -> String {
         ("max violation", format!("{:.3e}", plan.max_violation)),
         ("max ODE error", format!("{:.3e}", plan.max_ode_error)),
     ];
+    if let Some(c) = &plan.costates {
+        rows.push((
+            "Hamiltonian",
+            format!(
+                "mean {:.6} (-w1 = {}), spread {:.2e}, minimum-principle gap {:.2e}",
+                c.mean_hamiltonian,
+                -plan.weights.0,
+                c.hamiltonian_spread(),
+                c.max_min_principle_gap()
+            ),
+        ));
+    }
     if let Some(r) = &plan.refinement {
         rows.push(("mesh", mesh_text(r)));
     }

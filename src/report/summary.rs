@@ -166,7 +166,7 @@ fn portfolio_columns<'a>() -> [Column<SummaryRow<'a>>; 3] {
 }
 
 /// The plan's outcome: status, work, tf, J, energy, clearances, violation.
-fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 12] {
+fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 14] {
     [
         Column {
             name: "status",
@@ -238,6 +238,21 @@ fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 12] {
             doc: "largest relative ODE residual of the continuous solution over the segments \
                   (GPOPS-II's error estimate)",
             cell: |r| cell(r.plan.max_ode_error),
+        },
+        Column {
+            name: "hamiltonian_spread",
+            unit: "",
+            doc: "(max H − min H) / |mean H| of the Hamiltonian over the LG points, from the \
+                  costates the multipliers give (constant for the continuous optimum; it \
+                  jumps where an obstacle constraint is active at a node, docs/NUMERICS.md)",
+            cell: |r| cell(r.plan.hamiltonian_spread()),
+        },
+        Column {
+            name: "min_principle_gap",
+            unit: "",
+            doc: "the largest H(u) − min over the thrust box of H, relative to the scale of H: \
+                  0 when the thrust minimizes the Hamiltonian at every LG point",
+            cell: |r| cell(r.plan.min_principle_gap()),
         },
         Column {
             name: "mesh_rounds",

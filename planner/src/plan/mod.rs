@@ -61,7 +61,7 @@ use std::time::Instant;
 use model::{Formulation, MeshKind, Scenario, SolverKind, Trajectory};
 
 use crate::error::PlannerError;
-use crate::gpm::{ContinuousSolution, Mesh, PathPoint};
+use crate::gpm::{ContinuousSolution, Costates, Mesh, PathPoint};
 use crate::sqp::{IterRecord, SqpSettings, SqpStats, SqpStatus};
 
 pub use clearance::{PATH_POINT_EXTRA_M, PROOF_TOL_M, SAFE_TOL_M};
@@ -311,6 +311,10 @@ pub struct Plan {
     pub max_ode_error: f64,
     /// The same estimate per segment (empty when `max_ode_error` is NaN).
     pub segment_ode_errors: Vec<f64>,
+    /// Costates, Hamiltonian and minimum-principle gap at the LG points, from the last
+    /// solve's multipliers ([`GpmTranscription::costates`](crate::gpm::GpmTranscription::costates));
+    /// `None` when a number on the way is not finite.
+    pub costates: Option<Costates>,
     /// Adaptive mesh: the refinement that led to this plan (`None` for a fixed mesh).
     pub refinement: Option<Refinement>,
     /// Safe formulation: the obstacle constraints between the LG points of the last round.
@@ -330,6 +334,22 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// (max H − min H) / |mean H| over the LG points ([`Costates::hamiltonian_spread`]);
+    /// NaN without costates.
+    pub fn hamiltonian_spread(&self) -> f64 {
+        self.costates
+            .as_ref()
+            .map_or(f64::NAN, Costates::hamiltonian_spread)
+    }
+
+    /// The largest minimum-principle gap relative to the scale of H
+    /// ([`Costates::max_min_principle_gap`]); NaN without costates.
+    pub fn min_principle_gap(&self) -> f64 {
+        self.costates
+            .as_ref()
+            .map_or(f64::NAN, Costates::max_min_principle_gap)
+    }
+
     /// The node values as a trajectory: t = 0 (start), every LG point, t = tf (goal). At the
     /// two ends the thrust of the nearest LG point is given.
     pub fn node_trajectory(&self) -> Trajectory {

@@ -226,6 +226,7 @@ fn finish_plan(sc: &Scenario, round: Round, h: PlanHeader, rounds: Vec<SafeRound
     let mean_tu_n = sol.node_u.iter().map(|u| u[0]).sum::<f64>() / sol.node_u.len() as f64;
     let r = h.vehicle_radius_m;
     let clear = Clearances::of(&scan, r);
+    let costates = tr.costates(&res.z, &res.y_eq);
     let (max_ode_error, segment_ode_errors) = match mesh_error(&sol, &tr.problem().dynamics) {
         Some(e) => (e.max, e.per_segment),
         None => (f64::NAN, Vec::new()),
@@ -261,6 +262,7 @@ fn finish_plan(sc: &Scenario, round: Round, h: PlanHeader, rounds: Vec<SafeRound
         history: res.history,
         rounds,
         fallback_from: None,
+        costates,
         refinement: None,
         path_points: tr.path_points().to_vec(),
     }
