@@ -48,6 +48,14 @@ fn adaptive_refinement_meets_1e_6_on_fewer_points_than_a_uniform_mesh() {
     );
     // the same J to the solver's tolerance
     assert!((a.cost - fixed.cost).abs() < 1e-3 * fixed.cost);
+    // and a flatter Hamiltonian: the splits at the obstacle contacts shrink its jumps
+    // (measured 1.7e-2 -> 6.3e-3)
+    println!(
+        "H spread: fixed {:.2e}, adaptive {:.2e}",
+        fixed.hamiltonian_spread(),
+        a.hamiltonian_spread()
+    );
+    assert!(a.hamiltonian_spread() < fixed.hamiltonian_spread() / 2.0);
     // uniform meshes of as many points, in segments of 10 and of about 20, stay above it
     for k in [a.nodes / 10, a.nodes / 20] {
         let u = joint(MeshKind::Fixed, Some(a.nodes), Some(k));

@@ -135,7 +135,8 @@ fn long_about() -> String {
         current directory, never.\n\n\
         warm_start names what the solve on the plan's own mesh started from: none (the \
         initial guess), coarse (the coarse single-segment solve on warm_start_nodes LG \
-        points) or mesh_sequence (the plan on warm_start_nodes points); iterations count \
+        points), mesh_sequence (the plan on warm_start_nodes points) or refinement \
+        (--mesh adaptive: the plan on the mesh before the last refinement); iterations count \
         every solve, the earlier stage's included.\n\n\
         The trajectory files have the columns {trajectory} (what the columns of every \
         file mean: docs/OUTPUTS.md). A plan that did not converge is still written, with its \

@@ -120,8 +120,8 @@ fn settings_columns<'a>() -> [Column<SummaryRow<'a>>; 9] {
             name: "warm_start",
             unit: "",
             doc: "what the solve on the plan's own mesh started from: `none` (the initial \
-                  guess), `coarse` (the coarse solve) or `mesh_sequence` (the plan on fewer \
-                  points)",
+                  guess), `coarse` (the coarse solve), `mesh_sequence` (the plan on fewer \
+                  points) or `refinement` (adaptive mesh: the plan on the mesh before)",
             cell: |r| r.plan.warm_start.as_str().to_string(),
         },
         Column {
