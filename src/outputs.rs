@@ -315,6 +315,7 @@ mod tests {
         docs.extend(summary::run_columns().iter().map(|c| c.doc));
         docs.extend(crate::campaign::rows::case_columns().iter().map(|c| c.doc));
         docs.extend(certificates::COLUMNS.iter().map(|c| c.doc));
+        docs.extend(costates::columns().iter().map(|c| c.doc));
         docs.extend(track::COLUMNS.iter().map(|c| c.doc));
         docs.extend(bench::csv::COLUMNS.iter().map(|c| c.doc));
         docs.extend(bench::markdown::TABLE.iter().map(|c| c.column.doc));

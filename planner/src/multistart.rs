@@ -401,12 +401,7 @@ fn refine_winner(
     let Some(p) = run.plan.take() else {
         return Ok(());
     };
-    let refined = refine_if_adaptive(
-        &sc_w,
-        &start_options(opts, &run.start),
-        p.clone(),
-        Instant::now(),
-    )?;
+    let refined = refine_if_adaptive(&sc_w, &start_options(opts, &run.start), p.clone())?;
     run.plan = Some(match (&refined.refinement, accept(&refined)) {
         (Some(_), Ok(())) | (None, _) => refined,
         (Some(r), Err(_)) => Plan {

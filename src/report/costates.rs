@@ -83,7 +83,7 @@ pub fn columns<'a>() -> [Column<CostateRow<'a>>; 12] {
         Column {
             name: "hamiltonian",
             unit: "cost/s",
-            doc: "H = w2 |T|² + λᵀ f(x, T); at the optimum constant, −w1 (jumps where an \
+            doc: "H = w2 T·T + λᵀ f(x, T); at the optimum constant, −w1 (jumps where an \
               obstacle constraint is active at the node)",
             cell: |r| num(r.hamiltonian),
         },

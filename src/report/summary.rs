@@ -242,7 +242,7 @@ fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 14] {
         Column {
             name: "hamiltonian_spread",
             unit: "",
-            doc: "(max H − min H) / |mean H| of the Hamiltonian over the LG points, from the \
+            doc: "(max H − min H) / abs(mean H) of the Hamiltonian over the LG points, from the \
                   costates the multipliers give (constant for the continuous optimum; it \
                   jumps where an obstacle constraint is active at a node, docs/NUMERICS.md)",
             cell: |r| cell(r.plan.hamiltonian_spread()),

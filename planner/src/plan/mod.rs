@@ -273,8 +273,9 @@ pub struct Plan {
     pub warm_start: WarmStart,
     /// Final status: the last solve's, or [`PlanStatus::Unsafe`].
     pub status: PlanStatus,
-    /// Solver iterations (SQP or interior-point), summed over every solve of the plan: the earlier stages (failed ones
-    /// included) and all rounds.
+    /// Solver iterations (SQP or interior-point), summed over every solve of the plan: the
+    /// earlier stages (failed ones included), all rounds and, with an adaptive mesh, every
+    /// re-solve of the refinement.
     pub iterations: usize,
     /// The part of `iterations` spent before the first round on the plan's mesh: the coarse
     /// solve or the intermediate plan, failed ones included (so it can be positive with
@@ -389,9 +390,8 @@ fn node_rows(s: &ContinuousSolution) -> Trajectory {
 /// [`PlannerError`] for unknown objectives, unreadable guess files, invalid overrides or
 /// settings. A solve that does not converge is **not** an error: check `status`.
 pub fn plan(sc: &Scenario, opts: &PlanOptions) -> Result<Plan, PlannerError> {
-    let t_start = Instant::now();
     let p = plan_single(sc, opts, true)?;
-    refine_if_adaptive(sc, opts, p, t_start)
+    refine_if_adaptive(sc, opts, p)
 }
 
 /// [`plan()`], with the fallback from the linear guess to the spline guess (safe

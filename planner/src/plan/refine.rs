@@ -22,7 +22,7 @@
 //! (the plan before is kept) or at the plan's time limit. The plan reports what happened
 //! ([`Refinement`]); only a successful solve is ever the plan.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use model::{MeshKind, Scenario};
 
@@ -137,7 +137,9 @@ impl Refinement {
 }
 
 /// The plan `p` of `opts` refined when the mesh is adaptive and `p` succeeded (module
-/// docs), by the plan's time limit counted from `t_start`; `p` itself otherwise.
+/// docs), in what is left of the plan's time limit after `p.solve_time_s`; `p` itself
+/// otherwise. The refined plan's `solve_time_s` and `iterations` include `p`'s and every
+/// re-solve's.
 ///
 /// # Errors
 /// [`PlannerError::InvalidInput`] for a tolerance outside (0, 0.1]; otherwise as the
@@ -146,7 +148,6 @@ pub(crate) fn refine_if_adaptive(
     sc: &Scenario,
     opts: &PlanOptions,
     p: Plan,
-    t_start: Instant,
 ) -> Result<Plan, PlannerError> {
     if opts.mesh_kind.unwrap_or(sc.planner.mesh) != MeshKind::Adaptive || !p.status.is_success() {
         return Ok(p);
@@ -158,7 +159,9 @@ pub(crate) fn refine_if_adaptive(
             format!("must be in (0, 0.1], got {tol}"),
         ));
     }
-    let deadline = t_start + plan_time_limit(sc, opts);
+    let t_start = Instant::now();
+    let spent = Duration::try_from_secs_f64(p.solve_time_s).unwrap_or(Duration::MAX);
+    let deadline = t_start + plan_time_limit(sc, opts).saturating_sub(spent);
     refine(sc, opts, p, tol, deadline, t_start)
 }
 
@@ -170,6 +173,7 @@ fn refine(
     deadline: Instant,
     t_start: Instant,
 ) -> Result<Plan, PlannerError> {
+    let spent_s = first.solve_time_s;
     let (u_lb, u_ub) = planning_thrust_bounds(sc, first.formulation);
     let mut refiner = MeshRefiner::new(tol, &u_lb, &u_ub);
     let mut rounds = vec![MeshRound::of(&first)];
@@ -228,7 +232,7 @@ fn refine(
     };
     plan.warm_start_iterations += iterations - plan.iterations;
     plan.iterations = iterations;
-    plan.solve_time_s = t_start.elapsed().as_secs_f64();
+    plan.solve_time_s = spent_s + t_start.elapsed().as_secs_f64();
     plan.refinement = Some(Refinement { tol, rounds, end });
     Ok(plan)
 }
