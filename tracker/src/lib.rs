@@ -37,6 +37,7 @@
 
 pub mod clearance;
 pub mod error;
+pub mod flight;
 pub mod metrics;
 pub mod noise;
 pub mod open_loop;
@@ -47,6 +48,7 @@ pub mod track;
 
 pub use clearance::{CircumradiusClearance, Clearance, NoObstacles};
 pub use error::TrackError;
+pub use flight::Flight;
 pub use metrics::{PathPolyline, TerminalError, TrackMetrics, planned_energy};
 pub use noise::SensorNoise;
 pub use open_loop::PlanReference;

@@ -44,6 +44,16 @@ impl<'a> PlanReference<'a> {
         Ok(Self { plan, hold })
     }
 
+    /// A reference over a plan already checked by [`Self::new`], with its `hold` pose.
+    pub(crate) fn trusted(plan: &'a Trajectory, hold: State) -> Self {
+        Self { plan, hold }
+    }
+
+    /// The reference after the plan's final time: its final pose, at rest.
+    pub fn hold(&self) -> State {
+        self.hold
+    }
+
     /// The plan.
     pub fn plan(&self) -> &'a Trajectory {
         self.plan

@@ -50,6 +50,50 @@ pub fn pd_demand(
     t
 }
 
+/// The integral part of a PID corrector: the time integral of the pose error, the position
+/// part in the world frame (so a world-fixed disturbance, a water current, keeps its
+/// integral as the vehicle turns), rotated into the body frame when it is applied:
+///
+/// ```text
+/// I_p = ∫ (p_ref − p) dt (world),  I_ψ = ∫ wrap(ψ_ref − ψ) dt
+/// T  += K_i ∘ ( R(−ψ)·I_p, I_ψ )
+/// ```
+///
+/// Anti-windup by conditional integration: the integral of the translation (of the yaw)
+/// does not grow over a step whose surge or sway (yaw) demand was clipped at a bound.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Integral {
+    /// ∫ (x_ref − x, y_ref − y) dt, m·s (world frame).
+    pub position_ms: [f64; 2],
+    /// ∫ wrap(ψ_ref − ψ) dt, rad·s.
+    pub heading_rads: f64,
+}
+
+impl Integral {
+    /// The thrust of the integral at `state` with gains `ki` (body frame).
+    pub fn demand(&self, ki: &[f64; 3], state: &State) -> Control {
+        let (s, c) = state[2].sin_cos();
+        let [ix, iy] = self.position_ms;
+        [
+            ki[0] * (c * ix + s * iy),
+            ki[1] * (-s * ix + c * iy),
+            ki[2] * self.heading_rads,
+        ]
+    }
+
+    /// Integrates the error of `state` against `reference` over `dt_s`, except where the
+    /// demand of the step was clipped (`saturated`).
+    pub fn integrate(&mut self, state: &State, reference: &State, dt_s: f64, saturated: [bool; 3]) {
+        if !(saturated[0] || saturated[1]) {
+            self.position_ms[0] += (reference[0] - state[0]) * dt_s;
+            self.position_ms[1] += (reference[1] - state[1]) * dt_s;
+        }
+        if !saturated[2] {
+            self.heading_rads += wrap_angle(reference[2] - state[2]) * dt_s;
+        }
+    }
+}
+
 /// Tolerance, relative to each channel's range `ub − lb`, for saturation: a demand counts as
 /// clipped when it lies beyond a bound by more than this (0.0127 N for −53..74 N), so a plan
 /// that sits on a bound up to the solver's tolerance is not flagged; a thrust within this of

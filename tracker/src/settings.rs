@@ -16,17 +16,26 @@ pub enum Mode {
     /// Planned thrust plus a PD correction on the body-frame pose and velocity error,
     /// saturated to the thrust bounds (see [`crate::pd`]).
     Pd,
+    /// PD tracking of a reference that a replanning loop (the `guidance` crate) replaces
+    /// from the measured state while the vehicle flies; [`crate::Flight`] steers it as
+    /// [`Mode::Pd`], [`crate::track()`] refuses it.
+    Replan,
 }
 
 impl Mode {
-    /// Both modes, open loop first.
+    /// The modes [`crate::track()`] flies, open loop first.
     pub const ALL: [Mode; 2] = [Mode::OpenLoop, Mode::Pd];
 
-    /// Name used on the command line, in file names and reports: `open-loop` or `pd`.
+    /// Every mode, the replanning loop last.
+    pub const WITH_REPLAN: [Mode; 3] = [Mode::OpenLoop, Mode::Pd, Mode::Replan];
+
+    /// Name used on the command line, in file names and reports: `open-loop`, `pd` or
+    /// `replan`.
     pub fn as_str(self) -> &'static str {
         match self {
             Mode::OpenLoop => "open-loop",
             Mode::Pd => "pd",
+            Mode::Replan => "replan",
         }
     }
 }
@@ -40,14 +49,17 @@ impl fmt::Display for Mode {
 impl FromStr for Mode {
     type Err = TrackError;
 
-    /// Parses `open-loop` (also `open_loop`, `openloop`) or `pd`.
+    /// Parses `open-loop` (also `open_loop`, `openloop`), `pd` or `replan`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "open-loop" | "open_loop" | "openloop" => Ok(Mode::OpenLoop),
             "pd" => Ok(Mode::Pd),
+            "replan" => Ok(Mode::Replan),
             _ => Err(TrackError::InvalidSettings {
                 field: "mode",
-                reason: format!("unknown tracker mode {s:?} (expected \"open-loop\" or \"pd\")"),
+                reason: format!(
+                    "unknown tracker mode {s:?} (expected \"open-loop\", \"pd\" or \"replan\")"
+                ),
             }),
         }
     }
@@ -61,6 +73,10 @@ impl FromStr for Mode {
 pub struct TrackSettings {
     /// PD gains (default [`TrackerSpec::default`]); unused in open loop.
     pub gains: TrackerSpec,
+    /// Integral gains (surge N/(m·s), sway N/(m·s), yaw N·m/(rad·s)) on the time integral
+    /// of the pose error (default 0: a pure PD corrector); see [`crate::pd::Integral`].
+    /// Unused in open loop.
+    pub ki: [f64; 3],
     /// Lower thrust bounds (Tu N, Tv N, Tr N·m) (default the paper's −53).
     pub thrust_lb: [f64; 3],
     /// Upper thrust bounds (Tu N, Tv N, Tr N·m) (default the paper's 74).
@@ -84,6 +100,7 @@ impl Default for TrackSettings {
     fn default() -> Self {
         Self {
             gains: TrackerSpec::default(),
+            ki: [0.0; 3],
             thrust_lb: [-53.0; 3],
             thrust_ub: [74.0; 3],
             settle_s: 0.0,
@@ -119,7 +136,11 @@ impl TrackSettings {
         let bad = |field: &'static str, reason: String| {
             Err(TrackError::InvalidSettings { field, reason })
         };
-        for (field, g) in [("gains.kp", &self.gains.kp), ("gains.kd", &self.gains.kd)] {
+        for (field, g) in [
+            ("gains.kp", &self.gains.kp),
+            ("gains.kd", &self.gains.kd),
+            ("ki", &self.ki),
+        ] {
             if let Some(v) = g.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
                 return bad(field, format!("gains must be finite and >= 0, got {v}"));
             }

@@ -4,10 +4,8 @@ use model::{Control, Plant, State, Trajectory};
 
 use crate::clearance::Clearance;
 use crate::error::TrackError;
-use crate::metrics::{PathPolyline, RunRecord, TrackMetrics, along_track_error_m};
-use crate::noise::Sensor;
-use crate::open_loop::{PlanReference, open_loop_demand};
-use crate::pd::{pd_demand, saturate};
+use crate::flight::Flight;
+use crate::metrics::TrackMetrics;
 use crate::settings::{Mode, TrackSettings};
 
 /// One recorded step of a run.
@@ -83,7 +81,8 @@ pub struct TrackResult {
 /// non-finite, non-increasing times) or [`TrackError::InvalidPlant`] before the run starts;
 /// [`TrackError::NonFinite`] for a non-finite plant state or clearance,
 /// [`TrackError::ClearanceLength`] for an inconsistent clearance callback and
-/// [`TrackError::Plant`] when a step fails. Poor tracking is not an error.
+/// [`TrackError::Plant`] when a step fails; [`TrackError::InvalidSettings`] for
+/// [`Mode::Replan`], which only the guidance loop flies. Poor tracking is not an error.
 ///
 /// # Example
 /// ```
@@ -118,111 +117,13 @@ pub fn track<P: Plant + ?Sized>(
     settings: &TrackSettings,
     clearance: &dyn Clearance,
 ) -> Result<TrackResult, TrackError> {
-    settings.validate()?;
-    let reference = PlanReference::new(plan)?;
-    let dt_s = plant.dt_s();
-    if !(dt_s.is_finite() && dt_s > 0.0) {
-        return Err(TrackError::InvalidPlant {
-            reason: format!("step length must be finite and > 0 s, got {dt_s}"),
-        });
-    }
-    let t_plant0 = plant.time_s();
-    if !t_plant0.is_finite() {
-        return Err(TrackError::InvalidPlant {
-            reason: format!("plant time must be finite, got {t_plant0}"),
-        });
-    }
-    let t0 = reference.t_start_s();
-    let horizon_s = reference.t_end_s() - t0 + settings.settle_s;
-    let steps_f = (horizon_s / dt_s - 1e-9).ceil().max(0.0);
-    if steps_f > settings.max_steps as f64 {
+    if mode == Mode::Replan {
         return Err(TrackError::InvalidSettings {
-            field: "max_steps",
-            reason: format!(
-                "the run needs {steps_f} steps of {dt_s} s for {horizon_s} s, more than max_steps = {}",
-                settings.max_steps
-            ),
+            field: "mode",
+            reason: "the replanning loop is flown by the guidance crate, not by track()".into(),
         });
     }
-    let n_steps = steps_f as usize;
-    let n_contacts0 = plant.contacts().len();
-    let path = PathPolyline::from_trajectory(plan);
-    let mut samples = Vec::with_capacity(n_steps + 1);
-    let mut n_obstacles = None;
-    // one noise stream per run, drawn from only when the corrector reads the state
-    let mut sensor = Sensor::new(&settings.noise);
-
-    for k in 0..=n_steps {
-        let t_plant = plant.time_s();
-        if !t_plant.is_finite() {
-            return Err(TrackError::NonFinite {
-                what: "plant time",
-                step: k,
-            });
-        }
-        let t_s = t0 + (t_plant - t_plant0);
-        let state = plant.state();
-        if state.iter().any(|v| !v.is_finite()) {
-            return Err(TrackError::NonFinite {
-                what: "plant state",
-                step: k,
-            });
-        }
-        let x_ref = reference.state(t_s);
-        let demand = match mode {
-            Mode::OpenLoop => open_loop_demand(&reference, t_s, dt_s),
-            Mode::Pd => pd_demand(
-                &settings.gains,
-                &sensor.measure(&state),
-                &x_ref,
-                &reference.feedforward(t_s, dt_s),
-            ),
-        };
-        let (thrust, saturated) = saturate(&demand, &settings.thrust_lb, &settings.thrust_ub);
-        let clearance_m = clearance.clearances_m(&state);
-        let expected = *n_obstacles.get_or_insert(clearance_m.len());
-        if clearance_m.len() != expected {
-            return Err(TrackError::ClearanceLength {
-                expected,
-                got: clearance_m.len(),
-                step: k,
-            });
-        }
-        if clearance_m.iter().any(|v| !v.is_finite()) {
-            return Err(TrackError::NonFinite {
-                what: "clearance",
-                step: k,
-            });
-        }
-        samples.push(TrackSample {
-            t_s,
-            state,
-            reference: x_ref,
-            thrust,
-            saturated,
-            cross_track_m: path.distance_m([state[0], state[1]]),
-            along_track_m: along_track_error_m(&state, &x_ref),
-            clearance_m,
-        });
-        if k < n_steps {
-            plant.set_thrust(thrust);
-            plant
-                .step()
-                .map_err(|source| TrackError::Plant { step: k, source })?;
-        }
-    }
-
-    let contacts = plant.contacts();
-    let contacts = contacts.get(n_contacts0..).unwrap_or(&[]);
-    let metrics = TrackMetrics::compute(RunRecord {
-        mode,
-        samples: &samples,
-        plan,
-        dt_s,
-        contacts,
-        settle: settings.settle_s > 0.0,
-        thrust_lb: settings.thrust_lb,
-        thrust_ub: settings.thrust_ub,
-    });
-    Ok(TrackResult { samples, metrics })
+    let mut flight = Flight::new(plant, plan, mode, settings, clearance)?;
+    flight.run_to_end()?;
+    Ok(flight.finish())
 }

@@ -197,3 +197,28 @@ fn bad_clearance_callbacks_are_rejected() {
         r.err()
     );
 }
+
+#[test]
+fn track_refuses_the_replanning_mode_and_negative_integral_gains() {
+    let mut plant = Rk4Plant::new(AuvModel::default(), [0.0; 6], 0.01);
+    let e = track(
+        &mut plant,
+        &good_plan(),
+        Mode::Replan,
+        &TrackSettings::default(),
+        &NoObstacles,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, TrackError::InvalidSettings { field: "mode", .. }),
+        "{e}"
+    );
+    let s = TrackSettings {
+        ki: [1.0, -1.0, 0.0],
+        ..TrackSettings::default()
+    };
+    assert!(matches!(
+        run(&good_plan(), &s),
+        Err(TrackError::InvalidSettings { field: "ki", .. })
+    ));
+}

@@ -5,6 +5,7 @@
 #![allow(clippy::unwrap_used)]
 
 mod errors;
+mod flight;
 mod gain_study;
 mod metrics;
 mod noise;
