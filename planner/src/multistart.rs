@@ -196,6 +196,7 @@ pub fn starts(sc: &Scenario, opts: &PlanOptions, count: usize) -> Result<Vec<Sta
             GuessChoice::Linear => ("linear".to_string(), None),
             GuessChoice::Spline => ("spline".to_string(), Some(class_string(&spline_class))),
             GuessChoice::File(p) => (p.display().to_string(), None),
+            GuessChoice::Trajectory(g) => (g.label.clone(), None),
             GuessChoice::Route { waypoints, label } => (
                 label.clone(),
                 Some(class_string(&rays.signature(waypoints))),

@@ -11,11 +11,13 @@ pub mod waypoints;
 
 use model::{AuvModel, Scenario, State, Trajectory};
 
+use crate::error::PlannerError;
+
 pub use self::csv::from_csv;
 use self::spline::NaturalSpline;
 
 /// An initial guess.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Guess {
     /// Guess trajectory (states and thrust over [0, tf]).
     pub trajectory: Trajectory,
@@ -23,6 +25,44 @@ pub struct Guess {
     pub tf_s: f64,
     /// What it is (`linear`, `spline`, or the file name).
     pub label: String,
+}
+
+impl Guess {
+    /// A guess from a trajectory over [0, tf] (tf its last time), labelled `label`.
+    pub fn from_trajectory(trajectory: Trajectory, label: &str) -> Self {
+        let tf_s = trajectory.t_end_s();
+        Self {
+            trajectory,
+            tf_s,
+            label: label.into(),
+        }
+    }
+
+    /// Checks that the guess can be sampled: a valid trajectory
+    /// ([`Trajectory::check`]) of at least two samples starting at t = 0, and a finite
+    /// tf > 0.
+    ///
+    /// # Errors
+    /// [`PlannerError::InvalidInput`] (`guess`) saying what is wrong.
+    pub fn check(&self) -> Result<(), PlannerError> {
+        let bad = |reason: String| Err(PlannerError::invalid("guess", reason));
+        if let Err(reason) = self.trajectory.check() {
+            return bad(format!("{}: {reason}", self.label));
+        }
+        if self.trajectory.len() < 2 || self.trajectory.t_start_s().abs() > 1e-9 {
+            return bad(format!(
+                "{}: needs at least two samples from t = 0 s",
+                self.label
+            ));
+        }
+        if !(self.tf_s.is_finite() && self.tf_s > 0.0) {
+            return bad(format!(
+                "{}: final time must be finite and > 0 s, got {}",
+                self.label, self.tf_s
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Linear guess (eq. 18): every state linear in time from start to goal, zero thrust,

@@ -62,6 +62,7 @@ use model::{Formulation, MeshKind, Scenario, SolverKind, Trajectory};
 
 use crate::error::PlannerError;
 use crate::gpm::{ContinuousSolution, Costates, Mesh, PathPoint};
+use crate::guess::Guess;
 use crate::sqp::{IterRecord, SqpSettings, SqpStats, SqpStatus};
 
 pub use clearance::{PATH_POINT_EXTRA_M, PROOF_TOL_M, SAFE_TOL_M};
@@ -95,6 +96,9 @@ pub enum GuessChoice {
         /// The label in reports (e.g. `route-3`).
         label: String,
     },
+    /// A guess given in memory (e.g. the previous plan shifted in time, when replanning
+    /// from a measured state); like a file, it gets no earlier stage.
+    Trajectory(Box<Guess>),
 }
 
 impl From<model::GuessKind> for GuessChoice {

@@ -177,6 +177,10 @@ pub(super) fn resolve<'a>(
         GuessChoice::Linear => guess::linear(sc),
         GuessChoice::Spline => guess::spline(sc, spline_margin(sc, formulation)),
         GuessChoice::File(p) => guess::from_csv(p)?,
+        GuessChoice::Trajectory(g) => {
+            g.check()?;
+            (**g).clone()
+        }
         GuessChoice::Route { waypoints, label } => guess::spline_along(sc, waypoints, label),
     };
     Ok(Resolved {

@@ -94,7 +94,7 @@ fn mesh_sequence_wanted(r: &Resolved<'_>, intermediate: usize) -> bool {
     r.w.1 > 0.0
         && intermediate >= 3
         && r.nodes >= 4 * intermediate
-        && !matches!(r.choice, GuessChoice::File(_))
+        && !matches!(r.choice, GuessChoice::File(_) | GuessChoice::Trajectory(_))
 }
 
 /// The intermediate plan of the mesh sequence: the plan on `intermediate` LG points on its
@@ -134,7 +134,10 @@ fn coarse_wanted(r: &Resolved<'_>, coarse: usize) -> bool {
 /// stage's LG points and the plan's.
 pub(crate) fn coarse_applies(w2: f64, choice: &GuessChoice, coarse: usize, nodes: usize) -> bool {
     let objective_wants = w2 > 0.0 || matches!(choice, GuessChoice::Linear);
-    coarse >= 3 && coarse < nodes && objective_wants && !matches!(choice, GuessChoice::File(_))
+    coarse >= 3
+        && coarse < nodes
+        && objective_wants
+        && !matches!(choice, GuessChoice::File(_) | GuessChoice::Trajectory(_))
 }
 
 /// The coarse plan: one segment of `coarse` LG points, its own safe rounds (a coarse path
