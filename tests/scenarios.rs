@@ -164,6 +164,26 @@ const INVALID: &[(&str, &str, &str)] = &[
         "expected 2 numbers (a along x, b along y), got 3",
     ),
     ("radii_zero", "obstacles[1].radii", "semi-axes must be > 0"),
+    (
+        "guidance_period_too_short",
+        "guidance.replan_period_s",
+        "must be a finite number from sim.dt_s = 0.01 s to 3600 s, got 0.001",
+    ),
+    (
+        "guidance_budget_zero",
+        "guidance.budget_s",
+        "must be a finite number > 0 and <= 600 s, got 0",
+    ),
+    (
+        "guidance_horizon_short",
+        "guidance.horizon_s",
+        "must be a finite number at least replan_period_s = 5 s",
+    ),
+    (
+        "guidance_unknown_key",
+        "guidance.period_s",
+        "unknown field `period_s`",
+    ),
     ("sim_step_too_large", "sim.dt_s", "must be in [1e-4, 0.1] s"),
     ("start_outside_bounds", "start[0]", "outside bounds.x"),
     (

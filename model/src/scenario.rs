@@ -10,6 +10,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::guidance::GuidanceSpec;
+
 use crate::error::ScenarioError;
 use crate::obstacle::Ellipse;
 use crate::params::VehicleParams;
@@ -567,6 +569,9 @@ pub struct Scenario {
     /// Tracker gains.
     #[serde(default, deserialize_with = "crate::de::table")]
     pub tracker: TrackerSpec,
+    /// Replanning loop settings (the `guidance` crate).
+    #[serde(default, deserialize_with = "crate::de::table")]
+    pub guidance: GuidanceSpec,
 }
 
 /// The paper's scenario, built in so that `auv paper` needs no file (identical to
@@ -792,6 +797,9 @@ impl Scenario {
         self.validate_lists()?;
         self.validate_hull_planner()?;
         self.validate_sim_tracker()?;
+        self.guidance
+            .validate(self.sim.dt_s)
+            .map_err(|(field, reason)| bad(field, reason))?;
         self.validate_endpoints()?;
         Ok(())
     }
