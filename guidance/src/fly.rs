@@ -1,0 +1,142 @@
+//! The replanning loop over a plant.
+
+use model::{GuidanceSpec, Plant, Trajectory};
+use tracker::{Clearance, Flight, Mode, TrackError, TrackResult, TrackSettings};
+
+use crate::replanner::{ReplanFailure, Replanner};
+
+/// One replan of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplanRecord {
+    /// Time of the fix on the plan's clock, s.
+    pub t_s: f64,
+    /// `ok` when the new trajectory is flown, else the [`ReplanFailure::status`].
+    pub status: String,
+    /// Why it failed (empty when it is flown).
+    pub reason: String,
+    /// Wall time of the replan, s.
+    pub solve_time_s: f64,
+    /// Solver iterations.
+    pub iterations: usize,
+    /// Duration of the replanned part, s (NaN when it failed).
+    pub tf_s: f64,
+    /// Final time of the reference in force after this replan, s.
+    pub t_end_s: f64,
+}
+
+impl ReplanRecord {
+    /// True when the replan's trajectory is flown.
+    pub fn accepted(&self) -> bool {
+        self.status == "ok"
+    }
+}
+
+/// A run of the replanning loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuidedRun {
+    /// The run, its metrics against the reference actually flown (mode
+    /// [`Mode::Replan`]).
+    pub track: TrackResult,
+    /// Every replan, in time order.
+    pub replans: Vec<ReplanRecord>,
+    /// The trajectories flown, on the plan's clock: the first plan, then every accepted
+    /// replan's.
+    pub trajectories: Vec<Trajectory>,
+}
+
+impl GuidedRun {
+    /// Replans that gave no flown trajectory.
+    pub fn failures(&self) -> usize {
+        self.replans.iter().filter(|r| !r.accepted()).count()
+    }
+}
+
+/// Flies `plan` on `plant` with the PD tracker, replanning every
+/// `spec.replan_period_s` from a fix ([`Flight::fix`]) while at least
+/// `spec.min_remaining_s` of the reference in force remains (see the [crate docs](crate)).
+/// The tracker is `settings` with the loop's integral gains `spec.ki`.
+///
+/// # Errors
+/// The tracker's ([`Flight::new`], [`Flight::step`]): bad settings or plan, a plant that
+/// fails or stops being finite. A failed replan is no error.
+pub fn fly<P: Plant + ?Sized>(
+    plant: &mut P,
+    plan: &Trajectory,
+    replanner: &mut dyn Replanner,
+    spec: &GuidanceSpec,
+    settings: &TrackSettings,
+    clearance: &dyn Clearance,
+) -> Result<GuidedRun, TrackError> {
+    let settings = TrackSettings {
+        ki: spec.ki,
+        ..*settings
+    };
+    let mut flight = Flight::new(plant, plan, Mode::Replan, &settings, clearance)?;
+    // replans on whole steps, counted, so the times do not drift with the clock's sums
+    let every = ((spec.replan_period_s / flight.dt_s()).round() as usize).max(1);
+    let mut replans = Vec::new();
+    let mut trajectories = vec![plan.clone()];
+    let mut step = 0usize;
+    while !flight.is_done() {
+        if step > 0 && step.is_multiple_of(every) {
+            let t_s = flight.time_s();
+            if flight.reference().t_end_s() - t_s >= spec.min_remaining_s {
+                let fix = flight.fix();
+                let outcome = replanner.replan(t_s, &fix, flight.reference());
+                let record = apply(&mut flight, t_s, outcome, &mut trajectories);
+                replans.push(record);
+            }
+        }
+        flight.step()?;
+        step += 1;
+    }
+    Ok(GuidedRun {
+        track: flight.finish(),
+        replans,
+        trajectories,
+    })
+}
+
+/// Hands a replan's trajectory to the flight; the record of what came of it.
+fn apply<P: Plant + ?Sized>(
+    flight: &mut Flight<'_, P>,
+    t_s: f64,
+    outcome: Result<crate::Replan, ReplanFailure>,
+    trajectories: &mut Vec<Trajectory>,
+) -> ReplanRecord {
+    let failed = |f: ReplanFailure, flight: &Flight<'_, P>| ReplanRecord {
+        t_s,
+        status: f.status,
+        reason: f.reason,
+        solve_time_s: f.solve_time_s,
+        iterations: f.iterations,
+        tf_s: f64::NAN,
+        t_end_s: flight.reference().t_end_s(),
+    };
+    match outcome {
+        Err(f) => failed(f, flight),
+        Ok(r) => match flight.replace_reference(r.trajectory.clone()) {
+            Ok(()) => {
+                trajectories.push(r.trajectory);
+                ReplanRecord {
+                    t_s,
+                    status: "ok".into(),
+                    reason: String::new(),
+                    solve_time_s: r.solve_time_s,
+                    iterations: r.iterations,
+                    tf_s: r.tf_s,
+                    t_end_s: flight.reference().t_end_s(),
+                }
+            }
+            Err(e) => failed(
+                ReplanFailure {
+                    status: "tracker".into(),
+                    reason: e.to_string(),
+                    solve_time_s: r.solve_time_s,
+                    iterations: r.iterations,
+                },
+                flight,
+            ),
+        },
+    }
+}

@@ -1,0 +1,28 @@
+//! Online replanning in the loop, above the planner and the tracker (which knows no
+//! planner).
+//!
+//! [`fly()`] flies a plan with the PD tracker ([`tracker::Flight`]) and, every
+//! `replan_period_s` of the plan's clock, hands a navigation fix (the measured state, with
+//! the sensor noise of the tracker settings) to a [`Replanner`], which plans the rest of the
+//! way from there. A new trajectory replaces the tracker's reference at once; a replan that
+//! fails, runs out of its budget or is refused by the caller's check never stops the
+//! vehicle: it flies on along the reference it has, and the failure is recorded
+//! ([`ReplanRecord`]).
+//!
+//! [`PlannerReplanner`] replans with the Gauss pseudospectral planner: the scenario's
+//! objective, formulation and bounds, from the fix to the goal (a shrinking horizon) or,
+//! with `guidance.horizon_s`, over a window that ends on the plan in force (whose tail is
+//! then the cost-to-go), warm-started from the plan in force shifted in time, under the
+//! wall-time budget `guidance.budget_s`.
+//!
+//! What is not modelled: the computation's latency (a replan is applied at the time of its
+//! fix, as if it took no time on the vehicle's clock; its wall time is recorded and compared
+//! with the period in docs/GUIDANCE.md); a disturbance estimate (the planner plans with its
+//! own model, in still water, and the PD corrector meets whatever differs).
+
+pub mod fly;
+pub mod replanner;
+pub mod window;
+
+pub use fly::{GuidedRun, ReplanRecord, fly};
+pub use replanner::{PlannerReplanner, Replan, ReplanFailure, Replanner};

@@ -1,0 +1,251 @@
+//! What plans the rest of the way from a fix: the [`Replanner`] interface and the
+//! planner's implementation of it.
+
+use std::path::Path;
+
+use model::{Formulation, GuidanceSpec, MeshKind, Scenario, State, Trajectory};
+use planner::guess::Guess;
+use planner::{GuessChoice, PlanOptions};
+
+use crate::window::{between, joined, shifted};
+
+/// A new reference from a replan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replan {
+    /// The trajectory on the plan's clock, from the fix's time to the goal.
+    pub trajectory: Trajectory,
+    /// Wall time of the replan, s.
+    pub solve_time_s: f64,
+    /// Solver iterations of the replan.
+    pub iterations: usize,
+    /// Duration of the replanned part (to the goal or to the window's end), s.
+    pub tf_s: f64,
+}
+
+/// A replan that gave no new reference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplanFailure {
+    /// What ended it, a word for reports: a planner status (`max_iter`, `time_limit`,
+    /// `unsafe`, ...), `invalid` (the sub-problem from the fix could not be posed),
+    /// `error` (the planner refused it), `refused` (the caller's check), `tracker` (the
+    /// tracker refused the trajectory).
+    pub status: String,
+    /// What happened, in words.
+    pub reason: String,
+    /// Wall time spent, s.
+    pub solve_time_s: f64,
+    /// Solver iterations spent.
+    pub iterations: usize,
+}
+
+impl ReplanFailure {
+    fn new(status: &str, reason: String) -> Self {
+        Self {
+            status: status.into(),
+            reason,
+            solve_time_s: 0.0,
+            iterations: 0,
+        }
+    }
+}
+
+/// Plans the rest of the way from a navigation fix.
+pub trait Replanner {
+    /// A new reference from `fix`, the measured state at `t_s` on the plan's clock, given
+    /// the reference in force `in_force` (which covers `t_s`).
+    ///
+    /// # Errors
+    /// A [`ReplanFailure`] when there is no new reference; the vehicle keeps `in_force`.
+    fn replan(
+        &mut self,
+        t_s: f64,
+        fix: &State,
+        in_force: &Trajectory,
+    ) -> Result<Replan, ReplanFailure>;
+}
+
+/// A check of a replanned trajectory before it is flown (e.g. the simulation's
+/// certifier): `Err` with the reason refuses it.
+pub type Check = Box<dyn FnMut(&Trajectory) -> Result<(), String>>;
+
+/// Samples per second of a replanned trajectory handed to the tracker (the pipeline's
+/// reference spacing, 0.05 s).
+const SAMPLES_PER_S: f64 = 20.0;
+
+/// Replans with the Gauss pseudospectral planner (see the [crate docs](crate)).
+pub struct PlannerReplanner {
+    scenario: Scenario,
+    objective: String,
+    spec: GuidanceSpec,
+    check: Option<Check>,
+}
+
+impl PlannerReplanner {
+    /// Replans `scenario`'s `objective` with the settings of its `[guidance]` table.
+    pub fn new(scenario: &Scenario, objective: &str) -> Self {
+        Self {
+            scenario: scenario.clone(),
+            objective: objective.into(),
+            spec: scenario.guidance,
+            check: None,
+        }
+    }
+
+    /// Every replanned trajectory must also pass `check` before it is flown.
+    pub fn with_check(mut self, check: Check) -> Self {
+        self.check = Some(check);
+        self
+    }
+
+    /// The sub-problem from `fix` at `t_s`: the scenario with the fix (clamped to the state
+    /// bounds) as its start and `goal` as its goal, the replan's nodes and solver, a time
+    /// limit of `budget_s`, a fixed mesh, one start, final times down to 0.1 s and, in the
+    /// safe formulation, the margin `margin_m` (or the smaller one the fix leaves).
+    fn sub_scenario(
+        &self,
+        fix: &State,
+        goal: State,
+        margin_m: f64,
+        budget_s: f64,
+    ) -> Result<Scenario, ReplanFailure> {
+        let mut sub = self.scenario.clone();
+        let (lo, hi) = sub.bounds.state_bounds();
+        for i in 0..6 {
+            sub.start[i] = fix[i].clamp(lo[i], hi[i]);
+        }
+        sub.goal = goal;
+        sub.nodes = self.spec.nodes;
+        let p = &mut sub.planner;
+        p.solver = self.spec.solver;
+        p.time_limit_s = budget_s;
+        p.starts = 1;
+        p.mesh = MeshKind::Fixed;
+        p.coarse_nodes = 0;
+        p.intermediate_nodes = 0;
+        p.segments = 0;
+        p.tf_bounds_s[0] = p.tf_bounds_s[0].min(0.1);
+        if sub.planner.formulation == Formulation::Safe {
+            sub.planner.margin_m = margin_m.min(start_margin_m(&sub)?);
+        }
+        sub.check(Path::new("<replan>"))
+            .map_err(|e| ReplanFailure::new("invalid", e.to_string()))?;
+        Ok(sub)
+    }
+}
+
+/// Clearance the start of `sc` leaves beyond the hull's circumradius, less 1 mm, m: the
+/// safe formulation needs its whole path (the start included) clear by the circumradius
+/// plus `planner.margin_m`, and a fix in the margin's band (the tracker flies a path that
+/// passes an obstacle at that clearance) is replanned with the margin it leaves.
+///
+/// # Errors
+/// `invalid` when the start is within the circumradius of an obstacle: no safe replan
+/// starts there.
+fn start_margin_m(sc: &Scenario) -> Result<f64, ReplanFailure> {
+    let radius = sc.hull.circumradius_m();
+    let mut margin = f64::INFINITY;
+    for (k, e) in sc.obstacles.iter().enumerate() {
+        let (d, _) = e.signed_distance(sc.start[0], sc.start[1]);
+        let m = d - radius - START_SLACK_M;
+        if m.is_nan() || m < 0.0 {
+            return Err(ReplanFailure::new(
+                "invalid",
+                format!(
+                    "the fix ({:.3}, {:.3}) is {d:.3} m from obstacles[{k}], within the hull \
+                     circumradius {radius:.3} m: no safe replan from there",
+                    sc.start[0], sc.start[1]
+                ),
+            ));
+        }
+        margin = margin.min(m);
+    }
+    Ok(margin)
+}
+
+/// What a replan's start keeps clear beyond the circumradius in [`start_margin_m`], m.
+const START_SLACK_M: f64 = 1e-3;
+
+impl Replanner for PlannerReplanner {
+    fn replan(
+        &mut self,
+        t_s: f64,
+        fix: &State,
+        in_force: &Trajectory,
+    ) -> Result<Replan, ReplanFailure> {
+        let t_end = in_force.t_end_s();
+        // a window ends on the plan in force; one that reaches (almost) to its end is the
+        // shrinking horizon
+        let window_end = self
+            .spec
+            .horizon_s
+            .map(|h| t_s + h)
+            .filter(|&t| t < t_end - self.spec.replan_period_s);
+        let (goal, tail) = match window_end {
+            Some(t) => (in_force.sample(t).0, between(in_force, t, t_end)),
+            None => (self.scenario.goal, None),
+        };
+        let piece = between(in_force, t_s, window_end.unwrap_or(t_end)).ok_or_else(|| {
+            ReplanFailure::new("invalid", format!("no plan left after t = {t_s} s"))
+        })?;
+        let guess = Guess::from_trajectory(shifted(piece, -t_s), "previous-plan");
+        let opts = PlanOptions {
+            objective: Some(self.objective.clone()),
+            guess: Some(GuessChoice::Trajectory(Box::new(guess))),
+            ..PlanOptions::default()
+        };
+        // the loop's margin first; when no plan keeps it (a gap narrower than the hull
+        // with it), the scenario's, in what is left of the budget
+        let mut margins = vec![self.spec.margin_m];
+        if self.scenario.planner.margin_m < self.spec.margin_m {
+            margins.push(self.scenario.planner.margin_m);
+        }
+        let (mut solve_time_s, mut iterations) = (0.0, 0);
+        let mut last = None;
+        for margin in margins {
+            let budget_s = self.spec.budget_s - solve_time_s;
+            if budget_s < 1e-3 {
+                break;
+            }
+            let sub = self.sub_scenario(fix, goal, margin, budget_s)?;
+            let plan = planner::plan(&sub, &opts)
+                .map_err(|e| ReplanFailure::new("error", e.to_string()))?;
+            solve_time_s += plan.solve_time_s;
+            iterations += plan.iterations;
+            let done = plan.status.is_success();
+            last = Some(plan);
+            if done {
+                break;
+            }
+        }
+        let spent = |status: &str, reason: String| ReplanFailure {
+            solve_time_s,
+            iterations,
+            ..ReplanFailure::new(status, reason)
+        };
+        let plan = last.ok_or_else(|| spent("time_limit", "no budget left".into()))?;
+        if !plan.status.is_success() {
+            return Err(spent(
+                plan.status.as_str(),
+                format!("the replan at t = {t_s} s ended {}", plan.status.as_str()),
+            ));
+        }
+        let n = ((plan.tf_s * SAMPLES_PER_S).ceil() as usize + 1).clamp(50, 20_000);
+        let head = shifted(plan.dense(n), t_s);
+        let trajectory = match (window_end, tail) {
+            (Some(t_w), Some(tail)) => {
+                let dt = head.t_end_s() - t_w;
+                joined(head, &shifted(tail, dt))
+            }
+            _ => head,
+        };
+        if let Some(check) = self.check.as_mut() {
+            check(&trajectory).map_err(|reason| spent("refused", reason))?;
+        }
+        Ok(Replan {
+            trajectory,
+            solve_time_s,
+            iterations,
+            tf_s: plan.tf_s,
+        })
+    }
+}
