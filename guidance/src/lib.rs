@@ -1,7 +1,7 @@
 //! Online replanning in the loop, above the planner and the tracker (which knows no
 //! planner).
 //!
-//! [`fly()`] flies a plan with the PD tracker ([`tracker::Flight`]) and, every
+//! [`fly`] flies a plan with the PD tracker ([`tracker::Flight`]) and, every
 //! `replan_period_s` of the plan's clock, hands a navigation fix (the measured state, with
 //! the sensor noise of the tracker settings) to a [`Replanner`], which plans the rest of the
 //! way from there. A new trajectory replaces the tracker's reference at once; a replan that
@@ -20,9 +20,9 @@
 //! with the period in docs/GUIDANCE.md); a disturbance estimate (the planner plans with its
 //! own model, in still water, and the PD corrector meets whatever differs).
 
-pub mod fly;
+pub mod replan_loop;
 pub mod replanner;
 pub mod window;
 
-pub use fly::{GuidedRun, ReplanRecord, fly};
+pub use replan_loop::{GuidedRun, ReplanRecord, fly};
 pub use replanner::{PlannerReplanner, Replan, ReplanFailure, Replanner};

@@ -182,6 +182,10 @@ pub struct TrackMetrics {
     pub at_final: TerminalError,
     /// Error against the plan's final pose at the end of settling; `None` without settling.
     pub at_end: Option<TerminalError>,
+    /// Arrival: the time of the first sample from which the vehicle stays within
+    /// [`ARRIVAL_POS_M`] and [`ARRIVAL_HEADING_RAD`] of the plan's final pose to the end of
+    /// the run, s; `None` when the last sample is outside.
+    pub arrival_t_s: Option<f64>,
     /// RMS cross-track error over [t_start, t_f], m.
     pub rms_cross_track_m: f64,
     /// Max cross-track error over [t_start, t_f], m.
@@ -332,6 +336,7 @@ impl TrackMetrics {
             t_end_s,
             at_final,
             at_end,
+            arrival_t_s: arrival_t_s(samples, &plan_final),
             rms_cross_track_m: rms(&cross),
             max_cross_track_m: max(&cross),
             rms_pos_err_m: rms(&pos),
@@ -352,6 +357,25 @@ impl TrackMetrics {
             ],
             at_limit_fraction: frac(n_limit),
         }
+    }
+}
+
+/// Position tolerance of arrival ([`TrackMetrics::arrival_t_s`]), m.
+pub const ARRIVAL_POS_M: f64 = 0.1;
+
+/// Heading tolerance of arrival, rad.
+pub const ARRIVAL_HEADING_RAD: f64 = 0.05;
+
+/// See [`TrackMetrics::arrival_t_s`].
+fn arrival_t_s(samples: &[TrackSample], target: &State) -> Option<f64> {
+    let inside = |s: &TrackSample| {
+        let e = terminal_error(s.t_s, &s.state, target);
+        e.pos_err_m <= ARRIVAL_POS_M && e.heading_err_rad <= ARRIVAL_HEADING_RAD
+    };
+    let outside = samples.iter().rposition(|s| !inside(s));
+    match outside {
+        None => samples.first().map(|s| s.t_s),
+        Some(k) => samples.get(k + 1).map(|s| s.t_s),
     }
 }
 
@@ -405,6 +429,33 @@ fn terminal_at(samples: &[TrackSample], t_s: f64, target: &State) -> TerminalErr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn arrival_is_the_start_of_the_last_stay_within_the_tolerances() {
+        let at = |t_s: f64, x: f64, psi: f64| TrackSample {
+            t_s,
+            state: [x, 0.0, psi, 0.0, 0.0, 0.0],
+            reference: [0.0; 6],
+            thrust: [0.0; 3],
+            saturated: [false; 3],
+            cross_track_m: 0.0,
+            along_track_m: 0.0,
+            clearance_m: Vec::new(),
+        };
+        let goal = [0.0; 6];
+        // in at 1 s, out again at 2 s (heading), in for good from 3 s
+        let run = [
+            at(0.0, 1.0, 0.0),
+            at(1.0, 0.05, 0.0),
+            at(2.0, 0.05, 0.06),
+            at(3.0, 0.09, 0.04),
+            at(4.0, 0.0, 0.0),
+        ];
+        assert_eq!(arrival_t_s(&run, &goal), Some(3.0));
+        assert_eq!(arrival_t_s(&run[..3], &goal), None, "outside at the end");
+        assert_eq!(arrival_t_s(&run[3..], &goal), Some(3.0), "inside all along");
+        assert_eq!(arrival_t_s(&[], &goal), None);
+    }
 
     #[test]
     fn polyline_distance_matches_brute_force() {
