@@ -6,6 +6,9 @@
 //! <dir>/costates.csv          costates, H, σ at the LG points (report::costates::columns)
 //! <dir>/track_open-loop.csv   tracked run, open loop    (report::track::COLUMNS)
 //! <dir>/track_pd.csv          tracked run, PD           (report::track::COLUMNS)
+//! <dir>/track_replan.csv      the replanning loop's run (--tracker replan; same columns)
+//! <dir>/replans.csv           its replans               (report::replans::columns)
+//! <dir>/replans.{png,svg}     the path it flew over every replanned trajectory
 //! <dir>/trajectory.{png,svg}  plane with obstacles, hull outlines, planned and tracked paths
 //! <dir>/thrust.{png,svg}      planned and PD-applied thrust against time
 //! <dir>/velocity.{png,svg}    planned and PD-tracked u, v, r against time
@@ -32,7 +35,8 @@ use crate::pipeline::{self, CaseResult};
 use crate::report;
 use crate::report::{track, trajectory};
 
-/// File name of the tracked run of `mode`: `track_open-loop.csv`, `track_pd.csv`.
+/// File name of the tracked run of `mode`: `track_open-loop.csv`, `track_pd.csv`,
+/// `track_replan.csv`.
 pub fn track_file(mode: Mode) -> String {
     format!("track_{}.csv", mode.as_str())
 }
@@ -74,6 +78,10 @@ pub fn write_case(
     for run in &case.tracks {
         let buf = track::csv(&run.samples).context("formatting a tracked run")?;
         written.push(write(&dir.join(track_file(run.metrics.mode)), &buf)?);
+    }
+    if let Some(g) = &case.guided {
+        let buf = report::replans::csv(&g.replans).context("formatting replans.csv")?;
+        written.push(write(&dir.join("replans.csv"), &buf)?);
     }
     written.extend(figures::case_figures(dir, sc, title, case)?);
     written.extend(write_starts(dir, sc, title, &case.portfolio)?);

@@ -3,7 +3,9 @@
 //! Per case ([`case_figures`]): `trajectory` (obstacles, hull outlines along the plan, the
 //! planned path and both tracked paths), `thrust` (planned and PD-applied Tu, Tv, Tr with
 //! the bounds), `velocity` (planned and PD-tracked u, v, r) and `costates` (the Hamiltonian
-//! with −w1, λx and λy at the LG points; not drawn for a plan without costates). Tracked
+//! with −w1, λx and λy at the LG points; not drawn for a plan without costates) and, when
+//! the replanning loop flew it, `replans` (the path flown over the plan and every replan's
+//! trajectory). Tracked
 //! runs are thinned to at most [`MAX_TRACK_SAMPLES`] samples for drawing.
 
 use std::path::{Path, PathBuf};
@@ -12,8 +14,8 @@ use anyhow::Context as _;
 use model::{Scenario, Trajectory};
 use tracker::Mode;
 
-use crate::pipeline::{self, CaseResult};
-use crate::plots::{self, Bar, Series};
+use crate::pipeline::{self, CaseResult, Guided};
+use crate::plots::{self, Bar, PathLegend, Series, StartPath};
 
 /// Most samples of a tracked run drawn in a figure.
 pub const MAX_TRACK_SAMPLES: usize = 2000;
@@ -96,6 +98,12 @@ pub fn case_figures(
         plots::velocity_figure(&dir.join("velocity"), &format!("{title}: velocities"), &ts)
             .context("drawing the velocity figure")?,
     );
+    if let (Some(g), Some((_, flown))) = (
+        &case.guided,
+        tracked.iter().find(|(m, _)| *m == Mode::Replan),
+    ) {
+        written.extend(replans_figure(dir, sc, title, g, flown)?);
+    }
     if let Some(c) = &case.plan.costates {
         let xy: Vec<[f64; 2]> = c.node_lambda.iter().map(|l| [l[0], l[1]]).collect();
         written.extend(
@@ -111,6 +119,46 @@ pub fn case_figures(
         );
     }
     Ok(written)
+}
+
+/// `replans.{png,svg}`: the path flown by the replanning loop, thick, over every trajectory
+/// it flew (the plan and each accepted replan's) as thin lines.
+fn replans_figure(
+    dir: &Path,
+    sc: &Scenario,
+    title: &str,
+    guided: &Guided,
+    flown: &Trajectory,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let mut paths: Vec<StartPath<'_>> = guided
+        .trajectories
+        .iter()
+        .map(|traj| StartPath {
+            label: "",
+            traj,
+            success: true,
+        })
+        .collect();
+    paths.push(StartPath {
+        label: "flown",
+        traj: flown,
+        success: true,
+    });
+    let n = guided.trajectories.len() - 1;
+    let written = plots::paths_figure(
+        &dir.join("replans"),
+        &format!("{title}: replanning loop, {n} replans flown"),
+        sc,
+        &paths,
+        paths.len() - 1,
+        PathLegend {
+            highlight: "path flown (replan)",
+            solid: "the plan and its replans",
+            dashed: "",
+        },
+    )
+    .context("drawing the replans figure")?;
+    Ok(written.to_vec())
 }
 
 /// Labelled trajectories as plot series.

@@ -87,6 +87,17 @@ pub fn files() -> Vec<OutputFile> {
              the final state ([columns](#tracked-runs))",
         ),
         file(
+            "`<case>/track_replan.csv`, `<case>/replans.csv`",
+            "run (`--tracker replan`)",
+            "the replanning loop's run ([columns](#tracked-runs)) and one row per replan \
+             ([columns](#replanscsv))",
+        ),
+        file(
+            "`<case>/replans.png`, `.svg`",
+            "run (`--tracker replan`)",
+            "the path the replanning loop flew over the plan and every replan's trajectory",
+        ),
+        file(
             "`<case>/trajectory.png`, `.svg`",
             "run, paper",
             "obstacles, hull outlines along the plan, the planned and both tracked paths",
@@ -168,7 +179,7 @@ struct CsvSection {
 }
 
 /// The CSV files' sections, in the order of [`files`].
-const CSV_SECTIONS: [CsvSection; 8] = [
+const CSV_SECTIONS: [CsvSection; 9] = [
     CsvSection {
         heading: "Trajectory files",
         text: "`plan.csv`, `plan_dense.csv` and the file of `auv plan --guess-out`: one row \
@@ -181,7 +192,7 @@ const CSV_SECTIONS: [CsvSection; 8] = [
         heading: "summary.csv",
         text: "`auv plan` writes the plan columns only, one row; `auv run` and `auv paper` \
                write them followed by the tracker columns, one row per plan and tracker mode \
-               (`open-loop`, then `pd`). A plan that did not converge is not tracked: its \
+               (`open-loop`, then `pd`; `auv run --tracker` chooses them). A plan that did not converge is not tracked: its \
                rows name the mode and leave the other tracker columns empty. The plan's \
                numbers are written in exponent notation outside 1e-4 to 1e15, the tracker's \
                as shortest round-trip decimals; a quantity that does not exist (a clearance \
@@ -228,11 +239,18 @@ const CSV_SECTIONS: [CsvSection; 8] = [
     },
     CsvSection {
         heading: "Tracked runs",
-        text: "`track_open-loop.csv` and `track_pd.csv`: one row per plant step of the \
+        text: "`track_open-loop.csv`, `track_pd.csv` and `track_replan.csv`: one row per plant step of the \
                simulated run, plus the final state. The thrust is the applied (saturated) \
                thrust held over the step starting at `t_s`. Numbers as in the trajectory \
                files.",
         columns: || table::reference(&track::COLUMNS),
+    },
+    CsvSection {
+        heading: "replans.csv",
+        text: "One row per replan of the replanning loop (`auv run --tracker replan`, \
+               docs/GUIDANCE.md), in time order: when its fix was taken, how it ended and \
+               what it cost. A failed replan leaves the vehicle on the reference in force.",
+        columns: || table::reference(&crate::report::replans::columns()),
     },
     CsvSection {
         heading: "bench.csv",

@@ -5,7 +5,8 @@
 //! planner::plan ──► Plan ──► reference = Plan::dense(n)      (n: one sample per ≤ 20 ms)
 //!                              ├─► sim::certify(reference, hull)     exact hull clearance
 //!                              ├─► sim::certify(reference, point)    does the path itself cut in?
-//!                              └─► tracker::track(SimAuv, reference, open-loop | pd)
+//!                              ├─► tracker::track(SimAuv, reference, open-loop | pd)
+//!                              └─► guidance::fly(SimAuv, reference, replan)   on request
 //! ```
 //!
 //! The certifier proves the clearance of the piecewise-linear path through the reference
@@ -16,6 +17,7 @@
 //! tracked.
 
 use anyhow::Context as _;
+use guidance::{PlannerReplanner, ReplanRecord};
 use model::{Formulation, Hull, Scenario, State, Trajectory};
 use planner::multistart::{Portfolio, PortfolioOptions};
 use planner::{Plan, PlanOptions};
@@ -181,22 +183,105 @@ pub fn certify(sc: &Scenario, reference: &Trajectory) -> anyhow::Result<Certific
 /// The sim's or the tracker's, for settings they reject or a state that stops being finite.
 pub fn track(sc: &Scenario, reference: &Trajectory, mode: Mode) -> anyhow::Result<TrackResult> {
     let mut auv = SimAuv::from_scenario(sc).context("building the simulation")?;
-    let hull = HullShape::from_hull(&sc.hull);
-    let obstacles = sc.obstacles.clone();
-    let clearance = move |x: &State| -> Vec<f64> {
-        obstacles
-            .iter()
-            .map(|e| hull.clearance_m(x[0], x[1], x[2], e))
-            .collect()
-    };
     tracker::track(
         &mut auv,
         reference,
         mode,
         &TrackSettings::from_scenario(sc),
-        &clearance,
+        &clearance_of(sc),
     )
     .with_context(|| format!("tracking the plan ({mode})"))
+}
+
+/// Settling of the replanning loop's run after its last reference ends, s: the loop holds
+/// the goal pose (with its integral, so a current does not push it off), and its terminal
+/// errors are taken at the end of settling.
+pub const REPLAN_SETTLE_S: f64 = 10.0;
+
+/// What the replanning loop did in a case ([`Mode::Replan`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Guided {
+    /// Every replan, in time order.
+    pub replans: Vec<ReplanRecord>,
+    /// The trajectories flown on the plan's clock: the plan, then every accepted replan's.
+    pub trajectories: Vec<Trajectory>,
+}
+
+impl Guided {
+    /// Replans that gave no flown trajectory.
+    pub fn failures(&self) -> usize {
+        self.replans.iter().filter(|r| !r.accepted()).count()
+    }
+
+    /// Median and largest wall time of the replans, s (`None` without replans).
+    pub fn solve_time_median_max_s(&self) -> Option<(f64, f64)> {
+        let mut t: Vec<f64> = self.replans.iter().map(|r| r.solve_time_s).collect();
+        t.sort_by(f64::total_cmp);
+        let n = t.len();
+        let median = match n {
+            0 => return None,
+            _ if n % 2 == 1 => t[n / 2],
+            _ => 0.5 * (t[n / 2 - 1] + t[n / 2]),
+        };
+        Some((median, t[n - 1]))
+    }
+}
+
+/// Flies `reference` with the replanning loop ([`guidance::fly`]) in the scenario's
+/// simulation: replans of objective `objective` with its `[guidance]` settings; in the safe
+/// formulation each replanned trajectory is certified (hull) before it is flown, and one the
+/// certifier finds in contact is refused. Settles [`REPLAN_SETTLE_S`].
+///
+/// # Errors
+/// The sim's or the tracker's, as [`track`].
+pub fn fly_replan(
+    sc: &Scenario,
+    reference: &Trajectory,
+    objective: &str,
+) -> anyhow::Result<(TrackResult, Guided)> {
+    let mut auv = SimAuv::from_scenario(sc).context("building the simulation")?;
+    let mut replanner = PlannerReplanner::new(sc, objective);
+    if sc.planner.formulation == Formulation::Safe {
+        let hull = HullShape::from_hull(&sc.hull);
+        let obstacles = sc.obstacles.clone();
+        replanner = replanner.with_check(Box::new(move |traj: &Trajectory| {
+            let c = sim::certify(traj, &hull, &obstacles, &CertifySettings::default())
+                .map_err(|e| format!("the certifier failed: {e}"))?;
+            match &c.first_contact {
+                None => Ok(()),
+                Some(e) => Err(format!(
+                    "the certifier finds hull contact with obstacle {} at t = {:.2} s",
+                    e.obstacle, e.time_s
+                )),
+            }
+        }));
+    }
+    let run = guidance::fly(
+        &mut auv,
+        reference,
+        &mut replanner,
+        &sc.guidance,
+        &TrackSettings::from_scenario(sc).with_settle_s(REPLAN_SETTLE_S),
+        &clearance_of(sc),
+    )
+    .context("flying the replanning loop")?;
+    let guided = Guided {
+        replans: run.replans,
+        trajectories: run.trajectories,
+    };
+    Ok((run.track, guided))
+}
+
+/// The exact hull–obstacle clearances of a state, per obstacle, m.
+fn clearance_of(sc: &Scenario) -> impl Fn(&State) -> Vec<f64> + use<> {
+    let hull = HullShape::from_hull(&sc.hull);
+    let obstacles = sc.obstacles.clone();
+    move |x: &State| -> Vec<f64> {
+        obstacles
+            .iter()
+            .map(|e| hull.clearance_m(x[0], x[1], x[2], e))
+            .collect()
+    }
 }
 
 /// Everything one case produced.
@@ -210,9 +295,12 @@ pub struct CaseResult {
     pub reference: Trajectory,
     /// The certifier's findings.
     pub certification: Certification,
-    /// One run per tracked mode ([`Mode::ALL`] in [`run_case`]), in that order; empty when
-    /// the plan did not converge.
+    /// The tracker modes asked for ([`Mode::ALL`] in [`run_case`]), in order.
+    pub modes: Vec<Mode>,
+    /// One run per mode of `modes`, in that order; empty when the plan did not converge.
     pub tracks: Vec<TrackResult>,
+    /// What the replanning loop did, when [`Mode::Replan`] was flown.
+    pub guided: Option<Guided>,
 }
 
 impl CaseResult {
@@ -227,7 +315,8 @@ impl CaseResult {
     }
 
     /// What contradicts a plan reported safe (a successful plan of the safe formulation):
-    /// hull contact on its certified path, or collisions of its PD-tracked run, as
+    /// hull contact on its certified path, or collisions of its PD-tracked run or of the
+    /// replanning loop's run, as
     /// `scenario/objective (what)`; `None` when nothing does, or when the plan makes no such
     /// claim (the paper formulation, a plan that did not succeed). The open-loop run is no
     /// claim either: replayed without feedback, a bang-bang minimum-time plan drifts off its
@@ -243,7 +332,10 @@ impl CaseResult {
                 e.obstacle, e.time_s
             ));
         }
-        if let Some(t) = self.track(Mode::Pd) {
+        for t in [Mode::Pd, Mode::Replan]
+            .into_iter()
+            .filter_map(|m| self.track(m))
+        {
             let n = t.metrics.n_collisions();
             if n > 0 {
                 let s = if n == 1 { "" } else { "s" };
@@ -313,10 +405,17 @@ pub fn run_case_in(
     on_stage(Stage::Certify);
     let certification = certify(sc, &reference)?;
     let mut tracks = Vec::new();
+    let mut guided = None;
     if plan.status.is_success() {
         for &mode in modes {
             on_stage(Stage::Track(mode));
-            tracks.push(track(sc, &reference, mode)?);
+            if mode == Mode::Replan {
+                let (run, g) = fly_replan(sc, &reference, &plan.objective)?;
+                tracks.push(run);
+                guided = Some(g);
+            } else {
+                tracks.push(track(sc, &reference, mode)?);
+            }
         }
     }
     Ok(CaseResult {
@@ -324,7 +423,9 @@ pub fn run_case_in(
         portfolio,
         reference,
         certification,
+        modes: modes.to_vec(),
         tracks,
+        guided,
     })
 }
 

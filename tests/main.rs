@@ -162,7 +162,8 @@ solve_time_s,tf_s,cost,min_clearance_path_m,winner";
 pub const RUN_SUMMARY_HEADER: &str = "scenario,objective,guess,formulation,solver,nodes,segments,\
 warm_start,warm_start_nodes,starts,winner,portfolio_time_s,status,iterations,solve_time_s,tf_s,cost,energy,mean_tu_n,min_clearance_nodes_m,\
 min_clearance_path_m,max_violation,max_ode_error,hamiltonian_spread,min_principle_gap,mesh_rounds,tracker,terminal_pos_err_m,terminal_heading_err_rad,\
-rms_cross_track_m,max_cross_track_m,min_clearance_sim_m,collisions,energy_used";
+rms_cross_track_m,max_cross_track_m,min_clearance_sim_m,collisions,energy_used,arrival_time_s,\
+replans,replan_failures,replan_solve_median_s,replan_solve_max_s";
 
 /// A help text with its wrapped lists joined: a line break after a comma, and the next
 /// line's indent, removed.

@@ -261,6 +261,10 @@ fn bad_run_input_exits_2_before_any_work() {
             vec!["scenarios/paper.toml", "scenarios/invalid/radii_zero.toml"],
             vec!["scenarios/invalid/radii_zero.toml: obstacles[1].radii"],
         ),
+        (
+            vec!["scenarios/paper.toml", "--tracker", "pd,lqr"],
+            vec!["--tracker", "lqr"],
+        ),
     ];
     for (extra, needles) in cases {
         let mut args = vec!["run", "--out", &o];
@@ -276,5 +280,70 @@ fn bad_run_input_exits_2_before_any_work() {
         }
         assert!(!dir.join("out").exists());
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The replanning loop through the command line: in a 0.2 m/s cross current and drag 20 %
+/// off that the planner does not know, `--tracker open-loop,replan` writes the loop's run,
+/// its replans and their figure; open loop misses, the loop arrives.
+#[test]
+fn run_with_the_replanning_loop_writes_its_run_and_replans() {
+    let dir = scratch_dir("run-replan");
+    let file = dir.join("paper_current.toml");
+    let text = std::fs::read_to_string(repo_path("scenarios/paper.toml")).expect("paper");
+    std::fs::write(
+        &file,
+        text.replace("name = \"paper\"", "name = \"paper-current\"")
+            + "\n[sim]\ncurrent_mps = [-0.1414, 0.1414]\nhydro_scale = 0.8\n",
+    )
+    .expect("write scenario");
+    let out = dir.join("out");
+    let (code, stdout, stderr) = outcome(&auv(&[
+        "run",
+        &path_str(&file),
+        "--objective",
+        "joint",
+        "--tracker",
+        "open-loop,replan",
+        "--out",
+        &path_str(&out),
+    ]));
+    assert_no_panic(&stdout, &stderr);
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    let (_, rows) = read_csv(&out.join("summary.csv"));
+    let trackers: Vec<&str> = rows.iter().map(|r| r["tracker"].as_str()).collect();
+    assert_eq!(trackers, ["open-loop", "replan"]);
+    let (open, replan) = (&rows[0], &rows[1]);
+    assert!(num(open, "terminal_pos_err_m") > 1.0, "{open:?}");
+    assert!(open["replans"].is_empty() && open["replan_solve_max_s"].is_empty());
+    assert!(
+        num(replan, "terminal_pos_err_m") < ARRIVAL_TOL_M,
+        "{replan:?}"
+    );
+    assert!(num(replan, "terminal_heading_err_rad") < 0.05);
+    assert_eq!(replan["collisions"], "0");
+    assert!(num(replan, "min_clearance_sim_m") >= 0.0);
+    assert!(!replan["arrival_time_s"].is_empty(), "{replan:?}");
+    let replans = num(replan, "replans");
+    assert!(replans >= 50.0, "{replan:?}");
+    assert!(num(replan, "replan_solve_median_s") <= num(replan, "replan_solve_max_s"));
+    let case = out.join("paper-current/joint");
+    let (header, per_replan) = read_csv(&case.join("replans.csv"));
+    assert_eq!(
+        header.join(","),
+        "t_s,status,solve_time_s,iterations,tf_s,t_end_s,reason"
+    );
+    assert_eq!(per_replan.len().to_string(), replan["replans"]);
+    let failures = per_replan.iter().filter(|r| r["status"] != "ok").count();
+    assert_eq!(replan["replan_failures"], failures.to_string());
+    for f in [
+        "track_open-loop.csv",
+        "track_replan.csv",
+        "replans.png",
+        "replans.svg",
+    ] {
+        assert!(case.join(f).is_file(), "{f}");
+    }
+    assert!(!case.join("track_pd.csv").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

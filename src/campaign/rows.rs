@@ -171,6 +171,7 @@ fn cells(row: &CaseRow<'_>) -> Vec<String> {
                 portfolio: &r.portfolio,
                 mode: Some(row.mode),
                 metrics: r.track(row.mode).map(|t| &t.metrics),
+                guided: r.guided.as_ref().filter(|_| row.mode == Mode::Replan),
             };
             v.extend(table::cells(&summary::run_columns(), &s));
         }

@@ -4,7 +4,7 @@
 //! name = "fields"          # names the cases: fields-0, fields-1, ...
 //! seed = 0                 # master seed: case K is drawn from seed + K
 //! cases = 40
-//! trackers = ["pd"]        # of "pd", "open-loop"
+//! trackers = ["pd"]        # of "pd", "open-loop", "replan"
 //! arrival_tol_m = 0.1      # a PD run arrived when it ends this close to the goal
 //!
 //! [field]                  # the generator (`auv::fields::FieldSpec`; every key optional)

@@ -42,6 +42,40 @@ impl From<SolverArg> for SolverKind {
     }
 }
 
+/// `--tracker` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TrackerArg {
+    /// The planned thrust only.
+    OpenLoop,
+    /// The planned thrust plus the PD corrector.
+    Pd,
+    /// The replanning loop: PD(+I) tracking, replanning from the measured state every
+    /// `guidance.replan_period_s`.
+    Replan,
+}
+
+impl From<TrackerArg> for tracker::Mode {
+    fn from(t: TrackerArg) -> Self {
+        match t {
+            TrackerArg::OpenLoop => tracker::Mode::OpenLoop,
+            TrackerArg::Pd => tracker::Mode::Pd,
+            TrackerArg::Replan => tracker::Mode::Replan,
+        }
+    }
+}
+
+/// The modes of a `--tracker` list, in order, each once.
+pub fn modes(trackers: &[TrackerArg]) -> Vec<tracker::Mode> {
+    let mut modes: Vec<tracker::Mode> = Vec::new();
+    for &t in trackers {
+        let m = t.into();
+        if !modes.contains(&m) {
+            modes.push(m);
+        }
+    }
+    modes
+}
+
 /// `--mesh` values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum MeshArg {

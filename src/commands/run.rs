@@ -14,7 +14,7 @@ use auv::table;
 use model::Scenario;
 use planner::PlanOptions;
 
-use super::args::{self, MeshArgs, PortfolioArgs, SolverArg};
+use super::args::{self, MeshArgs, PortfolioArgs, SolverArg, TrackerArg};
 use crate::exit::{self, Status};
 
 /// Arguments of `auv run`.
@@ -23,7 +23,7 @@ use crate::exit::{self, Status};
     about = "Plan, certify and track scenarios in the simulation; write CSVs, figures and a summary",
     long_about = long_about(),
     after_help = "Exit status: 0 every plan converged, 3 some did not (results written anyway), \
-        4 a plan reported safe (safe formulation) touches an obstacle (certifier or PD-tracked \
+        4 a plan reported safe (safe formulation) touches an obstacle (certifier, PD or replan \
         run), 2 invalid input (scenario file, option, guess file, DIR in the way), 1 internal failure.\n\n\
         Example:\n    auv run scenarios/*.toml --out reports/run --force"
 )]
@@ -52,6 +52,17 @@ pub struct Args {
     #[command(flatten)]
     pub mesh: MeshArgs,
 
+    /// Trackers to fly each plan with, comma-separated: `open-loop`, `pd`, `replan` (the
+    /// replanning loop with the scenario's `[guidance]` settings).
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        value_name = "LIST",
+        default_value = "open-loop,pd"
+    )]
+    pub tracker: Vec<TrackerArg>,
+
     /// Output directory [default: reports/run].
     #[arg(long, value_name = "DIR", default_value = "reports/run")]
     pub out: PathBuf,
@@ -68,15 +79,19 @@ fn long_about() -> String {
     format!(
         "For each scenario file and each of its objectives (or only --objective): plan the \
         trajectory, certify the continuous planned path against the obstacles with the exact \
-        hull geometry, and track the plan in the rapier2d simulation twice, open loop (the \
-        planned thrust only) and with the PD corrector.\n\n\
+        hull geometry, and track the plan in the rapier2d simulation with each --tracker: open \
+        loop (the planned thrust only) and with the PD corrector by default; `replan` adds the \
+        replanning loop (the PD corrector with an integral, replanning from the measured \
+        state every guidance.replan_period_s, each replan certified before it is flown; its \
+        run settles 10 s at the goal).\n\n\
         Output, written under a temporary name next to DIR and renamed into place at the end \
         (all or nothing):\n\n  \
         DIR/summary.csv        one row per scenario x objective x tracker mode: the columns \
         of `auv plan`'s summary.csv, then {tracker}\n  \
         DIR/certificates.csv   per plan: the certifier's hull contact and clearances\n  \
-        DIR/<scenario>/<objective>/  plan.csv, plan_dense.csv, track_open-loop.csv, \
-        track_pd.csv, trajectory/thrust/velocity figures (.png and .svg)\n\n\
+        DIR/<scenario>/<objective>/  plan.csv, plan_dense.csv, costates.csv, \
+        track_<tracker>.csv, with `replan` also replans.csv and the replans figure, \
+        trajectory/thrust/velocity/costates figures (.png and .svg)\n\n\
         A plan that did not converge is reported with its status, certified but not tracked \
         (its tracker columns are empty), and the command exits with 3.\n\n\
         DIR gets a marker file .auv-output naming the command. An existing non-empty DIR is \
@@ -147,6 +162,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
         .collect();
     let guess = args::guess(a.guess.as_deref(), &files)?;
     let staged = StagedDir::new(&a.out, Rules::new("run", a.force).protecting(&a.scenarios))?;
+    let modes = args::modes(&a.tracker);
     let mut progress = Progress::new(cases.len());
     let mut results: Vec<CaseResult> = Vec::with_capacity(cases.len());
     for (k, objective) in &cases {
@@ -161,7 +177,9 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             ..Default::default()
         };
         let po = a.portfolio.options(sc);
-        let case = pipeline::run_case(sc, &opts, &po, &mut |stage| progress.stage(&name, stage))?;
+        let case = pipeline::run_case_in(sc, &opts, &po, &modes, &mut |stage| {
+            progress.stage(&name, stage)
+        })?;
         let dir = args::case_dir(staged.path(), &sc.name, objective);
         artifacts::write_case(&dir, sc, &name, &case)?;
         progress.line(&artifacts::case_line(&name, &case));

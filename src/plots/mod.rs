@@ -46,7 +46,7 @@ mod test_util;
 pub use bars::{MAX_BARS, bar_figure};
 pub use distribution::{MAX_BINS, MAX_SAMPLES, bin_counts, cdf_figure, histogram_figure};
 pub use error::PlotError;
-pub use starts::{StartPath, starts_figure};
+pub use starts::{PathLegend, StartPath, paths_figure, starts_figure};
 pub use timeseries::{costate_figure, thrust_figure, velocity_figure};
 pub use trajectory::{MAX_HULL_OUTLINES, trajectory_figure};
 

@@ -58,6 +58,38 @@ pub fn starts_figure(
     out.write(&fig)
 }
 
+/// The legend's words for [`paths_figure`].
+#[derive(Debug, Clone, Copy)]
+pub struct PathLegend<'a> {
+    /// The highlighted path's entry.
+    pub highlight: &'a str,
+    /// The entry of the thin solid lines (paths with `success`).
+    pub solid: &'a str,
+    /// The entry of the thin dashed lines (the others).
+    pub dashed: &'a str,
+}
+
+/// As [`starts_figure`], with the legend's words given: e.g. the replanned trajectories of
+/// a replanning run as thin lines and the path flown (`highlight`, which must be a path
+/// with `success`) thick on top.
+///
+/// # Errors
+/// As [`starts_figure`].
+pub fn paths_figure(
+    stem: &Path,
+    title: &str,
+    sc: &Scenario,
+    paths: &[StartPath<'_>],
+    highlight: usize,
+    legend: PathLegend<'_>,
+) -> Result<[PathBuf; 2], PlotError> {
+    let (out, mut fig) = prepare(stem, title, sc, paths, Some(highlight))?;
+    fig.winner_label = Some(legend.highlight.to_string());
+    fig.solid = legend.solid.to_string();
+    fig.dashed = legend.dashed.to_string();
+    out.write(&fig)
+}
+
 /// Checks the input and lays out the figure (everything but drawing).
 fn prepare<'a>(
     stem: &Path,
@@ -111,6 +143,8 @@ fn prepare<'a>(
         starts,
         winner: winner.map(|(_, s)| s),
         winner_label,
+        solid: "converged starts".into(),
+        dashed: "failed starts".into(),
         layout,
     };
     Ok((out, fig))
@@ -123,6 +157,10 @@ struct StartsFigure<'a> {
     winner: Option<&'a StartPath<'a>>,
     /// `winner: <label>` when there is a winner.
     winner_label: Option<String>,
+    /// The legend entry of the thin solid lines.
+    solid: String,
+    /// The legend entry of the thin dashed lines.
+    dashed: String,
     layout: PlaneLayout,
 }
 
@@ -171,12 +209,12 @@ impl Figure for StartsFigure<'_> {
             legend_entry(&mut chart, label, move |p| solid_mark(p, winner_style))?;
         }
         if !converged.is_empty() {
-            legend_entry(&mut chart, "converged starts", move |p| {
+            legend_entry(&mut chart, &self.solid, move |p| {
                 solid_mark(p, converged_style)
             })?;
         }
         if !failed.is_empty() {
-            legend_entry(&mut chart, "failed starts", move |p| {
+            legend_entry(&mut chart, &self.dashed, move |p| {
                 dashed_mark(p, failed_style)
             })?;
         }

@@ -6,7 +6,8 @@
 //! - [`certificates`] — `certificates.csv`;
 //! - [`costates`] — `costates.csv`, the plan's costates and Hamiltonian at its LG points;
 //! - [`starts`] — `starts.csv`, the starts of a multistart portfolio;
-//! - [`track`] — `track_open-loop.csv` and `track_pd.csv`.
+//! - [`track`] — `track_open-loop.csv`, `track_pd.csv` and `track_replan.csv`;
+//! - [`replans`] — `replans.csv`, the replans of the replanning loop.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting (they read back
 //! bit-exact). A quantity that does not exist is an empty cell: the clearances of a
@@ -14,6 +15,7 @@
 
 pub mod certificates;
 pub mod costates;
+pub mod replans;
 pub mod starts;
 pub mod summary;
 pub mod track;

@@ -13,7 +13,7 @@ use planner::multistart::Portfolio;
 use tracker::{Mode, TrackMetrics};
 
 use super::cell;
-use crate::pipeline::CaseResult;
+use crate::pipeline::{CaseResult, Guided};
 use crate::table::{self, Column};
 
 /// One row of `summary.csv`: a plan and, in `auv run` and `auv paper`, one tracker mode and
@@ -29,6 +29,8 @@ pub struct SummaryRow<'a> {
     /// The metrics of the run; `None` when the plan was not tracked (its tracker columns are
     /// empty but for the mode).
     pub metrics: Option<&'a TrackMetrics>,
+    /// What the replanning loop did, on the row of [`Mode::Replan`].
+    pub guided: Option<&'a Guided>,
 }
 
 impl<'a> SummaryRow<'a> {
@@ -39,17 +41,25 @@ impl<'a> SummaryRow<'a> {
             portfolio,
             mode: None,
             metrics: None,
+            guided: None,
         }
     }
 
-    /// The rows of a case in `auv run`'s summary: one per [`Mode::ALL`].
+    /// The rows of a case in `auv run`'s summary: one per mode it asked for
+    /// ([`CaseResult::modes`]).
     pub fn tracked(case: &'a CaseResult) -> impl Iterator<Item = Self> + 'a {
-        Mode::ALL.iter().map(move |&mode| Self {
+        case.modes.iter().map(move |&mode| Self {
             plan: &case.plan,
             portfolio: &case.portfolio,
             mode: Some(mode),
             metrics: case.track(mode).map(|t| &t.metrics),
+            guided: case.guided.as_ref().filter(|_| mode == Mode::Replan),
         })
+    }
+
+    /// A number of the replanning loop, or an empty cell on the other rows.
+    fn replan(&self, f: fn(&Guided) -> String) -> String {
+        self.guided.map(f).unwrap_or_default()
     }
 
     /// A tracker metric, or an empty cell when the plan was not tracked.
@@ -270,13 +280,14 @@ fn outcome_columns<'a>() -> [Column<SummaryRow<'a>>; 14] {
 }
 
 /// The columns of one tracked run, after the [`plan_columns`] in `auv run`'s summary.
-pub fn tracker_columns<'a>() -> [Column<SummaryRow<'a>>; 8] {
+pub fn tracker_columns<'a>() -> [Column<SummaryRow<'a>>; 13] {
     [
         Column {
             name: "tracker",
             unit: "",
-            doc: "tracker mode: `open-loop` (planned thrust only) or `pd` (with the PD \
-                  corrector); named on the rows of a plan that was not tracked too",
+            doc: "tracker mode: `open-loop` (planned thrust only), `pd` (with the PD \
+                  corrector) or `replan` (the replanning loop, `auv run --tracker`); named on \
+                  the rows of a plan that was not tracked too",
             cell: |r| r.mode.map(Mode::as_str).unwrap_or_default().to_string(),
         },
         Column {
@@ -329,6 +340,49 @@ pub fn tracker_columns<'a>() -> [Column<SummaryRow<'a>>; 8] {
             doc: "thrust energy applied over the whole run",
             cell: |r| r.metric(|m| m.energy_used.to_string()),
         },
+        Column {
+            name: "arrival_time_s",
+            unit: "s",
+            doc: "time from which the vehicle stays within 0.1 m and 0.05 rad of the goal pose \
+                  to the end of the run (empty: it is not there at the end)",
+            cell: |r| r.metric(|m| m.arrival_t_s.map(|t| t.to_string()).unwrap_or_default()),
+        },
+        Column {
+            name: "replans",
+            unit: "",
+            doc: "replans of the replanning loop (empty on the other trackers' rows)",
+            cell: |r| r.replan(|g| g.replans.len().to_string()),
+        },
+        Column {
+            name: "replan_failures",
+            unit: "",
+            doc: "replans that gave no flown trajectory (the vehicle kept the plan in force)",
+            cell: |r| r.replan(|g| g.failures().to_string()),
+        },
+        Column {
+            name: "replan_solve_median_s",
+            unit: "s",
+            doc: "median wall time of a replan (empty without replans)",
+            cell: |r| {
+                r.replan(|g| {
+                    g.solve_time_median_max_s()
+                        .map(|(m, _)| m.to_string())
+                        .unwrap_or_default()
+                })
+            },
+        },
+        Column {
+            name: "replan_solve_max_s",
+            unit: "s",
+            doc: "largest wall time of a replan (empty without replans)",
+            cell: |r| {
+                r.replan(|g| {
+                    g.solve_time_median_max_s()
+                        .map(|(_, m)| m.to_string())
+                        .unwrap_or_default()
+                })
+            },
+        },
     ]
 }
 
@@ -377,6 +431,11 @@ mod tests {
                     .map_or(String::new(), |c| c.to_string()),
                 m.n_collisions().to_string(),
                 m.energy_used.to_string(),
+                m.arrival_t_s.map(|t| t.to_string()).unwrap_or_default(),
+                String::new(),
+                String::new(),
+                String::new(),
+                String::new(),
             ];
             assert_eq!(cells, expect, "{:?}", row.mode);
         }

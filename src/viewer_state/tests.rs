@@ -89,7 +89,7 @@ fn summary_rows(scenario: &str, objective: &str, tf_s: f64, collisions: [usize; 
     for (mode, n) in ["open-loop", "pd"].iter().zip(collisions) {
         s.push_str(&format!(
             "{scenario},{objective},spline,safe,sqp,50,5,coarse,10,8,spline,0.4,converged,17,0.25,{tf_s},1.5,1234.5,40,\
-             0.3,0.2,1e-9,1e-5,0.01,1e-9,0,{mode},0.01,0.001,0.02,0.05,0.19,{n},1200\n"
+             0.3,0.2,1e-9,1e-5,0.01,1e-9,0,{mode},0.01,0.001,0.02,0.05,0.19,{n},1200,195.5,,,,\n"
         ));
     }
     s
