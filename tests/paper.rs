@@ -99,9 +99,36 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
     assert_eq!(entries.len(), 1, "{entries:?}");
 
     assert_eq!(first_line(&out.join("summary.csv")), RUN_SUMMARY_HEADER);
-    assert_eq!(rows.len(), 12, "3 cases × 2 formulations × 2 trackers");
+    assert_eq!(
+        rows.len(),
+        21,
+        "3 cases × 2 formulations × 2 trackers, then 3 disturbed cases × 3 trackers"
+    );
     let (_, certs) = read_csv(&out.join("certificates.csv"));
-    assert_eq!(certs.len(), 6);
+    assert_eq!(certs.len(), 9);
+    // the disturbed cases: the replanning loop arrives where open loop misses
+    let disturbed: Vec<_> = rows
+        .iter()
+        .filter(|r| r["scenario"] == "paper-disturbed")
+        .collect();
+    assert_eq!(disturbed.len(), 9);
+    for r in disturbed.iter().filter(|r| is_success(&r["status"])) {
+        match r["tracker"].as_str() {
+            "replan" => {
+                assert!(num(r, "terminal_pos_err_m") < 0.1, "{r:?}");
+                assert_eq!(r["collisions"], "0", "{r:?}");
+                assert!(num(r, "replans") > 0.0);
+            }
+            "open-loop" => assert!(num(r, "terminal_pos_err_m") > 1.0, "{r:?}"),
+            _ => {}
+        }
+    }
+    for case in ["s1-min-time-spline", "s2-min-time-linear", "s3-joint-spline"] {
+        let d = out.join("disturbed").join(case);
+        for f in ["track_replan.csv", "replans.csv", "replans.png"] {
+            assert!(non_empty_file(&d.join(f)), "{}/{f}", d.display());
+        }
+    }
     let md = std::fs::read_to_string(out.join("paper.md")).expect("paper.md");
     // the paper's and IPOPT's numbers, with their sources
     let mut needles: Vec<String> = vec![

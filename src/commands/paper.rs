@@ -13,6 +13,7 @@ use auv::progress::Progress;
 use model::{Formulation, Scenario};
 use planner::PlanOptions;
 use planner::multistart::PortfolioOptions;
+use tracker::Mode;
 
 use super::args::{PortfolioArgs, SolverArg};
 use crate::exit::Status;
@@ -35,7 +36,10 @@ use crate::exit::Status;
         DIR/<formulation>/<case>/   plan.csv, plan_dense.csv, track_*.csv, trajectory, thrust \
         and velocity figures (the paper's Figures 1, 2 and 4)\n  \
         DIR/figures/           per formulation: the three trajectories, mean thrust and speed \
-        of scenarios 1 and 2 (Figure 3), thrust of scenarios 1 and 3 (Figure 5)\n\n\
+        of scenarios 1 and 2 (Figure 3), thrust of scenarios 1 and 3 (Figure 5)\n  \
+        DIR/disturbed/<case>/  each case's safe plan in a 0.2 m/s cross current with drag 20 % \
+        low, flown open loop, by PD and by the replanning loop (track_replan.csv, replans.csv, \
+        the replans figure)\n\n\
         DIR gets a marker file .auv-output naming the command. An existing non-empty DIR is \
         refused unless it holds that marker (an earlier auv output) and --force is given; it \
         is then replaced whole. A directory auv did not write is never replaced, nor one that \
@@ -77,8 +81,9 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     let sc = Scenario::paper();
     let staged = StagedDir::new(&a.out, Rules::new("paper", a.force))?;
     let cases = paper::cases();
-    let mut progress =
-        Progress::new((cases.len() + PORTFOLIO_OBJECTIVES.len()) * FORMULATIONS.len());
+    let mut progress = Progress::new(
+        (cases.len() + PORTFOLIO_OBJECTIVES.len()) * FORMULATIONS.len() + cases.len(),
+    );
     let mut runs: Vec<PaperRun> = Vec::new();
     for f in FORMULATIONS {
         for case in &cases {
@@ -110,6 +115,7 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
             });
         }
     }
+    let disturbed = disturbed_runs(staged.path(), &sc, a.solver, &mut progress)?;
     let portfolios = portfolio_runs(
         staged.path(),
         &sc,
@@ -120,13 +126,59 @@ pub fn run(a: &Args) -> anyhow::Result<Status> {
     progress.finish();
     let figs = comparison_figures(staged.path(), &sc, &runs)?;
     let results: Vec<pipeline::CaseResult> = runs.iter().map(|r| r.result.clone()).collect();
-    super::run::write_tables(staged.path(), &results)?;
-    let md = paper::markdown(&runs, &portfolios, &figs, "auv paper");
+    let mut tables = results.clone();
+    tables.extend(disturbed.iter().map(|r| r.result.clone()));
+    super::run::write_tables(staged.path(), &tables)?;
+    let md = paper::markdown(&runs, &disturbed, &portfolios, &figs, "auv paper");
     let md_path = staged.path().join("paper.md");
     std::fs::write(&md_path, md).with_context(|| format!("{}: cannot write", md_path.display()))?;
     let out = staged.commit()?;
     println!("report: {}", out.join("paper.md").display());
     super::run::finish(&out, &results)
+}
+
+/// Each paper case's plan (safe formulation, one start) flown open loop, by PD and by the
+/// replanning loop in the disturbed sea of [`paper::disturbed`]; writes
+/// `disturbed/<case>/` into `dir`. Their collisions make no claim on the plans (which were
+/// made for still water), so [`super::run::finish`] does not see them.
+fn disturbed_runs(
+    dir: &Path,
+    sc: &Scenario,
+    solver: Option<SolverArg>,
+    progress: &mut Progress,
+) -> anyhow::Result<Vec<PaperRun>> {
+    let sea = paper::disturbed(sc);
+    let mut runs = Vec::new();
+    for case in paper::cases() {
+        let name = format!("{} (disturbed)", case.label);
+        let opts = PlanOptions {
+            objective: Some(case.objective.to_string()),
+            guess: Some(case.guess.clone()),
+            formulation: Some(Formulation::Safe),
+            solver: solver.map(Into::into),
+            ..Default::default()
+        };
+        let single = PortfolioOptions {
+            starts: 1,
+            ..Default::default()
+        };
+        let result =
+            pipeline::run_case_in(&sea, &opts, &single, &Mode::WITH_REPLAN, &mut |stage| {
+                progress.stage(&name, stage)
+            })?;
+        let case_dir = format!("disturbed/{}", case.dir);
+        let title = format!("{} (disturbed sea)", case.label);
+        artifacts::write_case(&dir.join(&case_dir), &sea, &title, &result)?;
+        progress.line(&artifacts::case_line(&name, &result));
+        progress.inc();
+        runs.push(PaperRun {
+            case,
+            formulation: Formulation::Safe,
+            dir: case_dir,
+            result,
+        });
+    }
+    Ok(runs)
 }
 
 /// The objectives the portfolio plans, beside the paper's cases.

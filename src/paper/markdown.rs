@@ -450,7 +450,7 @@ fn tracking(runs: &[PaperRun]) -> String {
     let _ = writeln!(w, "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for r in runs {
         let (case, f) = (r.case.label, r.formulation.as_str());
-        for mode in Mode::ALL {
+        for &mode in &r.result.modes {
             let Some(t) = r.result.track(mode) else {
                 let _ = writeln!(
                     w,
@@ -470,6 +470,65 @@ fn tracking(runs: &[PaperRun]) -> String {
                 m.n_collisions(),
                 m.energy_used,
                 m.energy_planned
+            );
+        }
+    }
+    w
+}
+
+/// The disturbed cases: each paper case's safe plan flown open loop, by PD and by the
+/// replanning loop in a sea it was not planned for.
+fn disturbed_section(disturbed: &[PaperRun]) -> String {
+    let mut w = String::new();
+    if disturbed.is_empty() {
+        return w;
+    }
+    let _ = writeln!(w, "\n## In a sea the plan does not know\n");
+    let _ = writeln!(
+        w,
+        "Each case's plan (safe formulation) flown in a {} m/s current across the line from \
+         start to goal, with every hydrodynamic coefficient of the simulated vehicle at {} of \
+         the model's: open loop, by PD, and by the replanning loop (`auv run --tracker \
+         replan`, docs/GUIDANCE.md; its errors after 10 s at the goal, the others' at tf). \
+         The plan was made for still water, so these runs make no safety claim: the PD \
+         collisions are what the loop is for.\n",
+        super::DISTURBED_CURRENT_MPS,
+        super::DISTURBED_HYDRO_SCALE
+    );
+    let _ = writeln!(
+        w,
+        "| case | tracker | terminal position error (m) | terminal heading error (rad) | min \
+         hull clearance (m) | collisions | arrival (s) | replans / failed | replan time, \
+         median / max (s) |"
+    );
+    let _ = writeln!(w, "|---|---|---:|---:|---:|---:|---:|---:|---:|");
+    for r in disturbed {
+        let case = r.case.label;
+        for &mode in &r.result.modes {
+            let Some(t) = r.result.track(mode) else {
+                let _ = writeln!(
+                    w,
+                    "| {case} | {mode} | not tracked: the plan did not converge | | | | | | |"
+                );
+                continue;
+            };
+            let m = &t.metrics;
+            let g = r.result.guided.as_ref().filter(|_| mode == Mode::Replan);
+            let replans = g.map_or(String::new(), |g| {
+                format!("{} / {}", g.replans.len(), g.failures())
+            });
+            let times = g
+                .and_then(|g| g.solve_time_median_max_s())
+                .map_or(String::new(), |(a, b)| format!("{a:.3} / {b:.3}"));
+            let _ = writeln!(
+                w,
+                "| {case} | {mode} | {:.4} | {:.4} | {} | {} | {} | {replans} | {times} |",
+                m.terminal().pos_err_m,
+                m.terminal().heading_err_rad,
+                fmt_m(m.min_clearance_overall_m()),
+                m.n_collisions(),
+                m.arrival_t_s
+                    .map_or("not arrived".to_string(), |t| format!("{t:.1}")),
             );
         }
     }
@@ -518,6 +577,7 @@ fn figures_section(figures: &[(String, String)]) -> String {
 /// directory, with a caption each).
 pub fn markdown(
     runs: &[PaperRun],
+    disturbed: &[PaperRun],
     portfolios: &[PortfolioRun],
     figures: &[(String, String)],
     command: &str,
@@ -532,6 +592,7 @@ pub fn markdown(
         means(runs),
         certification(runs),
         tracking(runs),
+        disturbed_section(disturbed),
         files(runs),
         figures_section(figures),
     ]
@@ -556,7 +617,7 @@ mod tests {
             })
             .collect();
         let figs = vec![("figures/x.png".to_string(), "a caption".to_string())];
-        let md = markdown(&runs, &[], &figs, "auv paper");
+        let md = markdown(&runs, &[], &[], &figs, "auv paper");
         let p = &case.plan;
         for needle in [
             format!("{:.3}", p.tf_s),

@@ -109,6 +109,33 @@ pub fn cases() -> Vec<PaperCase> {
     ]
 }
 
+/// The water current of the disturbed cases, m/s: across the straight line from the paper's
+/// start to its goal, to its left.
+pub const DISTURBED_CURRENT_MPS: f64 = 0.2;
+
+/// The factor on every hydrodynamic coefficient of the simulated vehicle in the disturbed
+/// cases (drag 20 % low).
+pub const DISTURBED_HYDRO_SCALE: f64 = 0.8;
+
+/// The paper scenario in a sea its plans do not know (`paper-disturbed`): a
+/// [`DISTURBED_CURRENT_MPS`] cross current and the simulated vehicle's hydrodynamic
+/// coefficients scaled by [`DISTURBED_HYDRO_SCALE`]. The planner reads neither (they are
+/// `[sim]` settings): its plans are those of the still paper scenario.
+pub fn disturbed(sc: &model::Scenario) -> model::Scenario {
+    let mut d = sc.clone();
+    d.name = "paper-disturbed".into();
+    let (dx, dy) = (sc.goal[0] - sc.start[0], sc.goal[1] - sc.start[1]);
+    let n = dx.hypot(dy);
+    if n > 0.0 {
+        d.sim.current_mps = [
+            -DISTURBED_CURRENT_MPS * dy / n,
+            DISTURBED_CURRENT_MPS * dx / n,
+        ];
+    }
+    d.sim.hydro_scale = DISTURBED_HYDRO_SCALE;
+    d
+}
+
 /// One paper case planned in one formulation.
 #[derive(Debug, Clone)]
 pub struct PaperRun {
@@ -155,6 +182,23 @@ pub fn node_means(plan: &Plan) -> [f64; 5] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_disturbed_sea_is_a_cross_current_and_low_drag_the_planner_does_not_see() {
+        let sc = model::Scenario::paper();
+        let d = disturbed(&sc);
+        let [e, n] = d.sim.current_mps;
+        assert!((e.hypot(n) - 0.2).abs() < 1e-12);
+        // across the line (25, 25) from the start
+        assert!((e * 25.0 + n * 25.0).abs() < 1e-9 && n > 0.0);
+        assert!((d.sim.hydro_scale - 0.8).abs() < 1e-12);
+        assert!(d.check(std::path::Path::new("<disturbed>")).is_ok());
+        // nothing the planner reads differs
+        let mut same = d.clone();
+        same.name = sc.name.clone();
+        same.sim = sc.sim;
+        assert_eq!(same, sc);
+    }
 
     #[test]
     fn cases_exist_in_the_built_in_scenario() {
