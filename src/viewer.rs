@@ -298,7 +298,10 @@ fn summary(ui: &mut egui::Ui, s: &ViewerState) {
                 ui.label(v);
                 ui.end_row();
             }
-            for mode in Mode::ALL {
+            for mode in Mode::WITH_REPLAN {
+                if mode == Mode::Replan && !sm.collisions.iter().any(|(m, _)| *m == mode) {
+                    continue; // flown only with `auv run --tracker replan`
+                }
                 ui.label(format!("collisions {mode}"));
                 let n = sm.collisions.iter().find(|(m, _)| *m == mode);
                 ui.label(n.map(|(_, n)| n.to_string()).unwrap_or_else(|| {

@@ -123,7 +123,11 @@ fn paper_runs_end_to_end_and_writes_every_promised_file() {
             _ => {}
         }
     }
-    for case in ["s1-min-time-spline", "s2-min-time-linear", "s3-joint-spline"] {
+    for case in [
+        "s1-min-time-spline",
+        "s2-min-time-linear",
+        "s3-joint-spline",
+    ] {
         let d = out.join("disturbed").join(case);
         for f in ["track_replan.csv", "replans.csv", "replans.png"] {
             assert!(non_empty_file(&d.join(f)), "{}/{f}", d.display());

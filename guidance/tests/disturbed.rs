@@ -66,51 +66,50 @@ fn arrives(sc: &Scenario, objective: &str) {
     );
 }
 
-/// Every objective of `name` but those in `not_yet`, and its minimum-time objectives with
-/// no thrust reserve.
-fn every_objective(name: &str, not_yet: &[&str]) {
+/// Every objective of `name`, and (unless `not_yet_reserve_free`) its minimum-time
+/// objectives with no thrust reserve.
+fn every_objective(name: &str, not_yet_reserve_free: bool) {
     let sc = shipped(name);
-    let objectives = sc
-        .objectives
-        .iter()
-        .filter(|o| !not_yet.contains(&o.name.as_str()));
-    for o in objectives.clone() {
+    for o in &sc.objectives {
         arrives(&sc, &o.name);
+    }
+    if not_yet_reserve_free {
+        return;
     }
     // a minimum-time plan flown by the loop needs no thrust reserve
     let mut bare = sc.clone();
     bare.planner.thrust_reserve = 0.0;
-    for o in objectives.filter(|o| o.w2 == 0.0) {
+    for o in sc.objectives.iter().filter(|o| o.w2 == 0.0) {
         arrives(&bare, &o.name);
     }
 }
 
 #[test]
 fn paper() {
-    every_objective("paper", &[]);
+    every_objective("paper", false);
 }
 
 #[test]
 fn cluttered() {
-    every_objective("cluttered", &[]);
+    every_objective("cluttered", false);
 }
 
 #[test]
 fn crossing() {
-    every_objective("crossing", &[]);
+    every_objective("crossing", false);
 }
 
 #[test]
 fn moving_start() {
-    every_objective("moving_start", &[]);
+    every_objective("moving_start", false);
 }
 
-/// Not yet: the minimum-time plan of `narrow` runs along obstacles[1] at the safe
-/// clearance, the current pushes the vehicle into the band of the hull's circumradius,
-/// where no safe replan can start, and the loop touches (2-3 contacts, docs/GUIDANCE.md).
+/// Not yet: `narrow`'s minimum-time plan without thrust reserve. It rounds obstacles[1] on
+/// the inside of the turn; with no reserve nothing holds it against the current between two
+/// replans, and the loop touches (docs/GUIDANCE.md).
 #[test]
 fn narrow() {
-    every_objective("narrow", &["min-time"]);
+    every_objective("narrow", true);
 }
 
 #[test]

@@ -52,7 +52,7 @@ pub struct GuidanceSpec {
     #[serde(deserialize_with = "crate::de::gains")]
     pub ki: [f64; 3],
     /// Safe formulation: the margin the replans keep beyond the hull's circumradius, m, in
-    /// place of `planner.margin_m` (default 0.25; ≥ 0 and at most [`MAX_GUIDANCE_MARGIN_M`]):
+    /// place of `planner.margin_m` (default 0.5; ≥ 0 and at most [`MAX_GUIDANCE_MARGIN_M`]):
     /// room for the tracking error between two replans. A fix closer to an obstacle is
     /// replanned with the margin it leaves.
     pub margin_m: f64,
@@ -73,7 +73,7 @@ impl Default for GuidanceSpec {
             solver: SolverKind::Ipm,
             min_remaining_s: 3.0,
             ki: [40.0, 50.0, 30.0],
-            margin_m: 0.25,
+            margin_m: 0.5,
         }
     }
 }

@@ -11,6 +11,7 @@ use crate::viewer_state::{Series, ViewerState, ellipse_outline, hull_outline};
 const PLANNED: Color32 = Color32::from_rgb(70, 140, 230);
 const OPEN_LOOP: Color32 = Color32::from_rgb(240, 150, 40);
 const PD: Color32 = Color32::from_rgb(90, 190, 100);
+const REPLAN: Color32 = Color32::from_rgb(40, 170, 190);
 const OBSTACLE: Color32 = Color32::from_rgb(200, 70, 60);
 const BOUNDS: Color32 = Color32::from_gray(150);
 const OUTLINE: Color32 = Color32::from_gray(120);
@@ -28,6 +29,7 @@ fn mode_color(mode: Mode) -> Color32 {
     match mode {
         Mode::OpenLoop => OPEN_LOOP,
         Mode::Pd => PD,
+        Mode::Replan => REPLAN,
     }
 }
 
@@ -115,7 +117,7 @@ pub fn plane(ui: &mut egui::Ui, s: &ViewerState) {
                         .style(LineStyle::dashed_loose()),
                 );
             }
-            for mode in Mode::ALL {
+            for mode in Mode::WITH_REPLAN {
                 if let Some(x) = s.tracked_at(mode) {
                     p.polygon(vehicle(
                         &sc.hull,

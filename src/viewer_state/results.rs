@@ -117,7 +117,7 @@ fn opt_number(row: &HashMap<String, String>, key: &str) -> Option<f64> {
 }
 
 fn mode_named(name: &str) -> Option<Mode> {
-    Mode::ALL.into_iter().find(|m| m.as_str() == name)
+    Mode::WITH_REPLAN.into_iter().find(|m| m.as_str() == name)
 }
 
 /// The summary of one objective from its rows of `summary.csv` (one per tracker mode).
@@ -177,7 +177,7 @@ pub fn load(sc: &Scenario, dir: &Path) -> anyhow::Result<Vec<Case>> {
         let (traj, _) = read_series(&dense)?;
         let planned = Series::with_hull_clearance(sc, traj).decimated(MAX_DRAWN_SAMPLES);
         let mut tracks = Vec::new();
-        for mode in Mode::ALL {
+        for mode in Mode::WITH_REPLAN {
             let path = case_dir.join(artifacts::track_file(mode));
             if !path.is_file() {
                 continue;

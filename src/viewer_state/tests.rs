@@ -394,3 +394,27 @@ fn bad_results_directories_are_reported_not_panicked() {
         let _ = fs::remove_dir_all(d);
     }
 }
+
+#[test]
+fn a_replanning_run_is_loaded_for_playback() {
+    let dir = results_dir("replan");
+    fs::write(
+        dir.join("paper/joint/track_replan.csv"),
+        track_csv(&straight(41, 210.0, 43.0), |_| Some(0.3)),
+    )
+    .expect("write");
+    let summary = fs::read_to_string(dir.join("summary.csv")).expect("summary");
+    let rows = summary_rows("paper", "joint", 200.0, [0, 1]);
+    let replan = rows
+        .lines()
+        .nth(1)
+        .expect("the pd row")
+        .replace(",pd,", ",replan,");
+    fs::write(dir.join("summary.csv"), format!("{summary}{replan}\n")).expect("write");
+    let s = ViewerState::open_results(&paper(), &dir).expect("results load");
+    let joint = &s.cases()[1];
+    assert_eq!(joint.tracks.len(), 3);
+    let run = joint.track(Mode::Replan).expect("the replanning run");
+    assert_relative_eq!(run.traj.controls[0][0], 43.0);
+    assert!(joint.summary.collisions.contains(&(Mode::Replan, 1)));
+}
