@@ -283,33 +283,68 @@ fn bad_run_input_exits_2_before_any_work() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The replanning loop through the command line: in a 0.2 m/s cross current and drag 20 %
-/// off that the planner does not know, `--tracker open-loop,replan` writes the loop's run,
-/// its replans and their figure; open loop misses, the loop arrives.
-#[test]
-fn run_with_the_replanning_loop_writes_its_run_and_replans() {
-    let dir = scratch_dir("run-replan");
+/// The paper scenario in a 0.2 m/s cross current with drag 20 % low and sensor noise,
+/// written into `dir`.
+fn paper_in_a_current(dir: &Path) -> std::path::PathBuf {
     let file = dir.join("paper_current.toml");
     let text = std::fs::read_to_string(repo_path("scenarios/paper.toml")).expect("paper");
     std::fs::write(
         &file,
         text.replace("name = \"paper\"", "name = \"paper-current\"")
-            + "\n[sim]\ncurrent_mps = [-0.1414, 0.1414]\nhydro_scale = 0.8\n",
+            + "\n[sim]\ncurrent_mps = [-0.1414, 0.1414]\nhydro_scale = 0.8\n\
+               noise_position_m = 0.01\nnoise_seed = 3\n",
     )
     .expect("write scenario");
-    let out = dir.join("out");
+    file
+}
+
+/// `auv run` of `file`'s joint objective with `--tracker open-loop,replan` into `out`.
+fn run_replan(file: &Path, out: &Path) {
     let (code, stdout, stderr) = outcome(&auv(&[
         "run",
-        &path_str(&file),
+        &path_str(file),
         "--objective",
         "joint",
         "--tracker",
         "open-loop,replan",
         "--out",
-        &path_str(&out),
+        &path_str(out),
     ]));
     assert_no_panic(&stdout, &stderr);
     assert_eq!(code, Some(0), "{stdout}{stderr}");
+}
+
+/// The replanning loop through the command line: in a 0.2 m/s cross current and drag 20 %
+/// off that the planner does not know, `--tracker open-loop,replan` writes the loop's run,
+/// its replans and their figure; open loop misses, the loop arrives. Twice, the same: the
+/// run's CSV bit for bit, the replans' but for their wall times.
+#[test]
+fn run_with_the_replanning_loop_writes_its_run_and_replans() {
+    let dir = scratch_dir("run-replan");
+    let file = paper_in_a_current(&dir);
+    let out = dir.join("out");
+    run_replan(&file, &out);
+    let again = dir.join("again");
+    run_replan(&file, &again);
+    let case = |d: &Path, f: &str| {
+        std::fs::read(d.join("paper-current/joint").join(f)).expect("a case file")
+    };
+    assert!(
+        case(&out, "track_replan.csv") == case(&again, "track_replan.csv"),
+        "the loop's run differs between two runs"
+    );
+    let without_times = |d: &Path| {
+        let (_, rows) = read_csv(&d.join("paper-current/joint/replans.csv"));
+        rows.into_iter()
+            .map(|mut r| {
+                r.remove("solve_time_s");
+                let mut v: Vec<(String, String)> = r.into_iter().collect();
+                v.sort();
+                v
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(without_times(&out), without_times(&again));
     let (_, rows) = read_csv(&out.join("summary.csv"));
     let trackers: Vec<&str> = rows.iter().map(|r| r["tracker"].as_str()).collect();
     assert_eq!(trackers, ["open-loop", "replan"]);

@@ -165,6 +165,16 @@ const INVALID: &[(&str, &str, &str)] = &[
     ),
     ("radii_zero", "obstacles[1].radii", "semi-axes must be > 0"),
     (
+        "mass_scale_zero",
+        "sim.mass_scale",
+        "must be in [0.1, 10], got 0",
+    ),
+    (
+        "thrust_noise_negative",
+        "sim.noise_thrust_n",
+        "a noise standard deviation must be in [0, 50] N, got -1",
+    ),
+    (
         "guidance_period_too_short",
         "guidance.replan_period_s",
         "must be a finite number from sim.dt_s = 0.01 s to 3600 s, got 0.001",

@@ -153,3 +153,19 @@ fn a_window_replans_its_length_and_flies_on_along_the_tail() {
     );
     assert_eq!(run.track.metrics.n_collisions(), 0);
 }
+
+#[test]
+fn every_disturbance_at_once_on_the_paper_scenario() {
+    // the current and the drag of `disturbed`, and a heavier vehicle, noisy thrusters and a
+    // noisy navigation fix
+    let mut sc = shipped("paper");
+    sc.sim.mass_scale = 1.2;
+    sc.sim.noise_thrust_n = 2.0;
+    sc.sim.noise_position_m = 0.02;
+    sc.sim.noise_heading_rad = 0.005;
+    sc.sim.noise_velocity_mps = 0.01;
+    sc.sim.noise_seed = 5;
+    for objective in ["min-time", "joint"] {
+        arrives(&sc, objective);
+    }
+}

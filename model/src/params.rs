@@ -118,6 +118,16 @@ impl VehicleParams {
         }
     }
 
+    /// Returns a copy with the rigid-body mass `m` and inertia `Iz` scaled by `factor`; the
+    /// hydrodynamic coefficients are kept. Used for model-mismatch studies (`sim.mass_scale`).
+    pub fn with_mass_scaled(&self, factor: f64) -> Self {
+        Self {
+            m: self.m * factor,
+            iz: self.iz * factor,
+            ..*self
+        }
+    }
+
     /// Checks the physical sanity of the parameters: every value finite, inertias m_u, m_v,
     /// m_r positive and damping coefficients non-positive (damping must dissipate).
     ///

@@ -441,6 +441,14 @@ pub struct SimSpec {
     /// Factor on every hydrodynamic coefficient of the simulated vehicle (model mismatch;
     /// default 1).
     pub hydro_scale: f64,
+    /// Factor on the simulated vehicle's rigid-body mass `m` and inertia `Iz` (model
+    /// mismatch; default 1; in [1/[`MAX_MASS_SCALE`], [`MAX_MASS_SCALE`]]).
+    pub mass_scale: f64,
+    /// Standard deviation of the zero-mean Gaussian noise on each thrust channel the
+    /// simulated thrusters produce, N and N·m (default 0; at most [`MAX_NOISE_THRUST_N`]):
+    /// drawn anew every step from a stream seeded with `noise_seed`, added to the command
+    /// and clipped to the thrust bounds (the thrusters saturate).
+    pub noise_thrust_n: f64,
     /// Standard deviation of the zero-mean Gaussian measurement noise on x and on y (each)
     /// that the PD tracker sees, m (default 0 = exact; at most [`MAX_NOISE_POSITION_M`]).
     pub noise_position_m: f64,
@@ -461,8 +469,8 @@ pub struct SimSpec {
 }
 
 impl crate::de::Table for SimSpec {
-    const KEYS: &'static str = "dt_s, current_mps, hydro_scale, noise_position_m, \
-        noise_heading_rad, noise_velocity_mps, noise_yaw_rate_radps, noise_seed";
+    const KEYS: &'static str = "dt_s, current_mps, hydro_scale, mass_scale, noise_thrust_n, \
+        noise_position_m, noise_heading_rad, noise_velocity_mps, noise_yaw_rate_radps, noise_seed";
 }
 
 impl Default for SimSpec {
@@ -471,6 +479,8 @@ impl Default for SimSpec {
             dt_s: 0.01,
             current_mps: [0.0, 0.0],
             hydro_scale: 1.0,
+            mass_scale: 1.0,
+            noise_thrust_n: 0.0,
             noise_position_m: 0.0,
             noise_heading_rad: 0.0,
             noise_velocity_mps: 0.0,
@@ -620,6 +630,12 @@ pub const MAX_TIME_LIMIT_S: f64 = 86_400.0;
 /// Largest `sim.hydro_scale` (model mismatch factor); its inverse is the smallest.
 pub const MAX_HYDRO_SCALE: f64 = 10.0;
 
+/// Largest `sim.mass_scale` (model mismatch factor); its inverse is the smallest.
+pub const MAX_MASS_SCALE: f64 = 10.0;
+
+/// Largest `sim.noise_thrust_n`, N (and N·m): the paper's thrust bound is 74 N.
+pub const MAX_NOISE_THRUST_N: f64 = 50.0;
+
 /// Largest `sim.noise_position_m`, m: a poor acoustic position fix (USBL, LBL) is a few
 /// metres off; 5 m is a sixth of the paper's 30 m area.
 pub const MAX_NOISE_POSITION_M: f64 = 5.0;
@@ -755,7 +771,10 @@ impl Scenario {
     /// plus the current's speed (yaw: the largest |r| bound), must satisfy
     /// λ·dt ≤ [`MAX_STIFFNESS`].
     fn check_stiffness(&self) -> Result<(), Bad> {
-        let v = self.vehicle.with_hydro_scaled(self.sim.hydro_scale);
+        let v = self
+            .vehicle
+            .with_hydro_scaled(self.sim.hydro_scale)
+            .with_mass_scaled(self.sim.mass_scale);
         let current = self.sim.current_mps[0].hypot(self.sim.current_mps[1]);
         let b = &self.bounds;
         let most = |r: [f64; 2]| r[0].abs().max(r[1].abs());
@@ -778,11 +797,13 @@ impl Scenario {
                     format!(
                         "damping too stiff for the simulation: rate (|{}| + 2|{}|·s)/inertia = \
                          {rate:.4e} 1/s at s = {s} (the largest speed bound plus the current; \
-                         coefficients times sim.hydro_scale = {}), times sim.dt_s = {dt} s is \
-                         {:.3}, more than {MAX_STIFFNESS}; reduce the coefficient or sim.dt_s",
+                         coefficients times sim.hydro_scale = {}, mass and inertia times \
+                         sim.mass_scale = {}), times sim.dt_s = {dt} s is {:.3}, more than \
+                         {MAX_STIFFNESS}; reduce the coefficient or sim.dt_s",
                         axis.0,
                         axis.1,
                         self.sim.hydro_scale,
+                        self.sim.mass_scale,
                         rate * dt
                     ),
                 ));
@@ -1158,6 +1179,7 @@ impl Scenario {
                 ));
             }
         }
+        self.validate_sim_mismatch()?;
         self.check_stiffness()?;
         finite("tracker.kp", &self.tracker.kp)?;
         finite("tracker.kd", &self.tracker.kd)?;
@@ -1171,6 +1193,33 @@ impl Scenario {
                     format!("gain must be >= 0, got {}", g[i]),
                 ));
             }
+        }
+        Ok(())
+    }
+
+    /// `sim.mass_scale` and `sim.noise_thrust_n`.
+    fn validate_sim_mismatch(&self) -> Result<(), Bad> {
+        let s = &self.sim;
+        finite("sim.mass_scale", &[s.mass_scale])?;
+        if !(s.mass_scale >= 1.0 / MAX_MASS_SCALE && s.mass_scale <= MAX_MASS_SCALE) {
+            return Err(bad(
+                "sim.mass_scale",
+                format!(
+                    "must be in [{}, {MAX_MASS_SCALE}], got {}",
+                    1.0 / MAX_MASS_SCALE,
+                    s.mass_scale
+                ),
+            ));
+        }
+        finite("sim.noise_thrust_n", &[s.noise_thrust_n])?;
+        if !(0.0..=MAX_NOISE_THRUST_N).contains(&s.noise_thrust_n) {
+            return Err(bad(
+                "sim.noise_thrust_n",
+                format!(
+                    "a noise standard deviation must be in [0, {MAX_NOISE_THRUST_N}] N, got {}",
+                    s.noise_thrust_n
+                ),
+            ));
         }
         Ok(())
     }

@@ -1,7 +1,7 @@
 //! The simulated AUV: a [`World`] driven by the hydrodynamic wrench of [`Hydro`], behind
 //! the [`model::Plant`] interface that the tracker drives.
 
-use model::{ContactEvent, Control, Plant, PlantError, Scenario, State};
+use model::{ContactEvent, Control, Plant, PlantError, Scenario, SplitMix64, State};
 
 use crate::error::SimError;
 use crate::hydro::{BodyState, Hydro};
@@ -25,7 +25,13 @@ use crate::world::World;
 pub struct SimAuv {
     world: World,
     hydro: Hydro,
+    /// The thrust commanded.
     thrust: Control,
+    /// Thrust noise: its standard deviation, N, and stream (`None` without noise).
+    thrust_noise: Option<(f64, SplitMix64)>,
+    /// Thrust bounds the noisy thrust is clipped to (the scenario's).
+    thrust_lb: [f64; 3],
+    thrust_ub: [f64; 3],
     /// Thrust of the previous rapier step (staggered scheme).
     thrust_before: Control,
     n_steps: u64,
@@ -60,23 +66,29 @@ impl SimAuv {
         settings: SimSettings,
     ) -> Result<Self, SimError> {
         settings.validate()?;
-        let hydro = Hydro::new(
-            &scenario.vehicle,
-            settings.hydro_scale,
-            settings.current_mps,
-        );
+        let vehicle = scenario.vehicle.with_mass_scaled(settings.mass_scale);
+        let hydro = Hydro::new(&vehicle, settings.hydro_scale, settings.current_mps);
         let s0 = BodyState::from_model_state(start);
         let world = World::new(
-            &scenario.vehicle,
+            &vehicle,
             &scenario.hull,
             &scenario.obstacles,
             &hydro.staggered_initial(&s0, settings.velocity_lag_s()),
             settings,
         )?;
+        let thrust_noise = (settings.thrust_noise_n > 0.0).then(|| {
+            (
+                settings.thrust_noise_n,
+                SplitMix64::new(settings.thrust_noise_seed),
+            )
+        });
         Ok(Self {
             world,
             hydro,
             thrust: [0.0; 3],
+            thrust_noise,
+            thrust_lb: scenario.bounds.thrust_lb,
+            thrust_ub: scenario.bounds.thrust_ub,
             thrust_before: [0.0; 3],
             n_steps: 0,
         })
@@ -100,9 +112,24 @@ impl SimAuv {
             .staggered_state(&self.world.body_state(), &self.thrust_before, lag)
     }
 
-    /// The thrust currently applied.
+    /// The thrust currently commanded (with thrust noise, what the thrusters produce over a
+    /// step differs: see [`SimAuv::try_step`]).
     pub fn thrust(&self) -> Control {
         self.thrust
+    }
+
+    /// The thrust the thrusters produce over the next step: the command, or with thrust noise
+    /// (`sim.noise_thrust_n` = σ) the command plus N(0, σ²) per channel, drawn anew every
+    /// step from one seeded stream, clipped to the scenario's thrust bounds.
+    fn produced_thrust(&mut self) -> Control {
+        let Some((sigma, rng)) = self.thrust_noise.as_mut() else {
+            return self.thrust;
+        };
+        let mut t = self.thrust;
+        for i in 0..3 {
+            t[i] = (t[i] + *sigma * rng.normal()).clamp(self.thrust_lb[i], self.thrust_ub[i]);
+        }
+        t
     }
 
     /// Plant steps taken.
@@ -124,16 +151,17 @@ impl SimAuv {
         let settings = *self.world.settings();
         let h = settings.rapier_dt_s();
         let lag = settings.velocity_lag_s();
+        let thrust = self.produced_thrust();
         for _ in 0..settings.substeps {
             let s = self.world.body_state();
             let w = match settings.scheme {
                 ForceScheme::Staggered => {
                     self.hydro
-                        .staggered_wrench(&s, &self.thrust_before, &self.thrust, h, lag)
+                        .staggered_wrench(&s, &self.thrust_before, &thrust, h, lag)
                 }
-                scheme => self.hydro.wrench(scheme, &s, &self.thrust, h),
+                scheme => self.hydro.wrench(scheme, &s, &thrust, h),
             };
-            self.thrust_before = self.thrust;
+            self.thrust_before = thrust;
             self.world.step(&w).map_err(|e| match e {
                 SimError::NonFinite { body, .. } => SimError::NonFinite {
                     body,
@@ -170,5 +198,69 @@ impl Plant for SimAuv {
 
     fn contacts(&self) -> &[ContactEvent] {
         self.world.touches()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper scenario without obstacles, with `edit` applied to its `[sim]` table.
+    fn open_water(edit: impl Fn(&mut model::SimSpec)) -> SimAuv {
+        let mut sc = Scenario::paper();
+        sc.obstacles.clear();
+        edit(&mut sc.sim);
+        SimAuv::from_scenario(&sc).expect("valid")
+    }
+
+    /// Surge speed after `steps` steps of `tu` N from rest.
+    fn surge_after(auv: &mut SimAuv, tu: f64, steps: usize) -> f64 {
+        auv.set_thrust([tu, 0.0, 0.0]);
+        for _ in 0..steps {
+            auv.step().expect("steps");
+        }
+        auv.state()[3]
+    }
+
+    #[test]
+    fn a_heavier_vehicle_accelerates_slower_by_its_inertia() {
+        let p = Scenario::paper().vehicle;
+        let u1 = surge_after(&mut open_water(|_| {}), 50.0, 5);
+        let u2 = surge_after(&mut open_water(|s| s.mass_scale = 2.0), 50.0, 5);
+        // from rest, over 0.05 s the drag is small: u ≈ T t / m_u
+        let (m1, m2) = (p.m_u(), p.with_mass_scaled(2.0).m_u());
+        assert!((u1 - 50.0 * 0.05 / m1).abs() < 0.01 * u1, "{u1}");
+        assert!(((u1 / u2) / (m2 / m1) - 1.0).abs() < 0.01, "{u1} {u2}");
+    }
+
+    #[test]
+    fn thrust_noise_is_seeded_zero_mean_and_clipped_to_the_bounds() {
+        let still = surge_after(&mut open_water(|_| {}), 30.0, 1000);
+        let noisy = |seed: u64| {
+            surge_after(
+                &mut open_water(|s| {
+                    s.noise_thrust_n = 5.0;
+                    s.noise_seed = seed;
+                }),
+                30.0,
+                1000,
+            )
+        };
+        let (a, b, c) = (noisy(1), noisy(1), noisy(2));
+        assert_eq!(a.to_bits(), b.to_bits(), "the same seed, the same run");
+        assert_ne!(a.to_bits(), c.to_bits());
+        assert_ne!(a.to_bits(), still.to_bits());
+        // 1000 draws of σ = 5 N average to within 0.5 N: the speed stays close
+        assert!((a - still).abs() < 0.02 * still, "{a} against {still}");
+        // near a bound the thrusters saturate: never beyond it
+        let mut auv = open_water(|s| s.noise_thrust_n = 50.0);
+        auv.set_thrust([70.0, -50.0, 0.0]);
+        let mut at_bound = 0;
+        for _ in 0..1000 {
+            let t = auv.produced_thrust();
+            assert!((-53.0..=74.0).contains(&t[0]) && (-53.0..=74.0).contains(&t[1]));
+            at_bound += usize::from(t[0] >= 74.0);
+        }
+        assert!(at_bound > 300, "{at_bound} of 1000 draws clipped");
     }
 }

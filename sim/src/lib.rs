@@ -40,5 +40,5 @@ pub use certify::{Certificate, CertifySettings, ObstacleClearance, certify};
 pub use error::SimError;
 pub use hydro::{BodyState, Hydro, Wrench};
 pub use obstacles::{EllipsePolygon, HullShape};
-pub use settings::{ForceScheme, SimSettings};
+pub use settings::{ForceScheme, SimSettings, THRUST_SEED_SALT};
 pub use world::{CollisionRecord, ContactPairRecord, World};

@@ -4,6 +4,9 @@ use model::SimSpec;
 
 use crate::error::SimError;
 
+/// XORed into `sim.noise_seed` for the thrust noise's random stream.
+pub const THRUST_SEED_SALT: u64 = 0xD1B5_4A32_D192_ED03;
+
 /// How the hydrodynamic wrench of one step is computed (see [`crate::hydro`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ForceScheme {
@@ -41,6 +44,14 @@ pub struct SimSettings {
     /// Factor on every hydrodynamic coefficient of the simulated vehicle, model mismatch
     /// (default 1; must be > 0).
     pub hydro_scale: f64,
+    /// Factor on the simulated vehicle's rigid-body mass and inertia, model mismatch
+    /// (default 1; must be > 0).
+    pub mass_scale: f64,
+    /// Standard deviation of the Gaussian noise on each thrust channel, N and N·m (default
+    /// 0: the thrust as commanded); see [`crate::SimAuv`].
+    pub thrust_noise_n: f64,
+    /// Seed of the thrust noise's random stream.
+    pub thrust_noise_seed: u64,
     /// Vertices of the convex polygon that stands in for a non-circular ellipse in the
     /// rapier world (default 128; allowed 8 ..= 4096). Worst over-size
     /// `max(a, b)·(1/cos(π/n) − 1)`: 0.60 mm for a 2 m semi-axis at 128.
@@ -61,6 +72,9 @@ impl Default for SimSettings {
             scheme: ForceScheme::Staggered,
             current_mps: [0.0, 0.0],
             hydro_scale: 1.0,
+            mass_scale: 1.0,
+            thrust_noise_n: 0.0,
+            thrust_noise_seed: 0,
             ellipse_vertices: 128,
             touch_tol_m: 1e-3,
             prediction_distance_m: 0.02,
@@ -69,12 +83,17 @@ impl Default for SimSettings {
 }
 
 impl SimSettings {
-    /// Settings from a scenario's `[sim]` table (other fields at their defaults).
+    /// Settings from a scenario's `[sim]` table (other fields at their defaults; the thrust
+    /// noise's seed is `sim.noise_seed` XOR [`THRUST_SEED_SALT`], a stream apart from the
+    /// sensor noise's).
     pub fn from_spec(spec: &SimSpec) -> Self {
         Self {
             dt_s: spec.dt_s,
             current_mps: spec.current_mps,
             hydro_scale: spec.hydro_scale,
+            mass_scale: spec.mass_scale,
+            thrust_noise_n: spec.noise_thrust_n,
+            thrust_noise_seed: spec.noise_seed ^ THRUST_SEED_SALT,
             ..Default::default()
         }
     }
@@ -128,6 +147,18 @@ impl SimSettings {
             return bad(
                 "hydro_scale",
                 format!("must be finite and > 0, got {}", self.hydro_scale),
+            );
+        }
+        if !(self.mass_scale.is_finite() && self.mass_scale > 0.0) {
+            return bad(
+                "mass_scale",
+                format!("must be finite and > 0, got {}", self.mass_scale),
+            );
+        }
+        if !(self.thrust_noise_n.is_finite() && self.thrust_noise_n >= 0.0) {
+            return bad(
+                "thrust_noise_n",
+                format!("must be finite and >= 0, got {}", self.thrust_noise_n),
             );
         }
         if !(8..=4096).contains(&self.ellipse_vertices) {
