@@ -210,7 +210,49 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
             "none (formulation paper: point vehicle, obstacles at the nodes only)",
         )?,
     }
+    row(out, "sea", sea_line(sc))?;
+    row(out, "replanning", replanning_line(sc))?;
     Ok(())
+}
+
+/// What the simulation adds to the planner's world: current, model mismatch, noise.
+fn sea_line(sc: &Scenario) -> String {
+    let s = &sc.sim;
+    let mut parts = Vec::new();
+    let [e, n] = s.current_mps;
+    if e != 0.0 || n != 0.0 {
+        parts.push(format!("current ({e}, {n}) m/s"));
+    }
+    if (s.hydro_scale - 1.0).abs() > f64::EPSILON {
+        parts.push(format!("drag x {}", s.hydro_scale));
+    }
+    if (s.mass_scale - 1.0).abs() > f64::EPSILON {
+        parts.push(format!("mass x {}", s.mass_scale));
+    }
+    if s.noise_thrust_n > 0.0 {
+        parts.push(format!("thrust noise {} N", s.noise_thrust_n));
+    }
+    if !s.noise_is_zero() {
+        parts.push(format!("sensor noise (seed {})", s.noise_seed));
+    }
+    if parts.is_empty() {
+        "still water, the planner's vehicle, exact thrust and state".into()
+    } else {
+        format!("{} (the planner knows none of it)", parts.join(", "))
+    }
+}
+
+/// The replanning loop's settings (`auv run --tracker replan`).
+fn replanning_line(sc: &Scenario) -> String {
+    let g = &sc.guidance;
+    let horizon = g
+        .horizon_s
+        .map_or("to the goal".to_string(), |h| format!("over {h} s windows"));
+    format!(
+        "every {} s {horizon}, {} LG points, {}, budget {} s, margin {} m (auv run --tracker \
+         replan)",
+        g.replan_period_s, g.nodes, g.solver, g.budget_s, g.margin_m
+    )
 }
 
 /// Indices of the obstacles that the straight start-goal segment passes closer than
@@ -278,6 +320,11 @@ mod tests {
             "{s}"
         );
         assert!(s.contains("safe clearance:  0.55 m"), "{s}");
+        assert!(s.contains("sea:             still water"), "{s}");
+        assert!(
+            s.contains("replanning:      every 2 s to the goal, 30 LG points, ipm"),
+            "{s}"
+        );
         assert!(s.contains("line too close:  yes, to obstacles[0]"), "{s}");
         assert!(
             s.contains("mesh:            5 segments of 10 LG points\n"),
