@@ -47,8 +47,8 @@ pub struct GuidanceSpec {
     /// Integral gains of the loop's tracker (surge N/(m·s), sway N/(m·s), yaw
     /// N·m/(rad·s)) on the pose error's integral, added to the `[tracker]` PD: the loop's
     /// answer to a steady disturbance (a current) the planner does not know (default
-    /// [40, 50, 30]; each ≥ 0 and below the Routh bound kp·(d + kd)/m of its axis, see
-    /// docs/GUIDANCE.md).
+    /// [40, 50, 30], about a fifth of each axis's Routh bound kp·(d + kd)/m with the default
+    /// gains; each ≥ 0, the bound itself is not checked: see docs/GUIDANCE.md).
     #[serde(deserialize_with = "crate::de::gains")]
     pub ki: [f64; 3],
     /// Safe formulation: the margin the replans keep beyond the hull's circumradius, m, in
