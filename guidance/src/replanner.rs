@@ -194,19 +194,27 @@ impl Replanner for PlannerReplanner {
             ..PlanOptions::default()
         };
         // the loop's margin first; when no plan keeps it (a gap narrower than the hull
-        // with it), the scenario's, in what is left of the budget
+        // with it), the scenario's, in what is left of the budget; a second sub-problem the
+        // same as the first (the fix leaves less than either margin, or the formulation has
+        // none) is not solved again
         let mut margins = vec![self.spec.margin_m];
         if self.scenario.planner.margin_m < self.spec.margin_m {
             margins.push(self.scenario.planner.margin_m);
         }
         let (mut solve_time_s, mut iterations) = (0.0, 0);
         let mut last = None;
+        let mut solved_margin: Option<u64> = None;
         for margin in margins {
             let budget_s = self.spec.budget_s - solve_time_s;
             if budget_s < 1e-3 {
                 break;
             }
             let sub = self.sub_scenario(fix, goal, margin, budget_s)?;
+            let effective = sub.planner.margin_m.to_bits();
+            if solved_margin == Some(effective) {
+                break;
+            }
+            solved_margin = Some(effective);
             let plan = planner::plan(&sub, &opts)
                 .map_err(|e| ReplanFailure::new("error", e.to_string()))?;
             solve_time_s += plan.solve_time_s;
