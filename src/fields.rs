@@ -11,7 +11,7 @@
 //! (the workspace's own [`SplitMix64`], no random-number dependency), so a failing case is rerun
 //! from its seed alone, or written out with [`scenario_toml`].
 
-use model::{Ellipse, Scenario};
+use model::{Obstacle, Scenario};
 use serde::Deserialize;
 
 use crate::bench::obstacles::SplitMix64;
@@ -178,7 +178,7 @@ impl FieldSpec {
             let width = rng.uniform(self.width_m[0], self.width_m[1]);
             let height = rng.uniform(self.height_m[0], self.height_m[1]);
             let n = count(&mut rng, self.obstacles);
-            let obstacles: Vec<Ellipse> = (0..n)
+            let obstacles: Vec<Obstacle> = (0..n)
                 .map(|k| {
                     let a = rng.uniform(a_lo, a_hi);
                     let circle = match self.shapes {
@@ -187,20 +187,20 @@ impl FieldSpec {
                         Shapes::Mixed => k % 2 == 0,
                     };
                     let b = if circle { a } else { rng.uniform(a_lo, a_hi) };
-                    Ellipse {
-                        center: [
+                    Obstacle::ellipse(
+                        [
                             rng.uniform(a + gap, width - a - gap),
                             rng.uniform(b + gap, height - b - gap),
                         ],
-                        radii: [a, b],
-                    }
+                        [a, b],
+                    )
                 })
                 .collect();
             let keep = clearance + self.start_goal_free_m;
             let free = |p: [f64; 2]| {
                 obstacles
                     .iter()
-                    .all(|e| e.signed_distance(p[0], p[1]).0 >= keep)
+                    .all(|e| e.signed_distance_at(p[0], p[1], 0.0) >= keep)
             };
             if 2.0 * keep >= width.min(height) {
                 continue;
@@ -288,7 +288,7 @@ mod tests {
             for p in [sc.start, sc.goal] {
                 assert!(p[3..].iter().all(|v| v.to_bits() == 0), "at rest");
                 for e in &sc.obstacles {
-                    let d = e.signed_distance(p[0], p[1]).0;
+                    let d = e.signed_distance_at(p[0], p[1], 0.0);
                     assert!(d >= sc.safe_clearance_m() + START_GOAL_FREE_M - 1e-12);
                 }
             }

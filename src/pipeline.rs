@@ -18,7 +18,7 @@
 
 use anyhow::Context as _;
 use guidance::{PlannerReplanner, ReplanRecord};
-use model::{Formulation, Hull, Scenario, State, Trajectory};
+use model::{Formulation, Hull, Scenario, Trajectory};
 use planner::multistart::{Portfolio, PortfolioOptions};
 use planner::{Plan, PlanOptions};
 use sim::{Certificate, CertifySettings, HullShape, SimAuv};
@@ -188,7 +188,7 @@ pub fn track(sc: &Scenario, reference: &Trajectory, mode: Mode) -> anyhow::Resul
         reference,
         mode,
         &TrackSettings::from_scenario(sc),
-        &clearance_of(sc),
+        &sim::clearances_of(sc),
     )
     .with_context(|| format!("tracking the plan ({mode})"))
 }
@@ -262,7 +262,7 @@ pub fn fly_replan(
         &mut replanner,
         &sc.guidance,
         &TrackSettings::from_scenario(sc).with_settle_s(REPLAN_SETTLE_S),
-        &clearance_of(sc),
+        &sim::clearances_of(sc),
     )
     .context("flying the replanning loop")?;
     let guided = Guided {
@@ -270,18 +270,6 @@ pub fn fly_replan(
         trajectories: run.trajectories,
     };
     Ok((run.track, guided))
-}
-
-/// The exact hull–obstacle clearances of a state, per obstacle, m.
-fn clearance_of(sc: &Scenario) -> impl Fn(&State) -> Vec<f64> + use<> {
-    let hull = HullShape::from_hull(&sc.hull);
-    let obstacles = sc.obstacles.clone();
-    move |x: &State| -> Vec<f64> {
-        obstacles
-            .iter()
-            .map(|e| hull.clearance_m(x[0], x[1], x[2], e))
-            .collect()
-    }
 }
 
 /// Everything one case produced.

@@ -29,7 +29,7 @@ use crate::pipeline::{self, CaseResult};
 
 pub use playback::{DEFAULT_SPEED, Playback, SPEED_RANGE, SPEEDS};
 pub use results::{load as load_results, read_series};
-pub use series::{MAX_DRAWN_SAMPLES, Series, ellipse_outline, hull_outline, min_clearance_m};
+pub use series::{MAX_DRAWN_SAMPLES, Series, hull_outline, min_clearance_m, shape_outline};
 pub use worker::{Answer, Notify, PlanJob, Poll};
 
 /// The scenario opened when none is given.

@@ -319,7 +319,7 @@ fn scenarios_are_solvable_setups() {
         // start and goal well clear of every obstacle surface
         for (what, st) in [("start", sc.start), ("goal", sc.goal)] {
             for (k, e) in sc.obstacles.iter().enumerate() {
-                let (d, _) = e.signed_distance(st[0], st[1]);
+                let d = e.signed_distance_at(st[0], st[1], 0.0);
                 assert!(d > 1.0, "{name}: {what} only {d:.3} m from obstacles[{k}]");
             }
         }
@@ -343,8 +343,10 @@ fn cluttered_has_ten_plus_mixed_obstacles_with_open_corridors() {
         for (j, b) in sc.obstacles.iter().enumerate().skip(i + 1) {
             let gap = (0..720)
                 .map(|k| {
-                    let p = a.boundary_point(k as f64 * std::f64::consts::TAU / 720.0);
-                    b.signed_distance(p[0], p[1]).0
+                    let p = a
+                        .shape()
+                        .boundary_point(k as f64 * std::f64::consts::TAU / 720.0);
+                    b.signed_distance_at(p[0], p[1], 0.0)
                 })
                 .fold(f64::INFINITY, f64::min);
             assert!(
@@ -359,7 +361,7 @@ fn cluttered_has_ten_plus_mixed_obstacles_with_open_corridors() {
 #[test]
 fn narrow_has_a_single_gap_wide_enough_for_the_default_hull() {
     let sc = load(&repo_path("scenarios/narrow.toml"));
-    let [lo, hi] = [sc.obstacles[0], sc.obstacles[1]];
+    let [lo, hi] = [&sc.obstacles[0], &sc.obstacles[1]];
     assert!(close(lo.center[0], hi.center[0]), "the two walls share x");
     let gap = (hi.center[1] - hi.radii[1]) - (lo.center[1] + lo.radii[1]);
     assert!((2.5 - 1e-9..3.0).contains(&gap), "gap {gap} m");

@@ -9,9 +9,9 @@
 //! ```
 
 use guidance::{PlannerReplanner, fly};
-use model::{Scenario, SolverKind, State};
+use model::{Scenario, SolverKind};
 use planner::PlanOptions;
-use sim::{HullShape, SimAuv};
+use sim::SimAuv;
 use tracker::TrackSettings;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -46,14 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let mut sc = sea.clone();
                 sc.guidance.solver = solver;
                 sc.guidance.nodes = nodes;
-                let hull = HullShape::from_hull(&sc.hull);
-                let obstacles = sc.obstacles.clone();
-                let clearance = move |x: &State| -> Vec<f64> {
-                    obstacles
-                        .iter()
-                        .map(|e| hull.clearance_m(x[0], x[1], x[2], e))
-                        .collect()
-                };
+                let clearance = sim::clearances_of(&sc);
                 let mut auv = SimAuv::from_scenario(&sc)?;
                 let run = fly(
                     &mut auv,

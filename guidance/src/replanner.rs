@@ -98,11 +98,14 @@ impl PlannerReplanner {
     }
 
     /// The sub-problem from `fix` at `t_s`: the scenario with the fix (clamped to the state
-    /// bounds) as its start and `goal` as its goal, the replan's nodes and solver, a time
-    /// limit of `budget_s`, a fixed mesh, one start, final times down to 0.1 s and, in the
-    /// safe formulation, the margin `margin_m` (or the smaller one the fix leaves).
+    /// bounds) as its start and `goal` as its goal, the obstacles on a clock started at
+    /// `t_s` (moving ones where they are then, and the horizon shortened by `t_s`), the
+    /// replan's nodes and solver, a time limit of `budget_s`, a fixed mesh, one start,
+    /// final times down to 0.1 s and, in the safe formulation, the margin `margin_m` (or the
+    /// smaller one the fix leaves).
     fn sub_scenario(
         &self,
+        t_s: f64,
         fix: &State,
         goal: State,
         margin_m: f64,
@@ -114,6 +117,11 @@ impl PlannerReplanner {
             sub.start[i] = fix[i].clamp(lo[i], hi[i]);
         }
         sub.goal = goal;
+        if sub.obstacles.iter().any(model::Obstacle::is_moving) {
+            sub.obstacles = sub.obstacles.iter().map(|o| o.from_time(t_s)).collect();
+            let ub = &mut sub.planner.tf_bounds_s[1];
+            *ub = (*ub - t_s).max(1.0);
+        }
         sub.nodes = self.spec.nodes;
         let p = &mut sub.planner;
         p.solver = self.spec.solver;
@@ -145,7 +153,7 @@ fn start_margin_m(sc: &Scenario) -> Result<f64, ReplanFailure> {
     let radius = sc.hull.circumradius_m();
     let mut margin = f64::INFINITY;
     for (k, e) in sc.obstacles.iter().enumerate() {
-        let (d, _) = e.signed_distance(sc.start[0], sc.start[1]);
+        let (d, _) = e.shape().signed_distance(sc.start[0], sc.start[1]);
         let m = d - radius - START_SLACK_M;
         if m.is_nan() || m < 0.0 {
             return Err(ReplanFailure::new(
@@ -209,7 +217,7 @@ impl Replanner for PlannerReplanner {
             if budget_s < 1e-3 {
                 break;
             }
-            let sub = self.sub_scenario(fix, goal, margin, budget_s)?;
+            let sub = self.sub_scenario(t_s, fix, goal, margin, budget_s)?;
             let effective = sub.planner.margin_m.to_bits();
             if solved_margin == Some(effective) {
                 break;

@@ -3,7 +3,7 @@
 use guidance::{GuidedRun, Replanner, fly};
 use model::{Scenario, State, Trajectory};
 use planner::PlanOptions;
-use sim::{HullShape, SimAuv};
+use sim::SimAuv;
 use tracker::{Mode, TrackResult, TrackSettings};
 
 /// `sc` in a 0.2 m/s current across the straight line from start to goal (to its left),
@@ -29,15 +29,8 @@ pub fn first_plan(sc: &Scenario, objective: Option<&str>) -> Trajectory {
     plan.dense(n.clamp(200, 20_000))
 }
 
-fn clearance(sc: &Scenario) -> impl Fn(&State) -> Vec<f64> + use<> {
-    let hull = HullShape::from_hull(&sc.hull);
-    let obstacles = sc.obstacles.clone();
-    move |x: &State| {
-        obstacles
-            .iter()
-            .map(|e| hull.clearance_m(x[0], x[1], x[2], e))
-            .collect()
-    }
+fn clearance(sc: &Scenario) -> impl Fn(f64, &State) -> Vec<f64> + use<> {
+    sim::clearances_of(sc)
 }
 
 /// `plan` flown in `sc`'s simulation by the tracker alone.

@@ -489,3 +489,53 @@ pub(crate) fn name_of<'de, D: Deserializer<'de>, T>(
 ) -> Result<T, D::Error> {
     d.deserialize_any(NameOf { rule, parse })
 }
+
+/// The P-criterion's exponent: a whole number (evenness and range are validated with the
+/// scenario, which names the obstacle).
+pub(crate) fn exponent<'de, D: Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
+    whole(d, "a whole number p (even, 2..=12)")
+}
+
+/// An optional world-frame vector (east, north): present means given.
+pub(crate) fn opt_east_north<'de, D: Deserializer<'de>>(
+    d: D,
+) -> Result<Option<[f64; 2]>, D::Error> {
+    east_north(d).map(Some)
+}
+
+impl<'de, const N: usize> DeserializeSeed<'de> for Numbers<N> {
+    type Value = [f64; N];
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<[f64; N], D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+/// Visitor of [`waypoints`].
+struct Waypoints;
+
+impl<'de> Visitor<'de> for Waypoints {
+    type Value = Vec<[f64; 3]>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an array of waypoints [t_s, x, y]")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let mut out = Vec::new();
+        while let Some(w) = seq.next_element_seed(Numbers::<3> {
+            labels: "t_s, x, y",
+        })? {
+            out.push(w);
+        }
+        Ok(out)
+    }
+}
+
+/// Reads an array of waypoints, each exactly three numbers `[t_s, x, y]`.
+///
+/// # Errors
+/// A value that is not an array, or a waypoint that is not three numbers.
+pub(crate) fn waypoints<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 3]>, D::Error> {
+    d.deserialize_seq(Waypoints)
+}

@@ -1,5 +1,5 @@
 //! Shared vocabulary of the AUV trajectory planner: the horizontal-plane vehicle model, the
-//! elliptical obstacles, the scenario file format, sampled trajectories, the plant
+//! P-criterion obstacles (rotated, standing or moving), the scenario file format, sampled trajectories, the plant
 //! interface and a small seeded random-number generator ([`rng::SplitMix64`]).
 //!
 //! The model (paper §2, with the sway equation corrected to m_v):
@@ -34,7 +34,7 @@ pub use dynamics::{AuvModel, BodyAccel, Control, DragForm, NU, NX, State};
 pub use error::ScenarioError;
 pub use golden::{GoldenBracket, GoldenStop, golden_section};
 pub use guidance::GuidanceSpec;
-pub use obstacle::Ellipse;
+pub use obstacle::{Ellipse, MAX_P, MAX_WAYPOINTS, Obstacle, Shape};
 pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
 pub use rng::SplitMix64;

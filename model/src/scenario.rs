@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::guidance::GuidanceSpec;
 
 use crate::error::ScenarioError;
-use crate::obstacle::Ellipse;
+use crate::obstacle::{MAX_P, MAX_WAYPOINTS, Obstacle};
 use crate::params::VehicleParams;
 
 /// Which built-in initial guess the planner starts from.
@@ -564,9 +564,9 @@ pub struct Scenario {
     /// Objectives, one or more.
     #[serde(deserialize_with = "crate::de::tables")]
     pub objectives: Vec<Objective>,
-    /// Elliptical obstacles, zero or more.
+    /// Obstacles (P-criterion shapes, rotated, standing or moving), zero or more.
     #[serde(default, deserialize_with = "crate::de::tables")]
-    pub obstacles: Vec<Ellipse>,
+    pub obstacles: Vec<Obstacle>,
     /// Hull of the vehicle.
     #[serde(default, deserialize_with = "crate::de::table")]
     pub hull: Hull,
@@ -755,12 +755,22 @@ impl Scenario {
         (self.goal[0] - self.start[0]).hypot(self.goal[1] - self.start[1])
     }
 
-    /// Indices of the obstacles that the straight start–goal segment enters.
+    /// The shapes of the obstacles that stand still (the geometric guesses route around
+    /// these; moving obstacles are left to the optimization).
+    pub fn static_shapes(&self) -> Vec<crate::Shape> {
+        self.obstacles
+            .iter()
+            .filter(|o| !o.is_moving())
+            .map(Obstacle::shape)
+            .collect()
+    }
+
+    /// Indices of the obstacles that the straight start–goal segment enters (at t = 0).
     pub fn blocking_obstacles(&self) -> Vec<usize> {
         let p0 = [self.start[0], self.start[1]];
         let p1 = [self.goal[0], self.goal[1]];
         (0..self.obstacles.len())
-            .filter(|&i| self.obstacles[i].segment_enters(p0, p1))
+            .filter(|&i| self.obstacles[i].shape().segment_enters(p0, p1))
             .collect()
     }
 
@@ -981,16 +991,101 @@ impl Scenario {
             }
         }
         for (k, e) in self.obstacles.iter().enumerate() {
-            finite(&format!("obstacles[{k}].center"), &e.center)?;
-            finite(&format!("obstacles[{k}].radii"), &e.radii)?;
-            if e.radii[0] <= 0.0 || e.radii[1] <= 0.0 {
+            self.validate_obstacle(k, e)?;
+        }
+        Ok(())
+    }
+
+    /// One obstacle: its shape, and its motion inside the x/y bounds over the horizon
+    /// (t from 0 to `planner.tf_bounds_s` upper).
+    fn validate_obstacle(&self, k: usize, e: &Obstacle) -> Result<(), Bad> {
+        finite(&format!("obstacles[{k}].center"), &e.center)?;
+        finite(&format!("obstacles[{k}].radii"), &e.radii)?;
+        if e.radii[0] <= 0.0 || e.radii[1] <= 0.0 {
+            return Err(bad(
+                format!("obstacles[{k}].radii"),
+                format!(
+                    "semi-axes must be > 0 m, got [{}, {}]",
+                    e.radii[0], e.radii[1]
+                ),
+            ));
+        }
+        if e.p < 2 || e.p > MAX_P || e.p % 2 != 0 {
+            return Err(bad(
+                format!("obstacles[{k}].p"),
+                format!(
+                    "the P-criterion's exponent must be even and in 2..={MAX_P} (2: an ellipse, \
+                     4, 6, 8: towards a rectangle), got {}",
+                    e.p
+                ),
+            ));
+        }
+        if !(e.rotation_deg.is_finite() && e.rotation_deg.abs() <= 360.0) {
+            return Err(bad(
+                format!("obstacles[{k}].rotation_deg"),
+                format!(
+                    "must be finite and in -360..=360 degrees, got {}",
+                    e.rotation_deg
+                ),
+            ));
+        }
+        if let Some(v) = &e.velocity {
+            finite(&format!("obstacles[{k}].velocity"), v)?;
+            if !e.waypoints.is_empty() {
                 return Err(bad(
-                    format!("obstacles[{k}].radii"),
+                    format!("obstacles[{k}].velocity"),
+                    "give either velocity or waypoints, not both".to_string(),
+                ));
+            }
+        }
+        if e.waypoints.len() > MAX_WAYPOINTS {
+            return Err(bad(
+                format!("obstacles[{k}].waypoints"),
+                format!(
+                    "at most {MAX_WAYPOINTS} waypoints are allowed, got {}",
+                    e.waypoints.len()
+                ),
+            ));
+        }
+        let mut t_prev = 0.0;
+        for (j, w) in e.waypoints.iter().enumerate() {
+            finite(&format!("obstacles[{k}].waypoints[{j}]"), w)?;
+            if w[0] <= t_prev {
+                return Err(bad(
+                    format!("obstacles[{k}].waypoints[{j}]"),
                     format!(
-                        "semi-axes must be > 0 m, got [{}, {}]",
-                        e.radii[0], e.radii[1]
+                        "times must increase strictly from t = 0 (the obstacle is at center \
+                         then), got t = {} s after {t_prev} s",
+                        w[0]
                     ),
                 ));
+            }
+            t_prev = w[0];
+        }
+        if e.is_moving() {
+            // the centre moves linearly between the breaks, so the bounds hold over the
+            // horizon when they hold at the breaks and at the horizon's end
+            let horizon = self.planner.tf_bounds_s[1];
+            let times = e
+                .motion_breaks_s()
+                .into_iter()
+                .filter(|t| *t <= horizon)
+                .chain(std::iter::once(horizon));
+            for t in times {
+                let c = e.center_at(t);
+                let b = &self.bounds;
+                if !(b.x[0] <= c[0] && c[0] <= b.x[1] && b.y[0] <= c[1] && c[1] <= b.y[1]) {
+                    return Err(bad(
+                        format!("obstacles[{k}]"),
+                        format!(
+                            "the moving obstacle's centre leaves the bounds (x {:?}, y {:?}) \
+                             within the horizon: at t = {t} s it is at ({}, {}); the horizon is \
+                             planner.tf_bounds_s's upper value ({horizon} s): lower it, or give \
+                             waypoints that stay inside",
+                            b.x, b.y, c[0], c[1]
+                        ),
+                    ));
+                }
             }
         }
         Ok(())
@@ -1233,7 +1328,15 @@ impl Scenario {
         };
         for (what, st) in [("start", &self.start), ("goal", &self.goal)] {
             for (k, e) in self.obstacles.iter().enumerate() {
-                let (d, _) = e.signed_distance(st[0], st[1]);
+                // the start meets every obstacle at t = 0; the goal is checked against
+                // the obstacles that stand still and against where a waypoint-moving one
+                // comes to rest (when the vehicle arrives is not known before planning)
+                let t = match what {
+                    "start" => 0.0,
+                    _ if e.velocity.is_some_and(|v| v != [0.0, 0.0]) => continue,
+                    _ => e.waypoints.last().map_or(0.0, |w| w[0]),
+                };
+                let (d, _) = e.at(t).signed_distance(st[0], st[1]);
                 if d < 0.0 {
                     return Err(bad(
                         what,
@@ -1441,7 +1544,7 @@ mod tests {
                 "at most 4096 characters",
             ),
             (
-                |s| s.obstacles = vec![Ellipse::circle([100.0, 100.0], 1.0); 1001],
+                |s| s.obstacles = vec![Obstacle::circle([100.0, 100.0], 1.0); 1001],
                 "obstacles",
                 "at most 1000",
             ),

@@ -1,6 +1,7 @@
 //! The clearance of a plan's continuous path, proved: for each obstacle a lower bound of the
-//! signed distance from the state polynomial's position to the ellipse over the whole of
-//! [0, tf], and the places where the path comes closer than a threshold.
+//! signed distance from the state polynomial's position to the obstacle (at the same time,
+//! when it moves) over the whole of [0, tf], and the places where the path comes closer
+//! than a threshold.
 //!
 //! # The bound
 //!
@@ -8,9 +9,10 @@
 //! τ ∈ [−1, 1]. Its Chebyshev coefficients follow exactly from its values at N + 1
 //! Chebyshev points, those of p′ from the standard recurrence, and |p′(τ)| ≤ Σ |c′_j| on
 //! [−1, 1] because |T_j| ≤ 1: so V_k = (2 / (t_{k+1} − t_k)) · √(Bx² + By²) bounds the
-//! speed of the path on the whole segment (m/s). The signed distance to an ellipse is
-//! 1-Lipschitz in the position, so d(t) is V_k-Lipschitz, and on a sub-interval of width w
-//! with end values d_a, d_b
+//! speed of the path on the whole segment (m/s). The signed distance to a shape is
+//! 1-Lipschitz in the position and in the shape's translation, so with the obstacle's
+//! largest speed v_o, d(t) is (V_k + v_o)-Lipschitz, and on a sub-interval of width w with
+//! end values d_a, d_b (V_k standing for V_k + v_o)
 //!
 //! ```text
 //! min d ≥ (d_a + d_b − V_k w) / 2        (min(d_a, d_b) when |d_a − d_b| ≥ V_k w)
@@ -18,8 +20,8 @@
 //!
 //! Each segment is cut at its LG points and every gap into [`SAMPLES_PER_GAP`] pieces;
 //! per obstacle the pieces whose bound cannot fall below the best distance found minus the
-//! tolerance are dropped (first with the cheap bound |p − c| − max(a, b) ≤ d, without the
-//! exact distance), the rest bisected (branch and bound) until every piece's bound is
+//! tolerance are dropped (first with the cheap bound |p − c(t)| − R ≤ d, R the shape's
+//! circumradius bound, without the exact distance), the rest bisected (branch and bound) until every piece's bound is
 //! within the tolerance of the best value. The result is a value attained on the path and
 //! a proved lower bound at most the tolerance below it. A bisection deeper than
 //! [`MAX_DEPTH`] keeps its (valid, looser) bound.
@@ -28,7 +30,7 @@
 //! segment's end, which the quadrature constraint ties to the next segment's start state to
 //! the solver's tolerance).
 
-use model::Ellipse;
+use model::Obstacle;
 
 use crate::gpm::ContinuousSolution;
 
@@ -130,7 +132,7 @@ struct Piece {
 /// (a caller's invariant, checked).
 pub fn scan(
     sol: &ContinuousSolution,
-    obstacles: &[Ellipse],
+    obstacles: &[Obstacle],
     threshold_m: &[f64],
     tol_m: f64,
 ) -> PathScan {
@@ -144,7 +146,8 @@ pub fn scan(
         .map(|e| {
             sol.node_x
                 .iter()
-                .map(|p| e.signed_distance(p[0], p[1]).0)
+                .zip(&sol.node_t_s)
+                .map(|(p, &t)| e.signed_distance_at(p[0], p[1], t))
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
@@ -202,21 +205,28 @@ impl Sampled {
     /// The proved minimum of the signed distance to `e` over the path, to within `tol_m`: a
     /// Lipschitz branch and bound on the sample's pieces, the cheap bound (distance to the
     /// circumscribed circle) pruning first.
-    fn prove(&self, sol: &ContinuousSolution, e: &Ellipse, tol_m: f64) -> PathClearance {
+    fn prove(&self, sol: &ContinuousSolution, e: &Obstacle, tol_m: f64) -> PathClearance {
         let mut pos_at = position_at(sol);
-        let rmax = e.radii[0].max(e.radii[1]);
-        let cheap = |p: [f64; 2]| (p[0] - e.center[0]).hypot(p[1] - e.center[1]) - rmax;
-        let exact = |p: [f64; 2]| e.signed_distance(p[0], p[1]).0;
+        let rmax = e.shape().circumradius_m();
+        let v_o = e.max_speed_mps();
+        let cheap = |p: [f64; 2], k: usize, tau: f64| {
+            let c = e.center_at(seg_time(sol, k, tau));
+            (p[0] - c[0]).hypot(p[1] - c[1]) - rmax
+        };
+        let exact = |p: [f64; 2], k: usize, tau: f64| {
+            e.signed_distance_at(p[0], p[1], seg_time(sol, k, tau))
+        };
         // the best value so far, from the sample of the smallest cheap bound
         let (mut best, mut best_at) = (f64::INFINITY, (0, -1.0));
         let mut best_cheap = f64::INFINITY;
         for (k, row) in self.samples.iter().enumerate() {
             for (i, &p) in row.iter().enumerate() {
-                let c = cheap(p);
+                let tau = self.seg_taus[k][i];
+                let c = cheap(p, k, tau);
                 if c < best_cheap {
                     best_cheap = c;
-                    best_at = (k, self.seg_taus[k][i]);
-                    best = exact(p);
+                    best_at = (k, tau);
+                    best = exact(p, k, tau);
                 }
             }
         }
@@ -225,11 +235,12 @@ impl Sampled {
         for (k, row) in self.samples.iter().enumerate() {
             let w_s = sol.seg_bounds_s[k + 1] - sol.seg_bounds_s[k];
             let taus = &self.seg_taus[k];
+            let speed = self.speed[k] + v_o;
             for i in 0..row.len() - 1 {
-                let (ca, cb) = (cheap(row[i]), cheap(row[i + 1]));
+                let (ca, cb) = (cheap(row[i], k, taus[i]), cheap(row[i + 1], k, taus[i + 1]));
                 let width = 0.5 * (taus[i + 1] - taus[i]) * w_s;
-                if piece_bound(ca, cb, self.speed[k] * width) >= best - tol_m {
-                    lower = lower.min(piece_bound(ca, cb, self.speed[k] * width));
+                if piece_bound(ca, cb, speed * width) >= best - tol_m {
+                    lower = lower.min(piece_bound(ca, cb, speed * width));
                     continue;
                 }
                 stack.push((
@@ -244,7 +255,10 @@ impl Sampled {
         }
         while let Some((k, pc)) = stack.pop() {
             let w_s = sol.seg_bounds_s[k + 1] - sol.seg_bounds_s[k];
-            let (da, db) = (exact(pc.pos[0]), exact(pc.pos[1]));
+            let (da, db) = (
+                exact(pc.pos[0], k, pc.tau[0]),
+                exact(pc.pos[1], k, pc.tau[1]),
+            );
             for (d, tau) in [(da, pc.tau[0]), (db, pc.tau[1])] {
                 if d < best {
                     best = d;
@@ -252,7 +266,7 @@ impl Sampled {
                 }
             }
             let width = 0.5 * (pc.tau[1] - pc.tau[0]) * w_s;
-            let lb = piece_bound(da, db, self.speed[k] * width);
+            let lb = piece_bound(da, db, (self.speed[k] + v_o) * width);
             if lb >= best - tol_m || pc.depth >= MAX_DEPTH {
                 lower = lower.min(lb);
                 continue;
@@ -288,21 +302,26 @@ impl Sampled {
         &self,
         sol: &ContinuousSolution,
         o: usize,
-        e: &Ellipse,
+        e: &Obstacle,
         below: f64,
         dips: &mut Vec<Dip>,
     ) {
         let mut pos_at = position_at(sol);
-        let rmax = e.radii[0].max(e.radii[1]);
-        let cheap = |p: [f64; 2]| (p[0] - e.center[0]).hypot(p[1] - e.center[1]) - rmax;
-        let exact = |p: [f64; 2]| e.signed_distance(p[0], p[1]).0;
+        let rmax = e.shape().circumradius_m();
+        let cheap = |p: [f64; 2], t: f64| {
+            let c = e.center_at(t);
+            (p[0] - c[0]).hypot(p[1] - c[1]) - rmax
+        };
+        let exact = |p: [f64; 2], t: f64| e.signed_distance_at(p[0], p[1], t);
         for (k, row) in self.samples.iter().enumerate() {
             let taus = &self.seg_taus[k];
             let d: Vec<f64> = row
                 .iter()
-                .map(|&p| {
-                    if cheap(p) < below + 1.0 {
-                        exact(p)
+                .zip(taus)
+                .map(|(&p, &tau)| {
+                    let t = seg_time(sol, k, tau);
+                    if cheap(p, t) < below + 1.0 {
+                        exact(p, t)
                     } else {
                         f64::INFINITY
                     }
@@ -315,7 +334,7 @@ impl Sampled {
                     continue;
                 }
                 let (a, b) = (taus[i.saturating_sub(1)], taus[(i + 1).min(taus.len() - 1)]);
-                let mut f = |tau: f64| exact(pos_at(k, tau));
+                let mut f = |tau: f64| exact(pos_at(k, tau), seg_time(sol, k, tau));
                 let r = model::golden_section(a, b, model::GoldenStop::Steps(40), false, &mut f);
                 let (tau, dist) = r.best();
                 let (tau, dist) = if d[i] < dist {

@@ -138,16 +138,17 @@ pub fn starts(sc: &Scenario, opts: &PlanOptions, count: usize) -> Result<Vec<Sta
     let b = &sc.bounds;
     let (lo, hi) = ([b.x[0], b.y[0]], [b.x[1], b.y[1]]);
     let margin = spline_margin(sc, formulation);
-    let rays = Rays::new(start, goal, &sc.obstacles);
+    let shapes = sc.static_shapes();
+    let rays = Rays::new(start, goal, &shapes);
     // the spline guess's class: its path is a shortest route
-    let spline_path = shortest_path(start, goal, &sc.obstacles, margin, lo, hi);
+    let spline_path = shortest_path(start, goal, &shapes, margin, lo, hi);
     let spline_class = rays.signature(&spline_path);
     // one route more than starts: one is in the spline's class
     let routes: Vec<Route> = if count > 2 {
         let all = distinct_routes(
             start,
             goal,
-            &sc.obstacles,
+            &shapes,
             margin,
             (lo, hi),
             count + 1,
@@ -305,7 +306,7 @@ pub fn plan_portfolio(
     let rays = Rays::new(
         [sc.start[0], sc.start[1]],
         [sc.goal[0], sc.goal[1]],
-        &sc.obstacles,
+        &sc.static_shapes(),
     );
     let run_one = |start: Start| -> Result<StartRun, PlannerError> {
         let Some(sc_start) = budgeted(sc, po.budget, t0) else {

@@ -458,7 +458,7 @@ fn contact_jumps(t: &GpmTranscription<AuvDynamics>, r: &SqpResult) -> Vec<f64> {
                 .iter()
                 .enumerate()
                 .map(|(o, e)| {
-                    let g = e.q_grad(x[0], x[1]);
+                    let g = e.shape().q_grad(x[0], x[1]);
                     r.y_ineq[p * obstacles.len() + o] * cost_ref * (g[0] * f[0] + g[1] * f[1])
                 })
                 .sum();

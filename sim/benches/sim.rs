@@ -16,7 +16,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use model::{Ellipse, Plant, Scenario, Trajectory};
+use model::{Obstacle, Plant, Scenario, Trajectory};
 use sim::{CertifySettings, HullShape, SimAuv, SimSettings, certify};
 
 /// Simulated duration of one iteration of the simulation benchmark, s.
@@ -150,18 +150,15 @@ fn weave(n: usize, a: [f64; 2], b: [f64; 2], amp_m: f64, periods: f64) -> Trajec
 
 /// 64 obstacles: an 8 × 8 grid over the 30 m square, circles (r 0.6 m) and ellipses
 /// (0.9 × 0.4 m) alternating.
-pub fn grid_obstacles() -> Vec<Ellipse> {
+pub fn grid_obstacles() -> Vec<Obstacle> {
     let mut v = Vec::new();
     for i in 0..8 {
         for j in 0..8 {
             let c = [2.0 + 3.7 * i as f64, 2.0 + 3.7 * j as f64];
             if (i + j) % 2 == 0 {
-                v.push(Ellipse::circle(c, 0.6));
+                v.push(Obstacle::circle(c, 0.6));
             } else {
-                v.push(Ellipse {
-                    center: c,
-                    radii: [0.9, 0.4],
-                });
+                v.push(Obstacle::ellipse(c, [0.9, 0.4]));
             }
         }
     }

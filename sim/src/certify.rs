@@ -45,7 +45,7 @@
 //! clearance falls to `min_tol_m`: the first contact time is never later than the true one
 //! and is within `min_tol_m / L` of it.
 
-use model::{ContactEvent, Ellipse, Trajectory, wrap_angle};
+use model::{ContactEvent, Ellipse, Obstacle, Trajectory, wrap_angle};
 
 use crate::error::SimError;
 use crate::obstacles::HullShape;
@@ -193,7 +193,12 @@ impl Evaluator<'_> {
     fn c(&mut self, k: usize, tau: f64) -> f64 {
         self.n_eval += 1;
         let p = self.path.pose_at(k, tau);
-        self.hull.clearance_m(p[0], p[1], p[2], &self.obstacle)
+        self.hull.clearance_m(
+            p[0],
+            p[1],
+            p[2],
+            &model::Shape::ellipse(self.obstacle.center, self.obstacle.radii),
+        )
     }
 }
 
@@ -226,7 +231,7 @@ impl Evaluator<'_> {
 pub fn certify(
     trajectory: &Trajectory,
     hull: &HullShape,
-    obstacles: &[Ellipse],
+    obstacles: &[Obstacle],
     settings: &CertifySettings,
 ) -> Result<Certificate, SimError> {
     settings.validate()?;
@@ -241,7 +246,8 @@ pub fn certify(
             reason: format!("half-segment and radius must be finite and >= 0, got {hull:?}"),
         });
     }
-    for (index, e) in obstacles.iter().enumerate() {
+    for (index, o) in obstacles.iter().enumerate() {
+        let e = crate::obstacles::legacy_ellipse(o);
         let ok = e.center.iter().chain(e.radii.iter()).all(|v| v.is_finite())
             && e.radii[0] > 0.0
             && e.radii[1] > 0.0;
@@ -274,7 +280,7 @@ pub fn certify(
         let mut ev = Evaluator {
             path: &path,
             hull: *hull,
-            obstacle: *e,
+            obstacle: crate::obstacles::legacy_ellipse(e),
             n_eval: 0,
         };
         let (clearance_m, k, tau) = min_clearance(&mut ev, settings);

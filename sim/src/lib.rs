@@ -39,6 +39,6 @@ pub use auv::SimAuv;
 pub use certify::{Certificate, CertifySettings, ObstacleClearance, certify};
 pub use error::SimError;
 pub use hydro::{BodyState, Hydro, Wrench};
-pub use obstacles::{EllipsePolygon, HullShape};
+pub use obstacles::{EllipsePolygon, HullShape, clearances_of};
 pub use settings::{ForceScheme, SimSettings, THRUST_SEED_SALT};
 pub use world::{CollisionRecord, ContactPairRecord, World};

@@ -33,7 +33,15 @@
 //! Circles use the same closed forms with `a = b` (tests check them against parry2d's
 //! `distance`).
 
-use model::{Ellipse, Hull};
+use model::{Ellipse, Hull, Obstacle, Shape};
+
+/// The obstacle as an axis-aligned ellipse at t = 0 (only exact for those).
+pub(crate) fn legacy_ellipse(o: &Obstacle) -> Ellipse {
+    Ellipse {
+        center: o.center,
+        radii: o.radii,
+    }
+}
 
 /// The hull as a capsule: core segment of half-length `half_segment_m` along the surge
 /// axis, centred on the body origin, dilated by `radius_m`. Both zero: a point vehicle.
@@ -61,10 +69,55 @@ impl HullShape {
 
     /// Signed clearance to `obstacle` at pose `(x_m, y_m, psi_rad)` (see the module docs), m.
     #[inline]
-    pub fn clearance_m(&self, x_m: f64, y_m: f64, psi_rad: f64, obstacle: &Ellipse) -> f64 {
+    pub fn clearance_m(&self, x_m: f64, y_m: f64, psi_rad: f64, obstacle: &Shape) -> f64 {
         let (s, c) = psi_rad.sin_cos();
-        segment_signed_distance_m([x_m, y_m], [c, s], self.half_segment_m, obstacle) - self.radius_m
+        shape_segment_signed_distance_m([x_m, y_m], [c, s], self.half_segment_m, obstacle)
+            - self.radius_m
     }
+}
+
+/// The exact hull clearances (m) of a scenario's vehicle to each of its obstacles, at a
+/// time (s, where moving obstacles are then) and a state: the closure a tracker takes as
+/// its clearance.
+pub fn clearances_of(sc: &model::Scenario) -> impl Fn(f64, &model::State) -> Vec<f64> + use<> {
+    let hull = HullShape::from_hull(&sc.hull);
+    let obstacles = sc.obstacles.clone();
+    move |t_s: f64, x: &model::State| -> Vec<f64> {
+        obstacles
+            .iter()
+            .map(|e| hull.clearance_m(x[0], x[1], x[2], &e.at(t_s)))
+            .collect()
+    }
+}
+
+/// `min_{|s| ≤ h} d_S(p + s·u)` for a unit vector `u`: the signed distance from the
+/// segment to the shape, m. An ellipse (p = 2), rotated or not, is handled in its own
+/// frame by the closed forms of [`segment_signed_distance_m`] (a rotation keeps distances);
+/// for p > 2 the signed distance to the convex shape is convex along the segment, and its
+/// minimum is found by golden section to rounding.
+pub fn shape_segment_signed_distance_m(p: [f64; 2], u: [f64; 2], h: f64, s: &Shape) -> f64 {
+    if s.p == 2 {
+        if s.rotation_rad == 0.0 {
+            let e = Ellipse {
+                center: s.center,
+                radii: s.radii,
+            };
+            return segment_signed_distance_m(p, u, h, &e);
+        }
+        let e = Ellipse {
+            center: [0.0, 0.0],
+            radii: s.radii,
+        };
+        let pl = s.to_local(p[0], p[1]);
+        let (sn, cs) = s.rotation_rad.sin_cos();
+        let ul = [cs * u[0] + sn * u[1], -sn * u[0] + cs * u[1]];
+        return segment_signed_distance_m(pl, ul, h, &e);
+    }
+    let at = |t: f64| s.signed_distance(p[0] + t * u[0], p[1] + t * u[1]).0;
+    if h <= 0.0 {
+        return at(0.0);
+    }
+    golden_min(-h, h, at)
 }
 
 /// `min_{|s| ≤ h} d_E(p + s·u)` for a unit vector `u`: the signed distance from the

@@ -18,7 +18,7 @@
 
 use std::sync::Mutex;
 
-use model::{ContactEvent, Ellipse, Hull, VehicleParams};
+use model::{ContactEvent, Hull, Obstacle, VehicleParams};
 use parry2d_f64::query;
 use rapier2d_f64::prelude::*;
 
@@ -95,7 +95,7 @@ pub struct World {
     hull: HullShape,
     body: RigidBodyHandle,
     hull_collider: ColliderHandle,
-    obstacles: Vec<Ellipse>,
+    obstacles: Vec<Obstacle>,
     obstacle_colliders: Vec<ColliderHandle>,
     polygons: Vec<Option<EllipsePolygon>>,
     collector: EventCollector,
@@ -117,7 +117,7 @@ impl World {
     pub fn new(
         params: &VehicleParams,
         hull: &Hull,
-        obstacles: &[Ellipse],
+        obstacles: &[Obstacle],
         start: &BodyState,
         settings: SimSettings,
     ) -> Result<Self, SimError> {
@@ -185,7 +185,8 @@ impl World {
 
         let mut obstacle_colliders = Vec::with_capacity(obstacles.len());
         let mut polygons = Vec::with_capacity(obstacles.len());
-        for (index, e) in obstacles.iter().enumerate() {
+        for (index, o) in obstacles.iter().enumerate() {
+            let e = &crate::obstacles::legacy_ellipse(o);
             let ok = e.center.iter().chain(e.radii.iter()).all(|v| v.is_finite())
                 && e.radii[0] > 0.0
                 && e.radii[1] > 0.0;
@@ -259,7 +260,7 @@ impl World {
     }
 
     /// The obstacles as given.
-    pub fn obstacles(&self) -> &[Ellipse] {
+    pub fn obstacles(&self) -> &[Obstacle] {
         &self.obstacles
     }
 

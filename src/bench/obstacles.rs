@@ -230,7 +230,10 @@ pub fn scenario(
     sc.start[1] = layout.start_m[1];
     sc.goal[0] = layout.goal_m[0];
     sc.goal[1] = layout.goal_m[1];
-    sc.obstacles = obstacles;
+    sc.obstacles = obstacles
+        .iter()
+        .map(|e| model::Obstacle::ellipse(e.center, e.radii))
+        .collect();
     sc.check(std::path::Path::new(&format!("<{}>", sc.name)))?;
     Ok(sc)
 }
@@ -333,7 +336,15 @@ mod tests {
         let obs = generate(&l, 16, 1).expect("16 fit");
         let sc = scenario(&base, &l, obs.clone(), 1).expect("valid scenario");
         assert_eq!(sc.name, "random16-seed1");
-        assert_eq!(bits(&sc.obstacles), bits(&obs));
+        let as_ellipses: Vec<Ellipse> = sc
+            .obstacles
+            .iter()
+            .map(|e| Ellipse {
+                center: e.center,
+                radii: e.radii,
+            })
+            .collect();
+        assert_eq!(bits(&as_ellipses), bits(&obs));
         let b = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(b(&sc.bounds.x), b(&[0.0, 60.0]));
         assert_eq!(b(&sc.bounds.y), b(&[0.0, 60.0]));

@@ -263,7 +263,7 @@ fn blocked_with_clearance(sc: &Scenario, clearance_m: f64) -> Vec<usize> {
     sc.obstacles
         .iter()
         .enumerate()
-        .filter(|(_, e)| e.inflated(clearance_m).segment_enters(p0, p1))
+        .filter(|(_, e)| e.shape().inflated(clearance_m).segment_enters(p0, p1))
         .map(|(i, _)| i)
         .collect()
 }
@@ -381,7 +381,7 @@ mod tests {
         let mut sc = Scenario::paper();
         // a circle that the diagonal misses by 0.3 m: not blocked, but inside the clearance
         let off = (1.0 + 0.3) / std::f64::consts::SQRT_2;
-        sc.obstacles = vec![model::Ellipse::circle([12.0 + off, 12.0 - off], 1.0)];
+        sc.obstacles = vec![model::Obstacle::circle([12.0 + off, 12.0 - off], 1.0)];
         assert!(sc.blocking_obstacles().is_empty());
         assert_eq!(blocked_with_clearance(&sc, sc.safe_clearance_m()), vec![0]);
         let s = summary(&sc);

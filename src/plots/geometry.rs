@@ -2,13 +2,13 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use model::Ellipse;
+use model::Shape;
 
 /// Points per full turn of an outline.
 const OUTLINE_POINTS: usize = 96;
 
 /// `OUTLINE_POINTS` points on the boundary of `e` (m), counter-clockwise, not closed.
-pub(crate) fn ellipse_outline(e: &Ellipse) -> Vec<(f64, f64)> {
+pub(crate) fn shape_outline(e: &Shape) -> Vec<(f64, f64)> {
     (0..OUTLINE_POINTS)
         .map(|k| {
             let p = e.boundary_point(TAU * k as f64 / OUTLINE_POINTS as f64);
@@ -112,14 +112,20 @@ mod tests {
 
     #[test]
     fn ellipse_outline_lies_on_the_ellipse() {
-        let e = Ellipse {
-            center: [1.0, -2.0],
-            radii: [3.0, 0.5],
-        };
-        let pts = ellipse_outline(&e);
+        let e = Shape::ellipse([1.0, -2.0], [3.0, 0.5]);
+        let pts = shape_outline(&e);
         assert_eq!(pts.len(), OUTLINE_POINTS);
         for &(x, y) in &pts {
             assert!(e.h(x, y).abs() < 1e-12);
+        }
+        // a rotated superellipse's outline is on its boundary too
+        let s = Shape {
+            p: 6,
+            rotation_rad: 0.4,
+            ..e
+        };
+        for &(x, y) in &shape_outline(&s) {
+            assert!(s.h(x, y).abs() < 1e-12);
         }
         let xs = min_max(pts.iter().map(|p| p.0)).expect("points");
         assert_relative_eq!(xs[1], 4.0, epsilon = 1e-12);

@@ -8,7 +8,7 @@ use plotters::element::ComposedElement;
 use plotters::prelude::*;
 
 use super::error::PlotError;
-use super::geometry::{Corner, ellipse_outline, emptiest_corner, equal_aspect, min_max, padded};
+use super::geometry::{Corner, emptiest_corner, equal_aspect, min_max, padded, shape_outline};
 use super::output::{DrawError, OutputPaths};
 use super::style::*;
 
@@ -76,7 +76,7 @@ impl PlaneLayout {
             }
         };
         let legend = emptiest_corner(
-            paths.chain(sc.obstacles.iter().flat_map(ellipse_outline)),
+            paths.chain(sc.obstacles.iter().flat_map(|e| shape_outline(&e.shape()))),
             x,
             y,
         );
@@ -148,12 +148,12 @@ pub(crate) fn draw_area_and_obstacles<DB: DrawingBackend>(
             .draw_series(
                 sc.obstacles
                     .iter()
-                    .map(|e| Polygon::new(ellipse_outline(e), fill)),
+                    .map(|e| Polygon::new(shape_outline(&e.shape()), fill)),
             )?
             .label("obstacle")
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], fill));
         chart.draw_series(sc.obstacles.iter().map(|e| {
-            let mut pts = ellipse_outline(e);
+            let mut pts = shape_outline(&e.shape());
             if let Some(&p0) = pts.first() {
                 pts.push(p0);
             }

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use model::{Ellipse, Scenario, Trajectory};
+use model::{Obstacle, Scenario, Trajectory};
 use plotters::style::RGBColor;
 
 use super::style::{BOUND, CONVERGED, FAILED, HULL, OBSTACLE_FILL, WINNER, series_color};
@@ -97,7 +97,7 @@ fn trajectory_figure_has_equal_aspect() {
     let mut sc = Scenario::paper();
     sc.bounds.x = [0.0, 60.0];
     sc.bounds.y = [0.0, 20.0];
-    sc.obstacles = vec![Ellipse::circle([30.0, 10.0], 3.0)];
+    sc.obstacles = vec![Obstacle::circle([30.0, 10.0], 3.0)];
     let a = curve(50, 10.0, 0.9, 10.0, 1.0);
     let planned = [Series {
         label: "a",

@@ -6,7 +6,7 @@ use egui_plot::{Corner, HLine, Legend, Line, LineStyle, Plot, PlotPoints, Points
 use model::{Hull, Scenario, State};
 use tracker::Mode;
 
-use crate::viewer_state::{Series, ViewerState, ellipse_outline, hull_outline};
+use crate::viewer_state::{Series, ViewerState, hull_outline, shape_outline};
 
 const PLANNED: Color32 = Color32::from_rgb(70, 140, 230);
 const OPEN_LOOP: Color32 = Color32::from_rgb(240, 150, 40);
@@ -73,11 +73,16 @@ pub fn plane(ui: &mut egui::Ui, s: &ViewerState) {
                     .color(BOUNDS)
                     .style(LineStyle::dashed_dense()),
             );
+            // moving obstacles where they are at the slider time
+            let t_now = s.playback.t_s();
             for e in &sc.obstacles {
                 p.polygon(
-                    Polygon::new("obstacles", PlotPoints::from(ellipse_outline(e, 64)))
-                        .stroke(egui::Stroke::new(1.5, OBSTACLE))
-                        .fill_color(OBSTACLE.gamma_multiply(0.35)),
+                    Polygon::new(
+                        "obstacles",
+                        PlotPoints::from(shape_outline(&e.at(t_now), 96)),
+                    )
+                    .stroke(egui::Stroke::new(1.5, OBSTACLE))
+                    .fill_color(OBSTACLE.gamma_multiply(0.35)),
                 );
             }
             p.points(

@@ -1,7 +1,7 @@
 //! Time series the viewer draws: a trajectory with the hull clearance at every sample, and
 //! the hull outline at a pose.
 
-use model::{Control, Ellipse, Hull, Scenario, State, Trajectory};
+use model::{Control, Hull, Obstacle, Scenario, Shape, State, Trajectory};
 use sim::HullShape;
 use tracker::TrackResult;
 
@@ -25,7 +25,8 @@ impl Series {
         let clearance_m = traj
             .states
             .iter()
-            .map(|x| min_clearance_m(&sc.hull, &sc.obstacles, x))
+            .zip(&traj.t_s)
+            .map(|(x, &t)| min_clearance_m(&sc.hull, &sc.obstacles, t, x))
             .collect();
         Self { traj, clearance_m }
     }
@@ -105,13 +106,13 @@ impl Series {
     }
 }
 
-/// The smallest clearance of `hull` at the pose of `x` over `obstacles`, m; `None` without
-/// obstacles.
-pub fn min_clearance_m(hull: &Hull, obstacles: &[Ellipse], x: &State) -> Option<f64> {
+/// The smallest clearance of `hull` at the pose of `x` at time `t_s` over `obstacles`
+/// (moving ones where they are then), m; `None` without obstacles.
+pub fn min_clearance_m(hull: &Hull, obstacles: &[Obstacle], t_s: f64, x: &State) -> Option<f64> {
     let shape = HullShape::from_hull(hull);
     obstacles
         .iter()
-        .map(|e| shape.clearance_m(x[0], x[1], x[2], e))
+        .map(|e| shape.clearance_m(x[0], x[1], x[2], &e.at(t_s)))
         .reduce(f64::min)
 }
 
@@ -140,18 +141,15 @@ pub fn hull_outline(hull: &Hull, x: &State, n_arc: usize) -> Vec<[f64; 2]> {
     pts
 }
 
-/// Points on the boundary of an ellipse obstacle, closed (the first point repeated last).
-pub fn ellipse_outline(e: &Ellipse, n: usize) -> Vec<[f64; 2]> {
+/// `n` points on the true boundary of an obstacle's shape (rotated, any p), closed (the
+/// first point repeated last).
+pub fn shape_outline(e: &Shape, n: usize) -> Vec<[f64; 2]> {
     let n = n.max(8);
-    (0..=n)
-        .map(|k| {
-            let th = std::f64::consts::TAU * k as f64 / n as f64;
-            [
-                e.center[0] + e.radii[0] * th.cos(),
-                e.center[1] + e.radii[1] * th.sin(),
-            ]
-        })
-        .collect()
+    let mut pts = e.outline(n);
+    if let Some(&p0) = pts.first() {
+        pts.push(p0);
+    }
+    pts
 }
 
 #[cfg(test)]
@@ -215,12 +213,16 @@ mod tests {
             length_m: 1.0,
             width_m: 0.4,
         };
-        let obstacles = [Ellipse::circle([5.0, 0.0], 1.0)];
+        let obstacles = [Obstacle::circle([5.0, 0.0], 1.0)];
         // bow at x = 0.5, circle from x = 4: 3.5 m
-        let c = min_clearance_m(&hull, &obstacles, &[0.0; 6]).expect("one obstacle");
+        let c = min_clearance_m(&hull, &obstacles, 0.0, &[0.0; 6]).expect("one obstacle");
         assert_relative_eq!(c, 3.5, epsilon = 1e-9);
-        assert_eq!(min_clearance_m(&hull, &[], &[0.0; 6]), None);
-        let ring = ellipse_outline(&obstacles[0], 32);
+        assert_eq!(min_clearance_m(&hull, &[], 0.0, &[0.0; 6]), None);
+        // moving at 1 m/s towards the vehicle: 2 s later 2 m closer
+        let moving = [obstacles[0].clone().moving([-1.0, 0.0])];
+        let c = min_clearance_m(&hull, &moving, 2.0, &[0.0; 6]).expect("one obstacle");
+        assert_relative_eq!(c, 1.5, epsilon = 1e-9);
+        let ring = shape_outline(&obstacles[0].shape(), 32);
         assert!(
             ring.iter()
                 .all(|p| ((p[0] - 5.0).hypot(p[1]) - 1.0).abs() < 1e-12)

@@ -260,7 +260,7 @@ fn loads_a_results_directory_without_planning() {
     // the planned clearance is computed from the scenario's hull and obstacles
     let c0 = joint.planned.clearance_m[0].expect("the paper has obstacles");
     let x0 = joint.planned.traj.states[0];
-    let want = min_clearance_m(&s.scenario.hull, &s.scenario.obstacles, &x0);
+    let want = min_clearance_m(&s.scenario.hull, &s.scenario.obstacles, 0.0, &x0);
     // heading π/4 at the origin, straight at obstacle 0 (centre (10, 10), radius 2)
     assert_relative_eq!(c0, 200f64.sqrt() - 2.0 - 0.5, epsilon = 1e-9);
     assert_relative_eq!(c0, want.expect("obstacles"), epsilon = 1e-9);

@@ -2,24 +2,26 @@
 //!
 //! The tracker does not know the hull geometry of the plant (the sim crate does), so the
 //! clearance is an input: anything implementing [`Clearance`], including any closure
-//! `Fn(&State) -> Vec<f64>` (for example the sim's exact hull-vs-obstacle distance).
+//! `Fn(f64, &State) -> Vec<f64>` of the time (s) and the state (for example the sim's exact
+//! hull-vs-obstacle distance, which moves the obstacles with the time).
 //! [`CircumradiusClearance`] is a conservative fallback that needs only the scenario.
 
-use model::{Ellipse, Hull, Scenario, State};
+use model::{Hull, Obstacle, Scenario, State};
 
 /// Clearance of the vehicle's hull to each obstacle at a state.
 pub trait Clearance {
-    /// Signed clearance to every obstacle, m, one value per obstacle in a fixed order
+    /// Signed clearance to every obstacle at time `t_s` (s, on the plan's clock: moving
+    /// obstacles are where they are then), m, one value per obstacle in a fixed order
     /// (negative = penetration). The length must not change between calls.
-    fn clearances_m(&self, state: &State) -> Vec<f64>;
+    fn clearances_m(&self, t_s: f64, state: &State) -> Vec<f64>;
 }
 
 impl<F> Clearance for F
 where
-    F: Fn(&State) -> Vec<f64>,
+    F: Fn(f64, &State) -> Vec<f64>,
 {
-    fn clearances_m(&self, state: &State) -> Vec<f64> {
-        self(state)
+    fn clearances_m(&self, t_s: f64, state: &State) -> Vec<f64> {
+        self(t_s, state)
     }
 }
 
@@ -28,12 +30,12 @@ where
 pub struct NoObstacles;
 
 impl Clearance for NoObstacles {
-    fn clearances_m(&self, _state: &State) -> Vec<f64> {
+    fn clearances_m(&self, _t_s: f64, _state: &State) -> Vec<f64> {
         Vec::new()
     }
 }
 
-/// Conservative clearance: exact point-to-ellipse signed distance of the body origin minus
+/// Conservative clearance: the point-to-obstacle signed distance of the body origin minus
 /// the hull's circumradius ([`Hull::circumradius_m`]).
 ///
 /// The circle of that radius about the body origin contains the hull at every heading, so
@@ -43,14 +45,14 @@ impl Clearance for NoObstacles {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CircumradiusClearance {
     /// The obstacles.
-    pub obstacles: Vec<Ellipse>,
+    pub obstacles: Vec<Obstacle>,
     /// Radius subtracted from the point distance, m.
     pub radius_m: f64,
 }
 
 impl CircumradiusClearance {
     /// Clearance of a hull to the given obstacles.
-    pub fn new(obstacles: &[Ellipse], hull: Hull) -> Self {
+    pub fn new(obstacles: &[Obstacle], hull: Hull) -> Self {
         Self {
             obstacles: obstacles.to_vec(),
             radius_m: hull.circumradius_m(),
@@ -64,10 +66,10 @@ impl CircumradiusClearance {
 }
 
 impl Clearance for CircumradiusClearance {
-    fn clearances_m(&self, state: &State) -> Vec<f64> {
+    fn clearances_m(&self, t_s: f64, state: &State) -> Vec<f64> {
         self.obstacles
             .iter()
-            .map(|e| e.signed_distance(state[0], state[1]).0 - self.radius_m)
+            .map(|e| e.signed_distance_at(state[0], state[1], t_s) - self.radius_m)
             .collect()
     }
 }

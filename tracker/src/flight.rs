@@ -240,7 +240,7 @@ impl<'a, P: Plant + ?Sized> Flight<'a, P> {
         let reference = PlanReference::trusted(&self.reference, self.hold);
         let x_ref = reference.state(t_s);
         let (thrust, saturated) = self.thrust(t_s, &state, &x_ref);
-        let clearance_m = self.clearance.clearances_m(&state);
+        let clearance_m = self.clearance.clearances_m(t_s, &state);
         let expected = *self.n_obstacles.get_or_insert(clearance_m.len());
         if clearance_m.len() != expected {
             return Err(TrackError::ClearanceLength {

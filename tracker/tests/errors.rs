@@ -161,7 +161,7 @@ fn bad_plants_are_rejected() {
 fn bad_clearance_callbacks_are_rejected() {
     let plan = good_plan();
     let s = TrackSettings::default();
-    let nan = |st: &State| vec![1.0, if st[0] > 0.01 { f64::NAN } else { 1.0 }];
+    let nan = |_: f64, st: &State| vec![1.0, if st[0] > 0.01 { f64::NAN } else { 1.0 }];
     let mut plant = Rk4Plant::new(AuvModel::default(), [0.0; 6], 0.01);
     let r = track(&mut plant, &plan, Mode::OpenLoop, &s, &nan);
     assert!(
@@ -175,7 +175,7 @@ fn bad_clearance_callbacks_are_rejected() {
         "{:?}",
         r.err()
     );
-    let varying = |st: &State| {
+    let varying = |_: f64, st: &State| {
         if st[0] > 0.01 {
             vec![1.0]
         } else {

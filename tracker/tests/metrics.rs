@@ -186,7 +186,7 @@ fn clearance_and_collisions() {
     assert_eq!(m.n_collisions(), 0);
 
     // a closure clearance (as the sim would supply) is used verbatim
-    let custom = |s: &State| vec![s[0] - 4.0];
+    let custom = |_: f64, s: &State| vec![s[0] - 4.0];
     let mut plant = ScriptedPlant::new(|t: f64| [0.5 * t, 0.0, 0.0, 0.5, 0.0, 0.0], 0.01);
     let r = track(
         &mut plant,

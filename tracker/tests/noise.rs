@@ -120,7 +120,7 @@ fn open_loop_ignores_the_noise() {
 struct XProbe;
 
 impl Clearance for XProbe {
-    fn clearances_m(&self, state: &State) -> Vec<f64> {
+    fn clearances_m(&self, _t_s: f64, state: &State) -> Vec<f64> {
         vec![state[0]]
     }
 }

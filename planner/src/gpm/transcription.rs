@@ -11,9 +11,10 @@
 //!   quadrature    E_k − S_k − (α_k tf/2) Σ_i w_i f(X_i, U_i) = 0             (eq. 13)
 //! with S_0 = X_start, E_{K−1} = X_goal fixed, and E_k = S_{k+1} shared (continuity).
 //!   cost          J = w_time tf + w_energy Σ_k (α_k tf/2) Σ_i w_i |U_i|²     (eq. 15)
-//!   obstacles     q_m(x_i, y_i) ≥ 0 at every LG point                       (eq. 14)
-//!                 (q = √(dx² + dy² + ε²) − √(1 + ε²): the same boundary and feasible set as
-//!                 the paper's h = dx² + dy² − 1, see `model::Ellipse::q`)
+//!   obstacles     q_m(x_i, y_i, t_i) ≥ 0 at every LG point                  (eq. 14)
+//!                 (q = (X^p + Y^p + ε^p)^(1/p) − (1 + ε^p)^(1/p) in the obstacle's scaled
+//!                 frame at t_i = tf·θ_i: the same boundary and feasible set as the paper's
+//!                 P-criterion h = X^p + Y^p − 1, see `model::Shape::q`)
 //!   path points   q_p(x(τ_p), y(τ_p)) ≥ 0 at extra points between the LG points, with
 //!                 x(τ) = Σ_j L_j(τ) X_j the segment's state polynomial (optional, see
 //!                 [`PathPoint`])
@@ -27,8 +28,22 @@
 //! the segment's end state `E_k` unless it is the goal; `tf` last when free. The Lagrangian
 //! Hessian is block diagonal by LG point plus the `tf` row and column (an arrow), which the
 //! SQP convexifies block by block.
+//!
+//! # Moving obstacles
+//!
+//! A moving obstacle's row at a point of time fraction θ (t = tf·θ, fixed by the mesh) is
+//! q(p − c(tf·θ)) with the centre c piecewise linear in time, so with a free tf it couples
+//! the point's position with tf:
+//!
+//! ```text
+//! ∂q/∂tf = −θ ∇q·ċ      ∂²q/∂p∂tf = −θ H ċ      ∂²q/∂tf² = θ² ċᵀ H ċ      (c̈ = 0)
+//! ```
+//!
+//! (H = ∇²q). The tf column of the row and the (position, tf) and (tf, tf) Hessian entries
+//! are in the fixed patterns for every moving obstacle; at a waypoint's time ċ jumps and
+//! the right derivative is used.
 
-use model::Ellipse;
+use model::{Obstacle, Shape};
 
 use super::diff_matrix::LgBasis;
 use super::dynamics::Dynamics;
@@ -73,9 +88,9 @@ pub struct OcpProblem<D> {
     pub w_time: f64,
     /// Weight of ∫|u|² dt.
     pub w_energy: f64,
-    /// Elliptical keep-out regions on the state components (0, 1), enforced at every LG
-    /// point.
-    pub obstacles: Vec<Ellipse>,
+    /// Keep-out regions on the state components (0, 1) (P-criterion shapes, standing or
+    /// moving), enforced at every LG point at its time.
+    pub obstacles: Vec<Obstacle>,
 }
 
 impl<D: Dynamics> OcpProblem<D> {
@@ -160,7 +175,7 @@ impl<D: Dynamics> OcpProblem<D> {
 }
 
 /// An obstacle constraint at a point of a segment's state polynomial between its LG points:
-/// q(x(τ), y(τ)) ≥ 0 for `ellipse`, where x(τ) = Σ_j L_j(τ) X_j interpolates the segment's
+/// q(x(τ), y(τ), t(τ)) ≥ 0 for `obstacle`, where x(τ) = Σ_j L_j(τ) X_j interpolates the segment's
 /// start state and its LG states (the continuous path of [`super::ContinuousSolution`]).
 /// The safe formulation adds one where the path between the nodes comes too close to an
 /// obstacle (an exchange method for the semi-infinite constraint "clear at every t").
@@ -173,7 +188,43 @@ pub struct PathPoint {
     /// Position in the segment, τ ∈ [−1, 1].
     pub tau: f64,
     /// The (inflated) obstacle kept out at that point.
-    pub ellipse: Ellipse,
+    pub obstacle: Obstacle,
+}
+
+/// An obstacle placed at a point's time t = tf·θ, with what a row needs of its motion.
+struct ObstacleAt {
+    /// The shape at t.
+    shape: Shape,
+    /// True when the obstacle moves (its rows have a tf column).
+    moving: bool,
+    /// θ·ċ(t), m/s (the centre's rate of change per unit tf).
+    theta_vel: [f64; 2],
+}
+
+impl ObstacleAt {
+    fn new(o: &Obstacle, tf_s: f64, theta: f64) -> Self {
+        let t = tf_s * theta;
+        let moving = o.is_moving();
+        let v = if moving { o.velocity_at(t) } else { [0.0; 2] };
+        Self {
+            shape: o.at(t),
+            moving,
+            theta_vel: [theta * v[0], theta * v[1]],
+        }
+    }
+
+    /// ∂(−q)/∂tf = θ ∇q·ċ from the position gradient `g` = ∇q.
+    fn dtf(&self, g: [f64; 2]) -> f64 {
+        g[0] * self.theta_vel[0] + g[1] * self.theta_vel[1]
+    }
+
+    /// The second derivatives of −q with tf from the position Hessian `hq` = ∇²q:
+    /// (∂²(−q)/∂x∂tf, ∂²(−q)/∂y∂tf, ∂²(−q)/∂tf²) = (θ H ċ, −θ² ċᵀ H ċ).
+    fn dtf2(&self, hq: [f64; 3]) -> (f64, f64, f64) {
+        let [vx, vy] = self.theta_vel;
+        let hv = [hq[0] * vx + hq[1] * vy, hq[1] * vx + hq[2] * vy];
+        (hv[0], hv[1], -(vx * hv[0] + vy * hv[1]))
+    }
 }
 
 /// Node values of a (possibly non-converged) transcription point, unscaled.
@@ -297,13 +348,13 @@ impl<D: Dynamics> GpmTranscription<D> {
             let ok = p.segment < self.segments()
                 && p.tau.is_finite()
                 && (-1.0..=1.0).contains(&p.tau)
-                && p.ellipse.radii.iter().all(|r| r.is_finite() && *r > 0.0)
-                && p.ellipse.center.iter().all(|c| c.is_finite());
+                && p.obstacle.radii.iter().all(|r| r.is_finite() && *r > 0.0)
+                && p.obstacle.center.iter().all(|c| c.is_finite());
             if !ok {
                 return Err(PlannerError::invalid(
                     format!("path_points[{i}]"),
                     format!(
-                        "need a segment < {}, tau in [-1, 1] and a finite ellipse, got {p:?}",
+                        "need a segment < {}, tau in [-1, 1] and a finite obstacle, got {p:?}",
                         self.segments()
                     ),
                 ));
@@ -343,24 +394,37 @@ impl<D: Dynamics> GpmTranscription<D> {
     }
 
     /// Visits every obstacle row at the LG points: (its index among the inequality rows, the
-    /// LG point's base column, its position (x, y) in m, the obstacle).
+    /// LG point's base column, its position (x, y) in m, the obstacle there).
     fn for_each_node_obstacle(
         &self,
         z: &[f64],
-        mut f: impl FnMut(usize, usize, (f64, f64), &Ellipse),
+        mut f: impl FnMut(usize, usize, (f64, f64), &ObstacleAt),
     ) {
         if self.problem.obstacles.is_empty() {
             return;
         }
+        let tf = self.tf(z);
         for k in 0..self.segments() {
             for i in 0..self.points(k) {
                 let b = self.node(k, i);
                 let xy = (z[b] * self.x_scale[0], z[b + 1] * self.x_scale[1]);
+                let theta = self.node_theta(k, i);
                 for (o, e) in self.problem.obstacles.iter().enumerate() {
-                    f(self.row_obs(k, i, o), b, xy, e);
+                    f(self.row_obs(k, i, o), b, xy, &ObstacleAt::new(e, tf, theta));
                 }
             }
         }
+    }
+
+    /// Time fraction θ = t/tf of LG point i of segment k.
+    fn node_theta(&self, k: usize, i: usize) -> f64 {
+        self.mesh.time_s(1.0, k, self.bases[k].support[i + 1])
+    }
+
+    /// Time fraction θ = t/tf of path point p.
+    fn path_theta(&self, p: usize) -> f64 {
+        let pt = &self.path_points[p];
+        self.mesh.time_s(1.0, pt.segment, pt.tau)
     }
 
     /// Position (x, y) of path point `p` on its segment's state polynomial, m.
@@ -739,15 +803,20 @@ impl<D: Dynamics> GpmTranscription<D> {
             }
         }
         self.for_each_node_obstacle(z, |row, b, (x, y), e| {
-            let g = e.q_grad(x, y);
+            let g = e.shape.q_grad(x, y);
             emit(m_eq + row, b, -g[0] * self.x_scale[0]);
             emit(m_eq + row, b + 1, -g[1] * self.x_scale[1]);
+            if let (Some(t), true) = (tfi, e.moving) {
+                emit(m_eq + row, t, e.dtf(g) * self.tf_scale);
+            }
         });
         let first = m_eq + self.node_obstacle_rows();
+        let tf_z = self.tf(z);
         for (p, pt) in self.path_points.iter().enumerate() {
+            let e = ObstacleAt::new(&pt.obstacle, tf_z, self.path_theta(p));
             let g = if with_values {
                 let (x, y) = self.path_xy(z, p);
-                pt.ellipse.q_grad(x, y)
+                e.shape.q_grad(x, y)
             } else {
                 [0.0; 2]
             };
@@ -756,6 +825,9 @@ impl<D: Dynamics> GpmTranscription<D> {
                     emit(first + p, c, -g[0] * l * self.x_scale[0]);
                     emit(first + p, c + 1, -g[1] * l * self.x_scale[1]);
                 }
+            }
+            if let (Some(t), true) = (tfi, e.moving) {
+                emit(first + p, t, e.dtf(g) * self.tf_scale);
             }
         }
     }
@@ -776,6 +848,8 @@ impl<D: Dynamics> GpmTranscription<D> {
         let m_eq = self.m_eq();
         let mut blk = vec![0.0; nxu * nxu];
         let mut col = vec![0.0; nxu];
+        // the (tf, tf) entry: moving obstacles' second derivatives in tf
+        let mut h_tf_tf = 0.0;
         let mut mu = vec![0.0; nx];
         let mut hx = vec![0.0; nx * nx];
         let mut x = vec![0.0; nx];
@@ -807,14 +881,22 @@ impl<D: Dynamics> GpmTranscription<D> {
                         }
                     }
                     // obstacles: y_o · ∇²(−q)
+                    let theta = self.node_theta(k, i);
                     for (o, e) in self.problem.obstacles.iter().enumerate() {
                         let yo = y[m_eq + self.row_obs(k, i, o)];
-                        let hq = e.q_hess(x[0], x[1]);
+                        let e = ObstacleAt::new(e, tf, theta);
+                        let hq = e.shape.q_hess(x[0], x[1]);
                         let (sx, sy) = (self.x_scale[0], self.x_scale[1]);
                         blk[0] -= yo * hq[0] * sx * sx;
                         blk[1] -= yo * hq[1] * sx * sy;
                         blk[nxu] -= yo * hq[1] * sx * sy;
                         blk[nxu + 1] -= yo * hq[2] * sy * sy;
+                        if e.moving && tfi.is_some() {
+                            let (hx_t, hy_t, h_tt) = e.dtf2(hq);
+                            col[0] += yo * hx_t * sx * self.tf_scale;
+                            col[1] += yo * hy_t * sy * self.tf_scale;
+                            h_tf_tf += yo * h_tt * self.tf_scale * self.tf_scale;
+                        }
                     }
                     // energy
                     for cc in 0..nu {
@@ -824,7 +906,7 @@ impl<D: Dynamics> GpmTranscription<D> {
                     if tfi.is_some() {
                         let ct = -0.5 * a * self.tf_scale;
                         for p in 0..nx {
-                            col[p] = ct
+                            col[p] += ct
                                 * (0..nx).map(|s| mu[s] * jx[s * nx + p]).sum::<f64>()
                                 * self.x_scale[p];
                         }
@@ -857,12 +939,15 @@ impl<D: Dynamics> GpmTranscription<D> {
         // by L_a L_b (upper triangle: column a's entry before column b's when a < b)
         for (p, pt) in self.path_points.iter().enumerate() {
             let sxy = [self.x_scale[0], self.x_scale[1]];
-            let hq = if with_values {
+            let e = ObstacleAt::new(&pt.obstacle, tf, self.path_theta(p));
+            let (hq, ht) = if with_values {
                 let yp = y[m_eq + self.node_obstacle_rows() + p];
                 let (px, py) = self.path_xy(z, p);
-                pt.ellipse.q_hess(px, py).map(|h| -yp * h)
+                let hq = e.shape.q_hess(px, py);
+                let (hx_t, hy_t, h_tt) = e.dtf2(hq);
+                (hq.map(|h| -yp * h), [yp * hx_t, yp * hy_t, yp * h_tt])
             } else {
-                [0.0; 3]
+                ([0.0; 3], [0.0; 3])
             };
             let h = |r: usize, c: usize| if r == c { hq[2 * r] } else { hq[1] };
             let w = &self.path_weights[p];
@@ -882,10 +967,18 @@ impl<D: Dynamics> GpmTranscription<D> {
                         }
                     }
                 }
+                if let (Some(t), true) = (tfi, e.moving) {
+                    for r in 0..2 {
+                        emit(ca + r, t, ht[r] * la * sxy[r] * self.tf_scale);
+                    }
+                }
+            }
+            if e.moving && tfi.is_some() {
+                h_tf_tf += ht[2] * self.tf_scale * self.tf_scale;
             }
         }
         if let Some(t) = tfi {
-            emit(t, t, 0.0);
+            emit(t, t, h_tf_tf);
         }
     }
 }
@@ -990,11 +1083,12 @@ impl<D: Dynamics> Nlp for GpmTranscription<D> {
                 c_eq[self.row_quad(k, s)] = (e - s0[s] - 0.5 * a * tf * q) / self.x_scale[s];
             }
         }
-        self.for_each_node_obstacle(z, |row, _, (x, y), e| g_ineq[row] = -e.q(x, y));
+        self.for_each_node_obstacle(z, |row, _, (x, y), e| g_ineq[row] = -e.shape.q(x, y));
         let first = self.node_obstacle_rows();
         for (p, pt) in self.path_points.iter().enumerate() {
             let (x, y) = self.path_xy(z, p);
-            g_ineq[first + p] = -pt.ellipse.q(x, y);
+            let e = ObstacleAt::new(&pt.obstacle, tf, self.path_theta(p));
+            g_ineq[first + p] = -e.shape.q(x, y);
         }
     }
     fn jacobian_pattern(&self) -> Vec<(usize, usize)> {
@@ -1048,11 +1142,8 @@ mod tests {
             w_time: 1.0,
             w_energy,
             obstacles: vec![
-                Ellipse::circle([10.0, 10.0], 2.0),
-                Ellipse {
-                    center: [12.0, 15.0],
-                    radii: [1.0, 2.5],
-                },
+                Obstacle::circle([10.0, 10.0], 2.0),
+                Obstacle::ellipse([12.0, 15.0], [1.0, 2.5]),
             ],
         }
     }
@@ -1085,13 +1176,13 @@ mod tests {
             let mut points = vec![PathPoint {
                 segment: 0,
                 tau: 0.3,
-                ellipse: problem.obstacles[0],
+                obstacle: problem.obstacles[0].clone(),
             }];
             if segs > 1 {
                 points.push(PathPoint {
                     segment: segs - 1,
                     tau: -0.7,
-                    ellipse: problem.obstacles[1],
+                    obstacle: problem.obstacles[1].clone(),
                 });
             }
             let n_points = points.len();

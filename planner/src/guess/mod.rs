@@ -99,7 +99,7 @@ pub fn spline(sc: &Scenario, margin_m: f64) -> Guess {
     let path = waypoints::shortest_path(
         [sc.start[0], sc.start[1]],
         [sc.goal[0], sc.goal[1]],
-        &sc.obstacles,
+        &sc.static_shapes(),
         margin_m,
         [b.x[0], b.y[0]],
         [b.x[1], b.y[1]],

@@ -28,7 +28,7 @@
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 
-use model::Ellipse;
+use model::Shape;
 
 use super::waypoints::{POLY_VERTICES, is_free_vertex, polygon_vertex};
 
@@ -57,7 +57,7 @@ pub struct Rays {
 
 impl Rays {
     /// The rays of `obstacles` for paths from `start` to `goal`.
-    pub fn new(start: [f64; 2], goal: [f64; 2], obstacles: &[Ellipse]) -> Self {
+    pub fn new(start: [f64; 2], goal: [f64; 2], obstacles: &[Shape]) -> Self {
         let d = [goal[0] - start[0], goal[1] - start[1]];
         let len = d[0].hypot(d[1]);
         let along = if len > 0.0 {
@@ -166,13 +166,13 @@ impl PartialOrd for Entry {
 pub fn distinct_routes(
     start: [f64; 2],
     goal: [f64; 2],
-    obstacles: &[Ellipse],
+    obstacles: &[Shape],
     margin_m: f64,
     (lo, hi): ([f64; 2], [f64; 2]),
     max_routes: usize,
     max_stretch: f64,
 ) -> Vec<Route> {
-    let grown: Vec<Ellipse> = obstacles.iter().map(|e| e.inflated(margin_m)).collect();
+    let grown: Vec<Shape> = obstacles.iter().map(|e| e.inflated(margin_m)).collect();
     let mut vertices = vec![
         Vertex {
             p: start,
@@ -201,7 +201,7 @@ pub fn distinct_routes(
 
 /// Per vertex, the vertices a taut path can go to from it: visible (the segment enters no
 /// grown obstacle) and tangent at both ends.
-fn taut_edges(vertices: &[Vertex], grown: &[Ellipse]) -> Vec<Vec<usize>> {
+fn taut_edges(vertices: &[Vertex], grown: &[Shape]) -> Vec<Vec<usize>> {
     let n = vertices.len();
     let mut edges = vec![Vec::new(); n];
     for u in 0..n {
@@ -222,7 +222,7 @@ fn taut_edges(vertices: &[Vertex], grown: &[Ellipse]) -> Vec<Vec<usize>> {
 /// True when the line from vertex `a` towards `q` leaves both of `a`'s polygon neighbours
 /// on one side (or one of them on it): the line supports `a`'s polygon. Start and goal have
 /// no polygon.
-fn tangent(a: Vertex, q: [f64; 2], grown: &[Ellipse]) -> bool {
+fn tangent(a: Vertex, q: [f64; 2], grown: &[Shape]) -> bool {
     let Some((i, k)) = a.polygon else {
         return true;
     };
@@ -230,7 +230,7 @@ fn tangent(a: Vertex, q: [f64; 2], grown: &[Ellipse]) -> bool {
     let next = polygon_vertex(&grown[i], k + 1);
     let d = [q[0] - a.p[0], q[1] - a.p[1]];
     let side = |p: [f64; 2]| d[0] * (p[1] - a.p[1]) - d[1] * (p[0] - a.p[0]);
-    let scale = d[0].hypot(d[1]) * grown[i].radii[0].max(grown[i].radii[1]);
+    let scale = d[0].hypot(d[1]) * grown[i].circumradius_m();
     side(prev) * side(next) >= -1e-12 * scale * scale
 }
 
@@ -328,12 +328,12 @@ mod tests {
     }
 
     /// The paper's four circles, 30 m × 30 m.
-    fn paper() -> Vec<Ellipse> {
+    fn paper() -> Vec<Shape> {
         vec![
-            Ellipse::circle([10.0, 10.0], 2.0),
-            Ellipse::circle([12.0, 15.0], 1.0),
-            Ellipse::circle([17.0, 14.0], 1.0),
-            Ellipse::circle([20.0, 20.0], 2.0),
+            Shape::ellipse([10.0, 10.0], [2.0, 2.0]),
+            Shape::ellipse([12.0, 15.0], [1.0, 1.0]),
+            Shape::ellipse([17.0, 14.0], [1.0, 1.0]),
+            Shape::ellipse([20.0, 20.0], [2.0, 2.0]),
         ]
     }
 
@@ -352,7 +352,7 @@ mod tests {
 
     #[test]
     fn one_obstacle_gives_its_two_sides_then_nothing() {
-        let obs = [Ellipse::circle([5.0, 0.0], 1.0)];
+        let obs = [Shape::ellipse([5.0, 0.0], [1.0, 1.0])];
         let routes = distinct_routes(
             [0.0, 0.0],
             [10.0, 0.0],
@@ -423,7 +423,7 @@ mod tests {
                 .wrapping_add(1_442_695_040_888_963_407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
-        let grown: Vec<Ellipse> = obs.iter().map(|e| e.inflated(margin)).collect();
+        let grown: Vec<Shape> = obs.iter().map(|e| e.inflated(margin)).collect();
         let rays = Rays::new([0.0, 0.0], [25.0, 25.0], &obs);
         let mut checked = 0;
         for _ in 0..4000 {
@@ -456,7 +456,7 @@ mod tests {
 
     #[test]
     fn no_route_when_the_goal_is_walled_off() {
-        let obs = [Ellipse::circle([10.0, 0.0], 3.0)];
+        let obs = [Shape::ellipse([10.0, 0.0], [3.0, 3.0])];
         let routes = distinct_routes(
             [0.0, 0.0],
             [10.0, 0.0],

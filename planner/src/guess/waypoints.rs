@@ -1,7 +1,7 @@
 //! A shortest path around the obstacles: the visibility graph of the obstacles inflated by
 //! a margin (each approximated by a circumscribed polygon), searched with A*.
 
-use model::Ellipse;
+use model::Shape;
 
 /// Vertices per inflated obstacle polygon.
 pub(crate) const POLY_VERTICES: usize = 24;
@@ -12,12 +12,12 @@ pub(crate) const POLY_VERTICES: usize = 24;
 pub fn shortest_path(
     start: [f64; 2],
     goal: [f64; 2],
-    obstacles: &[Ellipse],
+    obstacles: &[Shape],
     margin_m: f64,
     lo: [f64; 2],
     hi: [f64; 2],
 ) -> Vec<[f64; 2]> {
-    let grown: Vec<Ellipse> = obstacles.iter().map(|e| e.inflated(margin_m)).collect();
+    let grown: Vec<Shape> = obstacles.iter().map(|e| e.inflated(margin_m)).collect();
     let mut pts = vec![start, goal];
     for e in &grown {
         for k in 0..POLY_VERTICES {
@@ -43,18 +43,19 @@ pub fn shortest_path(
 
 /// Vertex `k` of the polygon circumscribed about `e` with [`POLY_VERTICES`] vertices,
 /// slightly outside it (vertex radius factor 1/cos(π/n), plus 0.1 %).
-pub(crate) fn polygon_vertex(e: &Ellipse, k: usize) -> [f64; 2] {
+///
+/// For p > 2 the vertices are the boundary points at the same polar angles, scaled by the
+/// same factor from the centre: outside the shape (it is star-shaped about its centre),
+/// which is all the visibility graph needs (its edges are tested against the shapes).
+pub(crate) fn polygon_vertex(e: &Shape, k: usize) -> [f64; 2] {
     let n = POLY_VERTICES as f64;
     let scale = 1.0 / (std::f64::consts::PI / n).cos() * 1.001;
     let th = 2.0 * std::f64::consts::PI * (k % POLY_VERTICES) as f64 / n;
-    [
-        e.center[0] + scale * e.radii[0] * th.cos(),
-        e.center[1] + scale * e.radii[1] * th.sin(),
-    ]
+    e.scaled_boundary_point(th, scale)
 }
 
-/// True when `p` lies in the box `[lo, hi]` and outside every ellipse of `grown`.
-pub(crate) fn is_free_vertex(p: [f64; 2], grown: &[Ellipse], lo: [f64; 2], hi: [f64; 2]) -> bool {
+/// True when `p` lies in the box `[lo, hi]` and outside every shape of `grown`.
+pub(crate) fn is_free_vertex(p: [f64; 2], grown: &[Shape], lo: [f64; 2], hi: [f64; 2]) -> bool {
     let inside_box = p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1];
     inside_box && grown.iter().all(|o| o.h(p[0], p[1]) >= 0.0)
 }
@@ -113,7 +114,7 @@ mod tests {
 
     #[test]
     fn path_avoids_obstacles_and_is_short() {
-        let obs = [Ellipse::circle([5.0, 5.0], 2.0)];
+        let obs = [Shape::ellipse([5.0, 5.0], [2.0, 2.0])];
         let p = shortest_path(
             [0.0, 0.0],
             [10.0, 10.0],
@@ -155,10 +156,12 @@ mod tests {
         };
         let mut detours = 0;
         for _ in 0..20 {
-            let obs: Vec<Ellipse> = (0..12)
-                .map(|_| Ellipse {
-                    center: [4.0 + 32.0 * next(), 4.0 + 32.0 * next()],
-                    radii: [0.5 + 3.0 * next(), 0.5 + 3.0 * next()],
+            let obs: Vec<Shape> = (0..12)
+                .map(|_| {
+                    Shape::ellipse(
+                        [4.0 + 32.0 * next(), 4.0 + 32.0 * next()],
+                        [0.5 + 3.0 * next(), 0.5 + 3.0 * next()],
+                    )
                 })
                 .collect();
             let mut pts = vec![[0.0, 0.0], [40.0, 40.0]];

@@ -3,7 +3,7 @@
 //! clearance numbers a plan reports, and the path points the next round adds where the path
 //! is not clear.
 
-use model::Ellipse;
+use model::Obstacle;
 
 use super::resolve::Resolved;
 use crate::clearance::{self, PathScan};
@@ -27,7 +27,7 @@ pub const PATH_POINT_EXTRA_M: f64 = 2e-3;
 /// dips are where the path comes closer).
 pub(super) fn scan_path(
     sol: &ContinuousSolution,
-    obstacles: &[Ellipse],
+    obstacles: &[Obstacle],
     clearance: f64,
 ) -> PathScan {
     let thresholds = vec![clearance; obstacles.len()];
@@ -81,13 +81,13 @@ pub(super) fn min_path_clearance(scan: &PathScan, r: f64) -> f64 {
 /// dip.
 pub(super) fn new_path_points(
     scan: &PathScan,
-    obstacles: &[Ellipse],
+    obstacles: &[Obstacle],
     r: &Resolved<'_>,
 ) -> Vec<PathPoint> {
     let clearance = r.clearance;
     let side = |segment: usize| 0.25 / (r.mesh.points()[segment] as f64 + 1.0);
     let extra = PATH_POINT_EXTRA_M.min(r.margin.max(PROOF_TOL_M));
-    let inflated: Vec<Ellipse> = obstacles
+    let inflated: Vec<Obstacle> = obstacles
         .iter()
         .map(|e| e.inflated(clearance + extra))
         .collect();
@@ -99,7 +99,7 @@ pub(super) fn new_path_points(
             [d.tau - side, d.tau, d.tau + side].map(|tau| PathPoint {
                 segment: d.segment,
                 tau: tau.clamp(-1.0, 1.0),
-                ellipse: inflated[d.obstacle],
+                obstacle: inflated[d.obstacle].clone(),
             })
         })
         .collect();
@@ -108,7 +108,7 @@ pub(super) fn new_path_points(
             points.push(PathPoint {
                 segment: c.segment,
                 tau: c.tau,
-                ellipse: inflated[o],
+                obstacle: inflated[o].clone(),
             });
         }
     }
@@ -122,14 +122,16 @@ mod tests {
 
     /// The minimum over `n` equally spaced samples of every segment's polynomial (τ = ±1
     /// included), and its largest step between samples (m).
-    fn brute_minimum(sol: &ContinuousSolution, e: &Ellipse, n: usize) -> (f64, f64) {
+    fn brute_minimum(sol: &ContinuousSolution, e: &Obstacle, n: usize) -> (f64, f64) {
         let mut x = vec![0.0; 6];
         let (mut best, mut step) = (f64::INFINITY, 0.0_f64);
         for k in 0..sol.seg_states.len() {
             let mut last: Option<[f64; 2]> = None;
             for i in 0..=n {
                 sol.segment_state_at(k, -1.0 + 2.0 * i as f64 / n as f64, &mut x);
-                best = best.min(e.signed_distance(x[0], x[1]).0);
+                let (t0, t1) = (sol.seg_bounds_s[k], sol.seg_bounds_s[k + 1]);
+                let t = t0 + (t1 - t0) * i as f64 / n as f64;
+                best = best.min(e.signed_distance_at(x[0], x[1], t));
                 if let Some(p) = last {
                     step = step.max((x[0] - p[0]).hypot(x[1] - p[1]));
                 }
@@ -157,10 +159,7 @@ mod tests {
                     [0.4, 3.0]
                 };
                 let r = radii[0].max(radii[1]);
-                obstacles.push(Ellipse {
-                    center: [x[0] + off + r, x[1] - off - r],
-                    radii,
-                });
+                obstacles.push(Obstacle::ellipse([x[0] + off + r, x[1] - off - r], radii));
             }
         }
         let thresholds = vec![0.55; obstacles.len()];

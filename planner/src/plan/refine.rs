@@ -248,7 +248,7 @@ fn carried_path_points(p: &Plan, mesh: &Mesh) -> Vec<PathPoint> {
             PathPoint {
                 segment,
                 tau,
-                ellipse: pt.ellipse,
+                obstacle: pt.obstacle.clone(),
             }
         })
         .collect()

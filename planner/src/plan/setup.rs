@@ -3,7 +3,7 @@
 //! from a guess or taken from a warm start. [`transcribe`] is the one place that builds it:
 //! for [`plan_setup`], [`initial_node_values`] and every round of every stage.
 
-use model::{DragForm, Ellipse, Formulation, Scenario, SolverKind, Trajectory};
+use model::{DragForm, Formulation, Obstacle, Scenario, SolverKind, Trajectory};
 
 use super::resolve::{Resolved, planning_thrust_bounds, resolve};
 use super::{PlanOptions, node_rows};
@@ -30,7 +30,7 @@ pub(super) fn transcribe(
     path_points: Vec<PathPoint>,
     warm: Option<&[f64]>,
 ) -> Result<(GpmTranscription<AuvDynamics>, Vec<f64>), PlannerError> {
-    let obstacles: Vec<Ellipse> = sc
+    let obstacles: Vec<Obstacle> = sc
         .obstacles
         .iter()
         .map(|e| e.inflated(r.clearance))
@@ -142,7 +142,7 @@ pub fn plan_dynamics(sc: &Scenario) -> AuvDynamics {
 fn ocp(
     sc: &Scenario,
     w: (f64, f64),
-    obstacles: Vec<Ellipse>,
+    obstacles: Vec<Obstacle>,
     formulation: Formulation,
 ) -> OcpProblem<AuvDynamics> {
     let (u_lb, u_ub) = planning_thrust_bounds(sc, formulation);

@@ -1,4 +1,5 @@
-//! Axis-aligned elliptical obstacles (paper eq. 4 with p = 2).
+//! The axis-aligned ellipse (paper eq. 4 with p = 2): the exact point distance (Eberly) and
+//! the closed forms that [`Shape`](super::Shape) uses for p = 2.
 //!
 //! ```text
 //! h(x, y) = ((x − x_c)/a)² + ((y − y_c)/b)² − 1      h ≥ 0 outside (allowed), h < 0 inside
