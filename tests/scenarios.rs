@@ -146,7 +146,7 @@ const INVALID: &[(&str, &str, &str)] = &[
     (
         "obstacles_not_tables",
         "obstacles[0]",
-        "must be a table with keys center, radii, got an array",
+        "must be a table with keys center, radii, p, rotation_deg, velocity, waypoints, got an array",
     ),
     (
         "radii_negative",
@@ -164,6 +164,56 @@ const INVALID: &[(&str, &str, &str)] = &[
         "expected 2 numbers (a along x, b along y), got 3",
     ),
     ("radii_zero", "obstacles[1].radii", "semi-axes must be > 0"),
+    (
+        "obstacle_p_odd",
+        "obstacles[1].p",
+        "exponent must be even and in 2..=12",
+    ),
+    (
+        "obstacle_p_too_large",
+        "obstacles[1].p",
+        "exponent must be even and in 2..=12",
+    ),
+    (
+        "obstacle_p_fraction",
+        "obstacles[1].p",
+        "expected a whole number p (even, 2..=12), got 4.5",
+    ),
+    (
+        "obstacle_rotation_nan",
+        "obstacles[1].rotation_deg",
+        "must be finite and in -360..=360 degrees",
+    ),
+    (
+        "obstacle_rotation_large",
+        "obstacles[1].rotation_deg",
+        "must be finite and in -360..=360 degrees, got 720",
+    ),
+    (
+        "obstacle_velocity_and_waypoints",
+        "obstacles[1].velocity",
+        "give either velocity or waypoints, not both",
+    ),
+    (
+        "obstacle_velocity_three_values",
+        "obstacles[1].velocity",
+        "expected 2 numbers (east, north), got 3",
+    ),
+    (
+        "obstacle_waypoints_not_increasing",
+        "obstacles[1].waypoints[1]",
+        "times must increase strictly",
+    ),
+    (
+        "obstacle_waypoint_two_values",
+        "obstacles[1].waypoints[0]",
+        "expected 3 numbers (t_s, x, y), got 2",
+    ),
+    (
+        "obstacle_leaves_bounds",
+        "obstacles[1]",
+        "the moving obstacle's centre leaves the bounds",
+    ),
     (
         "mass_scale_zero",
         "sim.mass_scale",
@@ -323,10 +373,10 @@ fn scenarios_are_solvable_setups() {
                 assert!(d > 1.0, "{name}: {what} only {d:.3} m from obstacles[{k}]");
             }
         }
-        if name == "crossing" {
-            assert!((60..=80).contains(&sc.nodes), "{name}: nodes {}", sc.nodes);
-        } else {
-            assert_eq!(sc.nodes, 50, "{name}");
+        match name.as_str() {
+            "crossing" => assert!((60..=80).contains(&sc.nodes), "{name}: nodes {}", sc.nodes),
+            "harbour" | "crossing_traffic" => assert_eq!(sc.nodes, 60, "{name}"),
+            _ => assert_eq!(sc.nodes, 50, "{name}"),
         }
     }
 }
@@ -384,6 +434,39 @@ fn crossing_spans_sixty_metres_and_moving_start_moves() {
     let sc = load(&repo_path("scenarios/moving_start.toml"));
     assert!(close(sc.start[3], 0.4), "start surge {}", sc.start[3]);
     assert!(sc.start[3] > 0.0 && sc.goal[3].abs() < 1e-12);
+}
+
+#[test]
+fn harbour_has_rotated_rectangles_that_block_the_line() {
+    let sc = load(&repo_path("scenarios/harbour.toml"));
+    assert!(sc.obstacles.iter().all(|e| e.p >= 4 && !e.is_moving()));
+    assert!(
+        sc.obstacles
+            .iter()
+            .filter(|e| e.rotation_deg != 0.0)
+            .count()
+            >= 2
+    );
+    assert!(
+        sc.obstacles.iter().any(|e| e.p >= 8),
+        "a pier close to a rectangle"
+    );
+    assert!(!sc.blocking_obstacles().is_empty());
+}
+
+#[test]
+fn crossing_traffic_moves_two_vessels_across_the_line() {
+    let sc = load(&repo_path("scenarios/crossing_traffic.toml"));
+    assert_eq!(sc.obstacles.iter().filter(|e| e.is_moving()).count(), 2);
+    // neither is on the line at the start; each is across it at some time of the horizon
+    assert!(sc.blocking_obstacles().is_empty());
+    let (p0, p1) = ([sc.start[0], sc.start[1]], [sc.goal[0], sc.goal[1]]);
+    for (k, e) in sc.obstacles.iter().enumerate() {
+        let across = (0..=1000)
+            .map(|j| sc.planner.tf_bounds_s[1] * j as f64 / 1000.0)
+            .any(|t| e.at(t).segment_enters(p0, p1));
+        assert!(across, "obstacles[{k}] never crosses the line");
+    }
 }
 
 #[test]

@@ -1010,7 +1010,7 @@ impl Scenario {
                 ),
             ));
         }
-        if e.p < 2 || e.p > MAX_P || e.p % 2 != 0 {
+        if e.p < 2 || e.p > MAX_P || !e.p.is_multiple_of(2) {
             return Err(bad(
                 format!("obstacles[{k}].p"),
                 format!(

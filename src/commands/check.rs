@@ -102,17 +102,37 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
             b.y[1]
         ),
     )?;
-    let n_circles = sc.obstacles.iter().filter(|e| e.is_circle()).count();
+    let count = |f: &dyn Fn(&model::Obstacle) -> bool| sc.obstacles.iter().filter(|e| f(e)).count();
+    let n_circles = count(&|e| e.is_circle());
+    let n_super = count(&|e| e.p > 2);
+    let mut kinds = format!(
+        "{} circles, {} ellipses",
+        n_circles,
+        sc.obstacles.len() - n_circles - n_super
+    );
+    for (n, what) in [
+        (n_super, "P-criterion p > 2"),
+        (
+            count(&|e| e.rotation_deg != 0.0 && !e.is_circle()),
+            "rotated",
+        ),
+        (count(&|e| e.is_moving()), "moving"),
+    ] {
+        if n > 0 {
+            kinds.push_str(&format!(", {n} {what}"));
+        }
+    }
     row(
         out,
         "obstacles",
-        format_args!(
-            "{} ({} circles, {} ellipses)",
-            sc.obstacles.len(),
-            n_circles,
-            sc.obstacles.len() - n_circles
-        ),
+        format_args!("{} ({kinds})", sc.obstacles.len()),
     )?;
+    // every obstacle that is more than a still, axis-aligned ellipse, one line each
+    for (k, e) in sc.obstacles.iter().enumerate() {
+        if e.p > 2 || e.is_moving() || (e.rotation_deg != 0.0 && !e.is_circle()) {
+            row(out, &format!("  [{k}]"), e.describe())?;
+        }
+    }
     let objectives: Vec<String> = sc
         .objectives
         .iter()
@@ -180,6 +200,10 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
             "blocked",
             format_args!("yes, by {}", obstacle_list(sc, &blocking)),
         )?;
+    }
+    let crossings = line_crossings(sc);
+    if !crossings.is_empty() {
+        row(out, "moving across", crossings.join(", "))?;
     }
     match sc.planner.formulation {
         Formulation::Safe => {
@@ -265,6 +289,31 @@ fn blocked_with_clearance(sc: &Scenario, clearance_m: f64) -> Vec<usize> {
         .enumerate()
         .filter(|(_, e)| e.shape().inflated(clearance_m).segment_enters(p0, p1))
         .map(|(i, _)| i)
+        .collect()
+}
+
+/// The moving obstacles that lie across the straight start-goal segment at some time of the
+/// horizon (0 to `planner.tf_bounds_s` upper, sampled every 0.25 s), with the first and last
+/// such times.
+fn line_crossings(sc: &Scenario) -> Vec<String> {
+    let p0 = [sc.start[0], sc.start[1]];
+    let p1 = [sc.goal[0], sc.goal[1]];
+    let horizon = sc.planner.tf_bounds_s[1];
+    let steps = (horizon / 0.25).ceil().min(1e6) as usize;
+    sc.obstacles
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.is_moving())
+        .filter_map(|(k, e)| {
+            let on: Vec<f64> = (0..=steps)
+                .map(|j| horizon * j as f64 / steps.max(1) as f64)
+                .filter(|&t| e.at(t).segment_enters(p0, p1))
+                .collect();
+            let (first, last) = (on.first()?, on.last()?);
+            Some(format!(
+                "obstacles[{k}] across the line at t = {first:.1} .. {last:.1} s"
+            ))
+        })
         .collect()
 }
 
@@ -374,6 +423,51 @@ mod tests {
         );
         assert!(s.contains("blocked:         no"), "{s}");
         assert!(s.contains("safe clearance:  none"), "{s}");
+    }
+
+    #[test]
+    fn shapes_and_motion_are_described() {
+        let mut sc = Scenario::paper();
+        sc.planner.tf_bounds_s = [1.0, 100.0];
+        sc.obstacles = vec![
+            model::Obstacle::superellipse([5.0, 20.0], [2.0, 1.0], 6, 30.0),
+            // crosses the diagonal (y = x) at (12, 12) at t = 10 s, moving north at 0.5 m/s
+            model::Obstacle::circle([12.0, 7.0], 1.0).moving([0.0, 0.5]),
+        ];
+        let s = summary(&sc);
+        assert!(
+            s.contains(
+                "obstacles:       2 (1 circles, 0 ellipses, 1 P-criterion p > 2, 1 rotated, \
+                 1 moving)"
+            ),
+            "{s}"
+        );
+        assert!(
+            s.contains(
+                "[0]:           superellipse p=6 at (5, 20) m, semi-axes 2 x 1 m, rotated 30 deg"
+            ),
+            "{s}"
+        );
+        assert!(s.contains("[1]:           circle at (12, 7) m"), "{s}");
+        // on the line while its centre is within 1 m of (12, 12): t = 8 .. 12 s (a sample
+        // every 0.25 s; the line is oblique, so a little less)
+        let line = s
+            .lines()
+            .find(|l| l.contains("moving across:"))
+            .unwrap_or_else(|| panic!("{s}"));
+        assert!(
+            line.contains("obstacles[1] across the line at t = "),
+            "{line}"
+        );
+        let times: Vec<f64> = line
+            .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        let (t0, t1) = (times[times.len() - 2], times[times.len() - 1]);
+        assert!(
+            (7.0..=8.5).contains(&t0) && (11.5..=13.0).contains(&t1),
+            "{line}"
+        );
     }
 
     #[test]

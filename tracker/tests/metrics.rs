@@ -1,7 +1,7 @@
 //! Metrics on hand-made cases with known answers, and the reports.
 
 use approx::assert_relative_eq;
-use model::{AuvModel, Ellipse, Hull, State, Trajectory};
+use model::{AuvModel, Hull, Obstacle, State, Trajectory};
 use tracker::{CircumradiusClearance, Mode, NoObstacles, TrackSettings, track};
 
 use crate::plants::{Rk4Plant, ScriptedPlant};
@@ -158,8 +158,8 @@ fn terminal_error_is_interpolated_at_the_final_time() {
 fn clearance_and_collisions() {
     // straight run along y = 0; a circle of radius 1 at (5, 3) and one at (8, 0.2) on the path
     let obstacles = vec![
-        Ellipse::circle([5.0, 3.0], 1.0),
-        Ellipse::circle([8.0, 0.2], 0.5),
+        Obstacle::circle([5.0, 3.0], 1.0),
+        Obstacle::circle([8.0, 0.2], 0.5),
     ];
     let hull = Hull {
         length_m: 1.0,
@@ -237,7 +237,7 @@ fn clearance_and_collisions() {
 #[test]
 fn samples_carry_the_applied_thrust_the_errors_and_the_clearance() {
     let plan = straight_plan([80.0, 0.0, 0.0]); // above the 74 N bound: clipped in open loop
-    let obstacles = [Ellipse::circle([5.0, 3.0], 1.0)];
+    let obstacles = [Obstacle::circle([5.0, 3.0], 1.0)];
     let mut plant = ScriptedPlant::new(|t: f64| [0.5 * t, 0.1, 0.0, 0.5, 0.0, 0.0], 0.1);
     let clearance = CircumradiusClearance::new(&obstacles, Hull::POINT);
     let r = track(

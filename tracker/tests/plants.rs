@@ -3,7 +3,7 @@
 
 use std::f64::consts::{FRAC_PI_3, FRAC_PI_6};
 
-use model::{AuvModel, ContactEvent, Control, Ellipse, Plant, PlantError, State, Trajectory};
+use model::{AuvModel, ContactEvent, Control, Obstacle, Plant, PlantError, State, Trajectory};
 
 /// Bit patterns of an array, for exact comparisons.
 pub fn bits<const N: usize>(a: [f64; N]) -> [u64; N] {
@@ -18,7 +18,7 @@ pub struct Rk4Plant {
     /// Constant disturbance force in the world frame (east N, north N).
     pub force_world_n: [f64; 2],
     /// Obstacles for contact detection.
-    pub obstacles: Vec<Ellipse>,
+    pub obstacles: Vec<Obstacle>,
     /// Hull radius for contact detection, m.
     pub hull_radius_m: f64,
     x: State,
@@ -55,7 +55,7 @@ impl Rk4Plant {
         self
     }
 
-    pub fn with_obstacles(mut self, obstacles: Vec<Ellipse>, hull_radius_m: f64) -> Self {
+    pub fn with_obstacles(mut self, obstacles: Vec<Obstacle>, hull_radius_m: f64) -> Self {
         self.inside = vec![false; obstacles.len()];
         self.obstacles = obstacles;
         self.hull_radius_m = hull_radius_m;
@@ -122,7 +122,7 @@ impl Plant for Rk4Plant {
         self.n += 1;
         let now = self.time_s();
         for (j, e) in self.obstacles.iter().enumerate() {
-            let inside = e.signed_distance(x[0], x[1]).0 < self.hull_radius_m;
+            let inside = e.signed_distance_at(x[0], x[1], 0.0) < self.hull_radius_m;
             if inside && !self.inside[j] {
                 self.contacts.push(ContactEvent {
                     time_s: now,

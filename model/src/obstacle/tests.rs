@@ -2,6 +2,11 @@ use super::*;
 use approx::assert_relative_eq;
 use proptest::prelude::*;
 
+/// The bits of some numbers, for exact comparisons.
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
 /// The distance from (x, y) to the shape's boundary by dense sampling of the polar angle
 /// (200 000 points), then a golden-section refinement of the best sample's neighbourhood.
 fn dense_distance(s: &Shape, x: f64, y: f64) -> f64 {
@@ -48,11 +53,12 @@ fn plain_ellipse_is_the_ellipse_bit_for_bit() {
     let s = o.shape();
     for &(x, y) in &[(12.0, 15.0), (13.0, 15.2), (16.5, 17.0), (9.1, 14.0)] {
         assert_eq!(s.q(x, y).to_bits(), e.q(x, y).to_bits());
-        assert_eq!(s.q_grad(x, y), e.q_grad(x, y));
-        assert_eq!(s.q_hess(x, y), e.q_hess(x, y));
-        assert_eq!(s.signed_distance(x, y), e.signed_distance(x, y));
+        assert_eq!(bits(&s.q_grad(x, y)), bits(&e.q_grad(x, y)));
+        assert_eq!(bits(&s.q_hess(x, y)), bits(&e.q_hess(x, y)));
+        let ((ds, qs), (de, qe)) = (s.signed_distance(x, y), e.signed_distance(x, y));
+        assert_eq!(bits(&[ds, qs[0], qs[1]]), bits(&[de, qe[0], qe[1]]));
     }
-    assert_eq!(s.inflated(0.7).radii, e.inflated(0.7).radii);
+    assert_eq!(bits(&s.inflated(0.7).radii), bits(&e.inflated(0.7).radii));
 }
 
 #[test]
@@ -140,15 +146,15 @@ fn circumradius_and_extents_contain_the_boundary() {
 fn waypoint_motion_is_piecewise_linear_and_holds_at_the_end() {
     let o = Obstacle::circle([0.0, 0.0], 1.0).through(vec![[10.0, 10.0, 0.0], [20.0, 10.0, 5.0]]);
     assert!(o.is_moving());
-    assert_eq!(o.center_at(-1.0), [0.0, 0.0]);
-    assert_eq!(o.center_at(5.0), [5.0, 0.0]);
-    assert_eq!(o.center_at(15.0), [10.0, 2.5]);
-    assert_eq!(o.center_at(30.0), [10.0, 5.0]);
-    assert_eq!(o.velocity_at(5.0), [1.0, 0.0]);
-    assert_eq!(o.velocity_at(10.0), [0.0, 0.5]);
-    assert_eq!(o.velocity_at(25.0), [0.0, 0.0]);
+    assert_eq!(bits(&o.center_at(-1.0)), bits(&[0.0, 0.0]));
+    assert_eq!(bits(&o.center_at(5.0)), bits(&[5.0, 0.0]));
+    assert_eq!(bits(&o.center_at(15.0)), bits(&[10.0, 2.5]));
+    assert_eq!(bits(&o.center_at(30.0)), bits(&[10.0, 5.0]));
+    assert_eq!(bits(&o.velocity_at(5.0)), bits(&[1.0, 0.0]));
+    assert_eq!(bits(&o.velocity_at(10.0)), bits(&[0.0, 0.5]));
+    assert_eq!(bits(&o.velocity_at(25.0)), bits(&[0.0, 0.0]));
     assert_relative_eq!(o.max_speed_mps(), 1.0);
-    assert_eq!(o.motion_breaks_s(), vec![0.0, 10.0, 20.0]);
+    assert_eq!(bits(&o.motion_breaks_s()), bits(&[0.0, 10.0, 20.0]));
     // the same motion on a clock started later
     for t0 in [0.0, 3.0, 10.0, 17.5, 25.0] {
         let later = o.from_time(t0);
@@ -161,8 +167,8 @@ fn waypoint_motion_is_piecewise_linear_and_holds_at_the_end() {
         }
     }
     let v = Obstacle::circle([1.0, 2.0], 1.0).moving([0.5, -0.25]);
-    assert_eq!(v.center_at(4.0), [3.0, 1.0]);
-    assert_eq!(v.at(4.0).center, [3.0, 1.0]);
+    assert_eq!(bits(&v.center_at(4.0)), bits(&[3.0, 1.0]));
+    assert_eq!(bits(&v.at(4.0).center), bits(&[3.0, 1.0]));
     assert!(
         !Obstacle::circle([1.0, 2.0], 1.0)
             .moving([0.0, 0.0])

@@ -1141,9 +1141,15 @@ mod tests {
             final_time,
             w_time: 1.0,
             w_energy,
+            // a circle, an ellipse, a rotated superellipse, and moving ones (a constant
+            // velocity, and waypoints whose only break is beyond every node's time)
             obstacles: vec![
                 Obstacle::circle([10.0, 10.0], 2.0),
                 Obstacle::ellipse([12.0, 15.0], [1.0, 2.5]),
+                Obstacle::superellipse([11.0, 12.0], [2.0, 1.0], 4, 30.0),
+                Obstacle::superellipse([9.0, 14.0], [1.5, 1.0], 2, 20.0).moving([0.2, -0.1]),
+                Obstacle::superellipse([14.0, 9.0], [1.0, 1.3], 6, -40.0)
+                    .through(vec![[1000.0, 40.0, 2.0]]),
             ],
         }
     }
@@ -1185,6 +1191,17 @@ mod tests {
                     obstacle: problem.obstacles[1].clone(),
                 });
             }
+            // moving obstacles at path points: their rows couple the support points with tf
+            points.push(PathPoint {
+                segment: 0,
+                tau: -0.2,
+                obstacle: problem.obstacles[3].clone(),
+            });
+            points.push(PathPoint {
+                segment: segs - 1,
+                tau: 0.6,
+                obstacle: problem.obstacles[4].clone(),
+            });
             let n_points = points.len();
             let t = GpmTranscription::new(problem, Mesh::new(mesh).unwrap(), 60.0, 200.0)
                 .unwrap()
@@ -1278,7 +1295,9 @@ mod tests {
             for j in 0..n {
                 assert!((gl_fd[j] - gl_an[j]).abs() < 1e-5 * (1.0 + gl_an[j].abs()));
             }
-            let h2 = 1e-5;
+            // the p = 6 shape's third derivatives make a step of 1e-5 leave a truncation
+            // error of 2e-5 (relative) in one column; 3e-6 is still far above rounding
+            let h2 = 3e-6;
             for j in 0..n {
                 let (mut zp, mut zm) = (z.clone(), z.clone());
                 zp[j] += h2;

@@ -121,7 +121,7 @@ mod tests {
     use crate::plan::{min_time_10, plan};
 
     /// The minimum over `n` equally spaced samples of every segment's polynomial (τ = ±1
-    /// included), and its largest step between samples (m).
+    /// included), and its largest step between samples relative to the obstacle (m).
     fn brute_minimum(sol: &ContinuousSolution, e: &Obstacle, n: usize) -> (f64, f64) {
         let mut x = vec![0.0; 6];
         let (mut best, mut step) = (f64::INFINITY, 0.0_f64);
@@ -132,10 +132,13 @@ mod tests {
                 let (t0, t1) = (sol.seg_bounds_s[k], sol.seg_bounds_s[k + 1]);
                 let t = t0 + (t1 - t0) * i as f64 / n as f64;
                 best = best.min(e.signed_distance_at(x[0], x[1], t));
+                // the position relative to the obstacle's centre
+                let c = e.center_at(t);
+                let rel = [x[0] - c[0], x[1] - c[1]];
                 if let Some(p) = last {
-                    step = step.max((x[0] - p[0]).hypot(x[1] - p[1]));
+                    step = step.max((rel[0] - p[0]).hypot(rel[1] - p[1]));
                 }
-                last = Some([x[0], x[1]]);
+                last = Some(rel);
             }
         }
         (best, step)
@@ -161,12 +164,33 @@ mod tests {
                 let r = radii[0].max(radii[1]);
                 obstacles.push(Obstacle::ellipse([x[0] + off + r, x[1] - off - r], radii));
             }
+            // a rotated superellipse beside the path, and circles that move across it at
+            // 0.6 m/s: at the time of `frac` one's edge is 0.1 m from the path point, the
+            // other's 0.7 m past it
+            obstacles.push(Obstacle::superellipse(
+                [x[0] + 1.2, x[1] - 1.2],
+                [1.4, 0.5],
+                4 + 2 * (i as u32 % 2),
+                35.0 - 20.0 * i as f64,
+            ));
+            let t = frac * sol.tf_s;
+            let (s, c) = x[2].sin_cos();
+            let across = [-s * 0.6, c * 0.6];
+            for gap in [0.1, -0.7] {
+                let at_t = [x[0] + (1.0 + gap) * s, x[1] - (1.0 + gap) * c];
+                obstacles.push(
+                    Obstacle::circle([at_t[0] - across[0] * t, at_t[1] - across[1] * t], 1.0)
+                        .moving(across),
+                );
+            }
         }
         let thresholds = vec![0.55; obstacles.len()];
         let scan = clearance::scan(sol, &obstacles, &thresholds, PROOF_TOL_M);
         for (o, e) in obstacles.iter().enumerate() {
             let c = scan.per_obstacle[o];
-            let (brute, step) = brute_minimum(sol, e, 200_000);
+            // (the p > 2 distance is a search: fewer samples, the step accounts for them)
+            let samples = if e.p == 2 { 200_000 } else { 20_000 };
+            let (brute, step) = brute_minimum(sol, e, samples);
             // a proved bound is below every sample; the value found is attained (so at
             // least the true minimum, within the samples' spacing of the brute force)
             assert!(c.lower_m <= brute + 1e-12, "{o}: {c:?} above {brute}");
