@@ -43,10 +43,13 @@ impl PlaneLayout {
         extra: impl Iterator<Item = (f64, f64)>,
     ) -> Result<Self, PlotError> {
         let (bx, by) = (sc.bounds.x, sc.bounds.y);
+        // every obstacle's box at t = 0 (a moving one's centre stays in the area, which is
+        // in the extent)
         let obstacle_box = sc.obstacles.iter().flat_map(|e| {
+            let [hx, hy] = e.shape().half_extents_m();
             [
-                (e.center[0] - e.radii[0], e.center[1] - e.radii[1]),
-                (e.center[0] + e.radii[0], e.center[1] + e.radii[1]),
+                (e.center[0] - hx, e.center[1] - hy),
+                (e.center[0] + hx, e.center[1] + hy),
             ]
         });
         let points = || {
@@ -127,11 +130,15 @@ impl PlaneLayout {
     }
 }
 
-/// The operating area rectangle and the obstacle ellipses (filled, outlined) of `sc`, with
-/// legend entries "area" and (if there are obstacles) "obstacle".
+/// The operating area rectangle and the obstacles of `sc` at their true outlines (filled,
+/// outlined; moving ones where they are at t = 0), with legend entries "area" and (if there
+/// are obstacles) "obstacle". A moving obstacle is also drawn, outline only, at each of
+/// `times_s` (the times of the hull outlines, so the two can be paired), and its centre's
+/// track up to the last of them ("moving obstacle").
 pub(crate) fn draw_area_and_obstacles<DB: DrawingBackend>(
     chart: &mut PlaneChart<'_, DB>,
     sc: &Scenario,
+    times_s: &[f64],
 ) -> Result<(), DrawError> {
     let (bx, by) = (sc.bounds.x, sc.bounds.y);
     chart
@@ -160,6 +167,43 @@ pub(crate) fn draw_area_and_obstacles<DB: DrawingBackend>(
             PathElement::new(pts, OBSTACLE_EDGE.stroke_width(1))
         }))?;
     }
+    draw_moving_obstacles(chart, sc, times_s)
+}
+
+/// The moving obstacles of `sc` at `times_s` (outlines) and their centres' tracks.
+fn draw_moving_obstacles<DB: DrawingBackend>(
+    chart: &mut PlaneChart<'_, DB>,
+    sc: &Scenario,
+    times_s: &[f64],
+) -> Result<(), DrawError> {
+    let moving: Vec<&model::Obstacle> = sc.obstacles.iter().filter(|e| e.is_moving()).collect();
+    let t_end = times_s.iter().copied().fold(0.0_f64, f64::max);
+    if moving.is_empty() || t_end <= 0.0 {
+        return Ok(());
+    }
+    let edge = OBSTACLE_EDGE.mix(0.55).stroke_width(1);
+    chart
+        .draw_series(moving.iter().flat_map(|e| {
+            times_s.iter().map(move |&t| {
+                let mut pts = shape_outline(&e.at(t));
+                if let Some(&p0) = pts.first() {
+                    pts.push(p0);
+                }
+                PathElement::new(pts, edge)
+            })
+        }))?
+        .label("moving obstacle at the hull times")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], edge));
+    const TRACK_POINTS: usize = 200;
+    chart.draw_series(moving.iter().map(|e| {
+        let pts: Vec<(f64, f64)> = (0..=TRACK_POINTS)
+            .map(|k| {
+                let c = e.center_at(t_end * k as f64 / TRACK_POINTS as f64);
+                (c[0], c[1])
+            })
+            .collect();
+        PathElement::new(pts, edge)
+    }))?;
     Ok(())
 }
 

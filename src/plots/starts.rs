@@ -197,7 +197,12 @@ impl Figure for StartsFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError> {
         let area = titled_canvas(root, self.title)?;
         let mut chart = self.layout.chart(&area)?;
-        draw_area_and_obstacles(&mut chart, self.sc)?;
+        // moving obstacles at 8 times over the winner's plan
+        let times: Vec<f64> = self.winner.map_or(Vec::new(), |w| {
+            let (t0, t1) = (w.traj.t_start_s(), w.traj.t_end_s());
+            (0..8).map(|k| t0 + (t1 - t0) * k as f64 / 7.0).collect()
+        });
+        draw_area_and_obstacles(&mut chart, self.sc, &times)?;
 
         let winner_style = WINNER.stroke_width(WINNER_LINE_PX);
         let converged_style = CONVERGED.stroke_width(THIN_LINE_PX);

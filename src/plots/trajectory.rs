@@ -98,6 +98,19 @@ fn prepare<'a>(
         .flat_map(|h| [(h.0 - reach, h.1 - reach), (h.0 + reach, h.1 + reach)]);
     let layout = PlaneLayout::new(&out, sc, path_points, hull_box)?;
 
+    let hull_times_s = match planned.first() {
+        Some(first) => {
+            let (t0, t1) = (first.traj.t_start_s(), first.traj.t_end_s());
+            if hulls.is_empty() {
+                (0..8).map(|k| t0 + (t1 - t0) * k as f64 / 7.0).collect()
+            } else {
+                (0..hulls.len())
+                    .map(|k| t0 + k as f64 * hull_every_s)
+                    .collect()
+            }
+        }
+        None => Vec::new(),
+    };
     let fig = TrajectoryFigure {
         title,
         sc,
@@ -105,6 +118,7 @@ fn prepare<'a>(
         tracked,
         hulls,
         hull_every_s,
+        hull_times_s,
         layout,
     };
     Ok((out, fig))
@@ -159,6 +173,9 @@ struct TrajectoryFigure<'a> {
     tracked: &'a [Series<'a>],
     hulls: Vec<(f64, f64, f64)>,
     hull_every_s: f64,
+    /// The hull outlines' times (moving obstacles are drawn then), s; without hull
+    /// outlines, 8 times evenly over the first planned series.
+    hull_times_s: Vec<f64>,
     layout: PlaneLayout,
 }
 
@@ -171,7 +188,7 @@ impl Figure for TrajectoryFigure<'_> {
         let area = titled_canvas(root, self.title)?;
         let mut chart = self.layout.chart(&area)?;
         let sc = self.sc;
-        draw_area_and_obstacles(&mut chart, sc)?;
+        draw_area_and_obstacles(&mut chart, sc, &self.hull_times_s)?;
 
         if !self.hulls.is_empty() {
             let (len, wid) = (sc.hull.length_m, sc.hull.width_m);
