@@ -139,9 +139,14 @@ pub fn plan_text(plan: &Plan) -> String {
         rows.push((
             "Hamiltonian",
             format!(
-                "mean {:.6} (-w1 = {}), spread {:.2e}, minimum-principle gap {:.2e}",
+                "mean {:.6} (-w1 = {}{}), spread {:.2e}, minimum-principle gap {:.2e}",
                 c.mean_hamiltonian,
                 -plan.weights.0,
+                if c.time_varying {
+                    " for a time-invariant problem; moving obstacles make H vary"
+                } else {
+                    ""
+                },
                 c.hamiltonian_spread(),
                 c.max_min_principle_gap()
             ),

@@ -38,6 +38,12 @@
 //! - **H = −w_time** for free final time: the stationarity of L in tf (tf not at a bound) is
 //!   exactly w_time + Σ_k (α_k/2) Σ_i w_i H_ki = 0, so [`Costates::mean_hamiltonian`] is
 //!   −w_time to the solver's tolerance, whatever the mesh.
+//!
+//! With a moving obstacle the problem is not autonomous (its rows depend on t = tf·θ), so
+//! neither holds: H changes along the path by ∂H/∂t (the active moving rows' multipliers
+//! times the rate at which the obstacle moves against the path), and the stationarity in tf
+//! gains those rows' tf derivatives, so mean H is not −w_time. [`Costates::time_varying`]
+//! says so; the minimum principle still holds node by node.
 //! - **Minimum principle.** f is affine in u (the [`Dynamics`] contract), f = f₀(x) + B(x) u,
 //!   so with the switching function σ = Bᵀλ the minimum of H over the control box separates
 //!   by component: minimize w_e u_j² + σ_j u_j on [lb_j, ub_j], u_j* = clamp(−σ_j / (2 w_e))
@@ -79,6 +85,9 @@ pub struct Costates {
     /// max(|mean H|, max_i |λ_iᵀ f_i|, max_i w_energy |u_i|², f64::MIN_POSITIVE) (cost/s), the
     /// largest of the terms H is made of.
     pub hamiltonian_scale: f64,
+    /// True when the problem is time-varying (a moving obstacle): H need not be constant
+    /// nor its mean −w_time (module doc).
+    pub time_varying: bool,
 }
 
 impl Costates {
@@ -210,6 +219,7 @@ impl<D: Dynamics> GpmTranscription<D> {
             min_principle_gap,
             mean_hamiltonian,
             hamiltonian_scale,
+            time_varying: p.obstacles.iter().any(model::Obstacle::is_moving),
         })
     }
 }
@@ -227,6 +237,7 @@ mod tests {
             min_principle_gap: vec![0.0, 3.0, 1.0],
             mean_hamiltonian: mean,
             hamiltonian_scale: 2.0,
+            time_varying: false,
         }
     }
 
