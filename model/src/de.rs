@@ -539,3 +539,14 @@ impl<'de> Visitor<'de> for Waypoints {
 pub(crate) fn waypoints<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 3]>, D::Error> {
     d.deserialize_seq(Waypoints)
 }
+
+/// An optional table (a `[table.sub]` of the format): present means given, and then it must
+/// be a table ([`table`]).
+///
+/// # Errors
+/// As [`table`].
+pub(crate) fn opt_table<'de, D: Deserializer<'de>, T: Table + Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    table(d).map(Some)
+}

@@ -15,7 +15,22 @@
 //! with g(z) = |z|·z ([`DragForm::Abs`], the paper's model) or g(z) = z·sqrt(z² + ε²)
 //! ([`DragForm::Smooth`], twice continuously differentiable). World frame: x east, y north,
 //! ψ counter-clockwise from the x axis; body frame: u forward, v to port (left).
+//!
+//! In a water current V_c(x, y) ([`CurrentField`]) the body velocity (u, v) is relative to
+//! the water and the kinematics gain the drift ([`ModelInCurrent`]):
+//!
+//! ```text
+//! ẋ = u cosψ − v sinψ + V_cx(x, y)
+//! ẏ = u sinψ + v cosψ + V_cy(x, y)
+//! ```
+//!
+//! the kinetic equations unchanged: the vehicle's equations of motion are written in the
+//! velocity relative to the water, and a non-uniform flow's own forces on the hull (its
+//! pressure gradient, the Froude–Krylov force, and the added mass of the accelerating fluid)
+//! are neglected. This is exact for a uniform current and a common approximation for a
+//! current that changes over lengths much larger than the vehicle.
 
+use crate::current::CurrentField;
 use crate::params::VehicleParams;
 
 /// Number of states.
@@ -222,6 +237,74 @@ impl AuvModel {
     }
 }
 
+/// The AUV model in a water current: [`AuvModel`]'s equations with (u, v) relative to the
+/// water and the field's drift added to the kinematics (see the module docs). The planner
+/// collocates these equations and the simulation integrates them: one source of truth.
+///
+/// With `current: None` every method is exactly [`AuvModel`]'s (the same operations, bit for
+/// bit).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ModelInCurrent {
+    /// The vehicle model.
+    pub model: AuvModel,
+    /// The water's velocity field, or `None` for still water.
+    pub current: Option<CurrentField>,
+}
+
+impl ModelInCurrent {
+    /// Right-hand side f(X, T) + (V_c(x, y), 0, 0, 0, 0), written into `out`.
+    #[inline]
+    pub fn f(&self, x: &State, t: &Control, out: &mut State) {
+        self.model.f(x, t, out);
+        if let Some(c) = &self.current {
+            let v = c.velocity_mps(x[0], x[1]);
+            out[0] += v[0];
+            out[1] += v[1];
+        }
+    }
+
+    /// Returns f(X, T) with the drift.
+    pub fn rhs(&self, x: &State, t: &Control) -> State {
+        let mut out = [0.0; NX];
+        self.f(x, t, &mut out);
+        out
+    }
+
+    /// Jacobians as [`AuvModel::jacobians`], with ∂V_c/∂(x, y) added to the (x, y) block of
+    /// rows 0 and 1 (zero for a uniform field).
+    pub fn jacobians(
+        &self,
+        x: &State,
+        t: &Control,
+        dfdx: &mut [[f64; NX]; NX],
+        dfdu: &mut [[f64; NU]; NX],
+    ) {
+        self.model.jacobians(x, t, dfdx, dfdu);
+        if let Some(c) = self.current.as_ref().filter(|c| !c.is_uniform()) {
+            let j = c.jacobian(x[0], x[1]);
+            for i in 0..2 {
+                for k in 0..2 {
+                    dfdx[i][k] += j[i][k];
+                }
+            }
+        }
+    }
+
+    /// Contracted second derivative as [`AuvModel::hessian_xx`], with
+    /// λ_0 ∇²V_cx + λ_1 ∇²V_cy added to the (x, y) block.
+    pub fn hessian_xx(&self, x: &State, t: &Control, lambda: &State, h: &mut [[f64; NX]; NX]) {
+        self.model.hessian_xx(x, t, lambda, h);
+        if let Some(c) = self.current.as_ref().filter(|c| !c.is_uniform()) {
+            let hc = c.hessian(x[0], x[1]);
+            for j in 0..2 {
+                for k in 0..2 {
+                    h[j][k] += lambda[0] * hc[0][j][k] + lambda[1] * hc[1][j][k];
+                }
+            }
+        }
+    }
+}
+
 /// Root z of `lin z + quad g(z) + thrust = 0` (lin, quad ≤ 0, not both zero).
 fn steady_root(drag: DragForm, lin: f64, quad: f64, thrust: f64) -> f64 {
     if thrust == 0.0 {
@@ -318,6 +401,17 @@ mod tests {
     }
 
     fn fd_check(m: &AuvModel, x: State, t: Control) -> Result<(), TestCaseError> {
+        fd_check_in(
+            &ModelInCurrent {
+                model: *m,
+                current: None,
+            },
+            x,
+            t,
+        )
+    }
+
+    fn fd_check_in(m: &ModelInCurrent, x: State, t: Control) -> Result<(), TestCaseError> {
         let mut jx = [[0.0; NX]; NX];
         let mut ju = [[0.0; NU]; NX];
         m.jacobians(&x, &t, &mut jx, &mut ju);
@@ -378,6 +472,57 @@ mod tests {
         Ok(())
     }
 
+    #[test]
+    fn the_model_in_still_water_is_the_model_bit_for_bit() {
+        let m = model(DragForm::Smooth { eps: 0.05 });
+        let still = ModelInCurrent {
+            model: m,
+            current: None,
+        };
+        let x = [1.0, 2.0, 0.7, 0.4, -0.2, 0.15];
+        let t = [30.0, -10.0, 5.0];
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&m.rhs(&x, &t)), bits(&still.rhs(&x, &t)));
+        let (mut a, mut b) = ([[0.0; NX]; NX], [[0.0; NU]; NX]);
+        let (mut a2, mut b2) = ([[0.0; NX]; NX], [[0.0; NU]; NX]);
+        m.jacobians(&x, &t, &mut a, &mut b);
+        still.jacobians(&x, &t, &mut a2, &mut b2);
+        assert_eq!(bits(a.as_flattened()), bits(a2.as_flattened()));
+        assert_eq!(bits(b.as_flattened()), bits(b2.as_flattened()));
+        let lam = [0.7, -1.3, 0.4, 2.1, -0.9, 1.7];
+        let (mut h, mut h2) = ([[0.0; NX]; NX], [[0.0; NX]; NX]);
+        m.hessian_xx(&x, &t, &lam, &mut h);
+        still.hessian_xx(&x, &t, &lam, &mut h2);
+        assert_eq!(bits(h.as_flattened()), bits(h2.as_flattened()));
+        // a uniform current only drifts the position
+        let c = ModelInCurrent {
+            model: m,
+            current: Some(CurrentField::uniform([0.3, -0.2])),
+        };
+        let (f0, f1) = (m.rhs(&x, &t), c.rhs(&x, &t));
+        assert!((f1[0] - f0[0] - 0.3).abs() < 1e-15 && (f1[1] - f0[1] + 0.2).abs() < 1e-15);
+        assert_eq!(bits(&f0[2..]), bits(&f1[2..]));
+    }
+
+    /// A field with every part, for the derivative tests.
+    fn every_part() -> CurrentField {
+        CurrentField {
+            uniform_mps: [0.1, -0.05],
+            shear: Some(crate::current::ShearLayer {
+                point_m: [10.0, 12.0],
+                direction: [1.0, 2.0],
+                speed_mps: [0.3, 0.1],
+                width_m: 4.0,
+                other_side_ratio: -0.5,
+            }),
+            vortex: Some(crate::current::Vortex {
+                center_m: [5.0, 20.0],
+                peak_speed_mps: 0.4,
+                core_radius_m: 6.0,
+            }),
+        }
+    }
+
     /// Random states kept away from 0 in u, v, r so the Abs form's g'' jump is not straddled.
     fn away_from_zero() -> impl Strategy<Value = f64> {
         prop_oneof![-1.0f64..-0.01, 0.01f64..1.0]
@@ -396,6 +541,17 @@ mod tests {
                 u in -1.0f64..1.0, v in -1.0f64..1.0, r in -1.0f64..1.0,
                 tu in -53.0f64..74.0, tv in -53.0f64..74.0, tr in -53.0f64..74.0) {
             fd_check(&model(DragForm::Smooth { eps: 0.05 }), [x, y, psi, u, v, r], [tu, tv, tr])?;
+        }
+
+        #[test]
+        fn jacobians_match_fd_in_a_current(x in -10.0f64..40.0, y in -10.0f64..40.0,
+                psi in -4.0f64..4.0, u in -1.0f64..1.0, v in -1.0f64..1.0, r in -1.0f64..1.0,
+                tu in -53.0f64..74.0, tv in -53.0f64..74.0, tr in -53.0f64..74.0) {
+            let m = ModelInCurrent {
+                model: model(DragForm::Smooth { eps: 0.05 }),
+                current: Some(every_part()),
+            };
+            fd_check_in(&m, [x, y, psi, u, v, r], [tu, tv, tr])?;
         }
     }
 }

@@ -16,6 +16,7 @@
 #![deny(clippy::float_cmp)]
 
 pub mod angle;
+pub mod current;
 mod de;
 pub mod dynamics;
 pub mod error;
@@ -30,7 +31,8 @@ pub mod toml_file;
 pub mod trajectory;
 
 pub use angle::wrap_angle;
-pub use dynamics::{AuvModel, BodyAccel, Control, DragForm, NU, NX, State};
+pub use current::{CurrentField, CurrentHessian, ShearLayer, Vortex};
+pub use dynamics::{AuvModel, BodyAccel, Control, DragForm, ModelInCurrent, NU, NX, State};
 pub use error::ScenarioError;
 pub use golden::{GoldenBracket, GoldenStop, golden_section};
 pub use guidance::GuidanceSpec;
@@ -39,8 +41,8 @@ pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
 pub use rng::SplitMix64;
 pub use scenario::{
-    Bounds, Formulation, GuessKind, Hull, MAX_NODES, MAX_STARTS, MIN_NODES, MeshKind, Objective,
-    PlannerSpec, STAGE_NODES_RULE, STARTS_RULE, Scenario, SimSpec, SolverKind, TrackerSpec,
-    is_plan_nodes, is_stage_nodes,
+    Bounds, CurrentSpec, Formulation, GuessKind, Hull, MAX_NODES, MAX_STARTS, MIN_NODES, MeshKind,
+    Objective, PlannerSpec, STAGE_NODES_RULE, STARTS_RULE, Scenario, SimSpec, SolverKind,
+    TrackerSpec, is_plan_nodes, is_stage_nodes,
 };
 pub use trajectory::Trajectory;

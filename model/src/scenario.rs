@@ -10,6 +10,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::current::{CurrentField, ShearLayer, Vortex};
 use crate::guidance::GuidanceSpec;
 
 use crate::error::ScenarioError;
@@ -535,6 +536,93 @@ impl Default for TrackerSpec {
     }
 }
 
+/// The water current (`[current]`): a field V_c(x, y) of optional parts
+/// ([`crate::current`]), which the simulation always applies and the planner's model
+/// includes when `known_to_planner`.
+///
+/// ```toml
+/// [current]
+/// known_to_planner = true      # default true
+/// uniform_mps = [0.1, 0.0]     # east, north; default [0, 0]
+///
+/// [current.shear]              # optional
+/// point_m = [15.0, 15.0]       # a point of the centre line
+/// direction = [1.0, 0.0]       # the line's direction
+/// speed_mps = [0.2, 0.0]       # the water far on the line's left
+/// width_m = 3.0                # tanh width
+/// other_side_ratio = -1.0      # far on the right: this times speed_mps (default 0)
+///
+/// [current.vortex]             # optional
+/// center_m = [12.0, 18.0]
+/// peak_speed_mps = 0.3         # > 0 counter-clockwise
+/// core_radius_m = 2.0          # where the speed peaks
+/// ```
+///
+/// Start and goal velocities (u, v) are relative to the water: "at rest" is drifting with
+/// the current. `[sim] current_mps` stays a separate, extra uniform current that the planner
+/// never knows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CurrentSpec {
+    /// Whether the planner's model includes the field (default true); the simulation applies
+    /// it either way.
+    pub known_to_planner: bool,
+    /// Uniform stream `[east, north]`, m/s (default [0, 0]).
+    #[serde(deserialize_with = "crate::de::east_north")]
+    pub uniform_mps: [f64; 2],
+    /// A shear layer (`[current.shear]`), if any.
+    #[serde(
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::de::opt_table"
+    )]
+    pub shear: Option<ShearLayer>,
+    /// A Lamb–Oseen vortex (`[current.vortex]`), if any.
+    #[serde(
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::de::opt_table"
+    )]
+    pub vortex: Option<Vortex>,
+}
+
+impl crate::de::Table for CurrentSpec {
+    const KEYS: &'static str = "known_to_planner, uniform_mps, shear, vortex";
+}
+
+impl Default for CurrentSpec {
+    fn default() -> Self {
+        Self {
+            known_to_planner: true,
+            uniform_mps: [0.0, 0.0],
+            shear: None,
+            vortex: None,
+        }
+    }
+}
+
+impl CurrentSpec {
+    /// True when the table gives no current (the default, also an explicit zero stream).
+    pub fn is_still(&self) -> bool {
+        self.field().is_none() && self.known_to_planner
+    }
+
+    /// The field the simulation applies, `None` for still water (no part, or only a zero
+    /// uniform stream: no term is then added anywhere).
+    pub fn field(&self) -> Option<CurrentField> {
+        let zero = self.uniform_mps[0] == 0.0 && self.uniform_mps[1] == 0.0;
+        (!zero || self.shear.is_some() || self.vortex.is_some()).then_some(CurrentField {
+            uniform_mps: self.uniform_mps,
+            shear: self.shear,
+            vortex: self.vortex,
+        })
+    }
+
+    /// The field the planner's model includes: [`CurrentSpec::field`] when
+    /// `known_to_planner`, else `None`.
+    pub fn planner_field(&self) -> Option<CurrentField> {
+        self.field().filter(|_| self.known_to_planner)
+    }
+}
+
 /// A planning scenario, as read from a TOML file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -582,6 +670,13 @@ pub struct Scenario {
     /// Replanning loop settings (the `guidance` crate).
     #[serde(default, deserialize_with = "crate::de::table")]
     pub guidance: GuidanceSpec,
+    /// The water current (`[current]`; default: still water).
+    #[serde(
+        default,
+        skip_serializing_if = "CurrentSpec::is_still",
+        deserialize_with = "crate::de::table"
+    )]
+    pub current: CurrentSpec,
 }
 
 /// The paper's scenario, built in so that `auv paper` needs no file (identical to
@@ -778,14 +873,15 @@ impl Scenario {
     /// stable for damping rates λ with λ·dt ≲ 2.8): each axis's damping rate at the
     /// largest speed it can see, λ = (|linear| + 2·|quadratic|·s) / inertia with the
     /// coefficients scaled by `sim.hydro_scale` and s the largest speed bound of the axis
-    /// plus the current's speed (yaw: the largest |r| bound), must satisfy
-    /// λ·dt ≤ [`MAX_STIFFNESS`].
+    /// plus the current's speed (`sim.current_mps` plus the `[current]` field's largest;
+    /// yaw: the largest |r| bound), must satisfy λ·dt ≤ [`MAX_STIFFNESS`].
     fn check_stiffness(&self) -> Result<(), Bad> {
         let v = self
             .vehicle
             .with_hydro_scaled(self.sim.hydro_scale)
             .with_mass_scaled(self.sim.mass_scale);
-        let current = self.sim.current_mps[0].hypot(self.sim.current_mps[1]);
+        let current = self.sim.current_mps[0].hypot(self.sim.current_mps[1])
+            + self.current.field().map_or(0.0, |f| f.max_speed_mps());
         let b = &self.bounds;
         let most = |r: [f64; 2]| r[0].abs().max(r[1].abs());
         let speed = most(b.u).max(most(b.v)) + current;
@@ -1275,6 +1371,7 @@ impl Scenario {
             }
         }
         self.validate_sim_mismatch()?;
+        self.validate_current()?;
         self.check_stiffness()?;
         finite("tracker.kp", &self.tracker.kp)?;
         finite("tracker.kd", &self.tracker.kd)?;
@@ -1288,6 +1385,89 @@ impl Scenario {
                     format!("gain must be >= 0, got {}", g[i]),
                 ));
             }
+        }
+        Ok(())
+    }
+
+    /// The `[current]` table: finite parts, positive width and radius, a line direction, the
+    /// field's largest speed at most [`MAX_CURRENT_MPS`] and its largest gradient times
+    /// `sim.dt_s` at most [`MAX_STIFFNESS`] (the simulation's RK4 steps see the rate
+    /// |∂V_c/∂p| in the position equations).
+    fn validate_current(&self) -> Result<(), Bad> {
+        let c = &self.current;
+        finite("current.uniform_mps", &c.uniform_mps)?;
+        if let Some(sh) = &c.shear {
+            finite("current.shear.point_m", &sh.point_m)?;
+            finite("current.shear.direction", &sh.direction)?;
+            finite("current.shear.speed_mps", &sh.speed_mps)?;
+            finite("current.shear.width_m", &[sh.width_m])?;
+            finite("current.shear.other_side_ratio", &[sh.other_side_ratio])?;
+            if sh.direction[0].hypot(sh.direction[1]) < 1e-9 {
+                return Err(bad(
+                    "current.shear.direction",
+                    format!(
+                        "the line's direction must not be zero, got [{}, {}]",
+                        sh.direction[0], sh.direction[1]
+                    ),
+                ));
+            }
+            if sh.width_m <= 0.0 {
+                return Err(bad(
+                    "current.shear.width_m",
+                    format!("must be > 0 m, got {}", sh.width_m),
+                ));
+            }
+            if !(-1.0..=1.0).contains(&sh.other_side_ratio) {
+                return Err(bad(
+                    "current.shear.other_side_ratio",
+                    format!("must be in [-1, 1], got {}", sh.other_side_ratio),
+                ));
+            }
+        }
+        if let Some(v) = &c.vortex {
+            finite("current.vortex.center_m", &v.center_m)?;
+            finite("current.vortex.peak_speed_mps", &[v.peak_speed_mps])?;
+            finite("current.vortex.core_radius_m", &[v.core_radius_m])?;
+            if v.core_radius_m <= 0.0 {
+                return Err(bad(
+                    "current.vortex.core_radius_m",
+                    format!("must be > 0 m, got {}", v.core_radius_m),
+                ));
+            }
+        }
+        let Some(field) = c.field() else {
+            return Ok(());
+        };
+        let speed = field.max_speed_mps();
+        if speed > MAX_CURRENT_MPS {
+            return Err(bad(
+                "current",
+                format!(
+                    "the field's largest speed (|uniform_mps| + |shear.speed_mps| + \
+                     |vortex.peak_speed_mps|) must be at most {MAX_CURRENT_MPS} m/s, got \
+                     {speed} m/s"
+                ),
+            ));
+        }
+        let rate = field.max_gradient_per_s();
+        if rate * self.sim.dt_s > MAX_STIFFNESS {
+            let field_name = match (&c.shear, &c.vortex) {
+                (Some(sh), Some(v)) if v.max_gradient_per_s() < sh.max_gradient_per_s() => {
+                    "current.shear.width_m"
+                }
+                (_, Some(_)) => "current.vortex.core_radius_m",
+                _ => "current.shear.width_m",
+            };
+            return Err(bad(
+                field_name,
+                format!(
+                    "the current changes too fast for the simulation: its largest gradient \
+                     {rate:.4e} 1/s times sim.dt_s = {} s is {:.3}, more than {MAX_STIFFNESS}; \
+                     widen the shear layer or the vortex core, or reduce sim.dt_s",
+                    self.sim.dt_s,
+                    rate * self.sim.dt_s
+                ),
+            ));
         }
         Ok(())
     }
@@ -1379,6 +1559,158 @@ mod tests {
             Err(ScenarioError::Invalid { field, reason, .. }) => (field, reason),
             other => panic!("expected Invalid, got {other:?}"),
         }
+    }
+
+    /// The paper scenario with a `[current]` table of `body`.
+    fn with_current(body: &str) -> Result<Scenario, ScenarioError> {
+        parse(&format!("{PAPER_TOML}\n[current]\n{body}\n"))
+    }
+
+    const EVERY_PART: &str = "known_to_planner = false\nuniform_mps = [0.1, -0.1]\n\
+        [current.shear]\npoint_m = [15, 15]\ndirection = [1, 1]\nspeed_mps = [0.2, 0]\n\
+        width_m = 3\nother_side_ratio = -1\n\
+        [current.vortex]\ncenter_m = [5, 20]\npeak_speed_mps = -0.3\ncore_radius_m = 2";
+
+    #[test]
+    fn the_current_table_is_read_with_every_part() {
+        let sc = with_current(EVERY_PART).expect("valid");
+        let c = sc.current;
+        assert!(!c.known_to_planner);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&c.uniform_mps), bits(&[0.1, -0.1]));
+        let sh = c.shear.expect("shear");
+        assert_eq!(
+            bits(&[sh.point_m, sh.direction, sh.speed_mps].concat()),
+            bits(&[15.0, 15.0, 1.0, 1.0, 0.2, 0.0])
+        );
+        assert!((sh.width_m - 3.0).abs() < 1e-15 && (sh.other_side_ratio + 1.0).abs() < 1e-15);
+        let v = c.vortex.expect("vortex");
+        assert_eq!(bits(&v.center_m), bits(&[5.0, 20.0]));
+        assert!((v.peak_speed_mps + 0.3).abs() < 1e-15 && (v.core_radius_m - 2.0).abs() < 1e-15);
+        assert!(c.field().is_some() && c.planner_field().is_none());
+        // the defaults: known, still; a table of only a stream
+        let sc = with_current("uniform_mps = [0.2, 0]").expect("valid");
+        assert!(sc.current.known_to_planner && sc.current.shear.is_none());
+        let uniform = sc.current.planner_field().map(|f| bits(&f.uniform_mps));
+        assert_eq!(uniform, Some(bits(&[0.2, 0.0])));
+        assert_eq!(Scenario::paper().current, CurrentSpec::default());
+        assert!(Scenario::paper().current.field().is_none());
+        let sh = with_current(
+            "[current.shear]\npoint_m = [0, 0]\ndirection = [1, 0]\n\
+            speed_mps = [0.1, 0]\nwidth_m = 1",
+        )
+        .expect("valid");
+        assert!(sh.current.shear.expect("shear").other_side_ratio.abs() < 1e-300);
+    }
+
+    #[test]
+    fn a_scenario_without_current_serializes_as_before() {
+        let sc = Scenario::paper();
+        let text = toml::to_string(&sc).expect("serializes");
+        assert!(!text.contains("current]"), "{text}");
+        let back = parse(&text).expect("reads back");
+        assert_eq!(back, sc);
+        let sc = with_current(EVERY_PART).expect("valid");
+        let back = parse(&toml::to_string(&sc).expect("serializes")).expect("reads back");
+        assert_eq!(back, sc);
+    }
+
+    #[test]
+    fn unknown_and_malformed_current_keys_name_the_field() {
+        for (body, field, fragment) in [
+            ("speed = 1", "current.speed", "unknown field `speed`"),
+            (
+                "[current.vortex]\ncenter_m = [1, 1]\npeak_speed_mps = 0.1\ncore_radius_m = 1\n\
+                 radius_m = 2",
+                "current.vortex.radius_m",
+                "unknown field `radius_m`",
+            ),
+            (
+                "[current.vortex]\ncenter_m = [1, 1]\npeak_speed_mps = 0.1",
+                "current.vortex.core_radius_m",
+                "missing field `core_radius_m`",
+            ),
+            (
+                "uniform_mps = [0.1]",
+                "current.uniform_mps",
+                "expected 2 numbers (east, north), got 1",
+            ),
+            (
+                "shear = 3",
+                "current.shear",
+                "must be a table with keys point_m",
+            ),
+            ("known_to_planner = 1", "current.known_to_planner", ""),
+        ] {
+            let e = with_current(body).expect_err(body);
+            assert_eq!(e.field(), Some(field), "{body}: {e}");
+            assert!(
+                e.reason().is_some_and(|r| r.contains(fragment)),
+                "{body}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn current_values_out_of_range_are_invalid() {
+        let base = with_current(EVERY_PART).expect("valid");
+        let cases: Vec<(Edit, &str, &str)> = vec![
+            (
+                |s| s.current.uniform_mps = [f64::NAN, 0.0],
+                "current.uniform_mps[0]",
+                "finite",
+            ),
+            (
+                |s| s.current.vortex.as_mut().expect("v").core_radius_m = 0.0,
+                "current.vortex.core_radius_m",
+                "> 0 m, got 0",
+            ),
+            (
+                |s| s.current.vortex.as_mut().expect("v").peak_speed_mps = f64::INFINITY,
+                "current.vortex.peak_speed_mps",
+                "finite",
+            ),
+            (
+                |s| s.current.shear.as_mut().expect("s").width_m = -1.0,
+                "current.shear.width_m",
+                "> 0 m, got -1",
+            ),
+            (
+                |s| s.current.shear.as_mut().expect("s").direction = [0.0, 0.0],
+                "current.shear.direction",
+                "must not be zero",
+            ),
+            (
+                |s| s.current.shear.as_mut().expect("s").other_side_ratio = -1.5,
+                "current.shear.other_side_ratio",
+                "[-1, 1]",
+            ),
+            (
+                |s| s.current.vortex.as_mut().expect("v").peak_speed_mps = 4.8,
+                "current",
+                "at most 5 m/s",
+            ),
+            (
+                |s| s.current.vortex.as_mut().expect("v").core_radius_m = 1e-4,
+                "current.vortex.core_radius_m",
+                "changes too fast for the simulation",
+            ),
+            (
+                |s| s.current.shear.as_mut().expect("s").width_m = 1e-4,
+                "current.shear.width_m",
+                "changes too fast for the simulation",
+            ),
+        ];
+        assert_each_invalid(&base, cases);
+        // the field's speed counts in the stiffness check: fine in still water, too stiff
+        // with a 4.5 m/s stream
+        let mut sc = Scenario::paper();
+        sc.vehicle.x_uu = -10_000.0;
+        sc.check(Path::new("t")).expect("valid in still water");
+        sc.current.uniform_mps = [4.5, 0.0];
+        let (f, r) = invalid(&sc);
+        assert_eq!(f, "vehicle.Xuu", "{r}");
+        assert!(r.contains("damping too stiff"), "{r}");
     }
 
     #[test]
