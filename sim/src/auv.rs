@@ -1,7 +1,17 @@
 //! The simulated AUV: a [`World`] driven by the hydrodynamic wrench of [`Hydro`], behind
 //! the [`model::Plant`] interface that the tracker drives.
+//!
+//! # Velocities in a current
+//!
+//! The water moves with the scenario's `[current]` field plus the extra `sim.current_mps`
+//! ([`crate::hydro`]). The velocities (u, v) of the start state and of [`Plant::state`] are
+//! relative to the water *the planner knows*: the `[current]` field when
+//! `current.known_to_planner` (the default), else none, i.e. over ground. So a plan's start
+//! "at rest" drifts with the known current, a replan starts from a state in the planner's own
+//! terms, and the unknown `sim.current_mps` (and an unknown field) shows in the measured
+//! velocity as a disturbance. Without a `[current]` table (u, v) are over ground, as before.
 
-use model::{ContactEvent, Control, Plant, PlantError, Scenario, SplitMix64, State};
+use model::{ContactEvent, Control, CurrentField, Plant, PlantError, Scenario, SplitMix64, State};
 
 use crate::error::SimError;
 use crate::hydro::{BodyState, Hydro};
@@ -35,6 +45,9 @@ pub struct SimAuv {
     /// Thrust of the previous rapier step (staggered scheme).
     thrust_before: Control,
     n_steps: u64,
+    /// The water the start and the reported (u, v) are relative to: the `[current]` field
+    /// when the planner knows it (see the module docs).
+    known_water: Option<CurrentField>,
 }
 
 impl SimAuv {
@@ -56,7 +69,8 @@ impl SimAuv {
         Self::with_start(scenario, &scenario.start, settings)
     }
 
-    /// As [`SimAuv::new`] but starting from `start` (u, v over ground).
+    /// As [`SimAuv::new`] but starting from `start` (u, v over ground, or relative to the
+    /// `[current]` field when the planner knows it: see the module docs).
     ///
     /// # Errors
     /// [`SimError`] for invalid settings or obstacles or a non-finite start.
@@ -67,8 +81,15 @@ impl SimAuv {
     ) -> Result<Self, SimError> {
         settings.validate()?;
         let vehicle = scenario.vehicle.with_mass_scaled(settings.mass_scale);
-        let hydro = Hydro::new(&vehicle, settings.hydro_scale, settings.current_mps);
-        let s0 = BodyState::from_model_state(start);
+        let hydro = Hydro::new(&vehicle, settings.hydro_scale, settings.current_mps)
+            .with_field(scenario.current.field());
+        let known_water = scenario.current.planner_field();
+        let mut s0 = BodyState::from_model_state(start);
+        if let Some(f) = &known_water {
+            let w = f.velocity_mps(s0.x_m, s0.y_m);
+            s0.vx_mps += w[0];
+            s0.vy_mps += w[1];
+        }
         let world = World::new(
             &vehicle,
             &scenario.hull,
@@ -91,6 +112,7 @@ impl SimAuv {
             thrust_ub: scenario.bounds.thrust_ub,
             thrust_before: [0.0; 3],
             n_steps: 0,
+            known_water,
         })
     }
 
@@ -104,8 +126,9 @@ impl SimAuv {
         &self.hydro
     }
 
-    /// Body state in the world frame at the current time (for the staggered scheme, the
-    /// model velocity reconstructed from rapier's lagged one; see [`crate::hydro`]).
+    /// Body state in the world frame at the current time, velocities over ground (for the
+    /// staggered scheme, the model velocity reconstructed from rapier's lagged one; see
+    /// [`crate::hydro`]).
     pub fn body_state(&self) -> BodyState {
         let lag = self.world.settings().velocity_lag_s();
         self.hydro
@@ -185,7 +208,13 @@ impl Plant for SimAuv {
     }
 
     fn state(&self) -> State {
-        self.body_state().to_model_state()
+        let mut s = self.body_state();
+        if let Some(f) = &self.known_water {
+            let w = f.velocity_mps(s.x_m, s.y_m);
+            s.vx_mps -= w[0];
+            s.vy_mps -= w[1];
+        }
+        s.to_model_state()
     }
 
     fn set_thrust(&mut self, thrust: Control) {

@@ -31,6 +31,26 @@
 //! contact impulses: we use the rigid-body values `M_b = m`, `I_b = I_z`. Thrust is part of
 //! `body_accel`'s input, so it is included.
 //!
+//! # A current that varies in space
+//!
+//! The water's velocity is `V_w(p) = V_c(p) + V_e`: the scenario's `[current]` field
+//! ([`model::CurrentField`], what the planner may know) plus the extra uniform
+//! `sim.current_mps` (`V_e`, a disturbance the planner never knows). Now
+//! `V = R(ψ) ν + V_w(p)` with `V̇_w = J_w(p) ṗ = J_w(p) V`, `J_w = ∂V_c/∂p`, so
+//!
+//! ```text
+//! V̇ = R(ψ) (u̇ − v r,  v̇ + u r) + J_w(p) V,     F = M_b · V̇
+//! ```
+//!
+//! and the relative state `(x, y, ψ, u_r, v_r, r)` follows exactly the model ODE that the
+//! planner collocates ([`model::ModelInCurrent`]: the kinematics gain `V_w(x, y)`, the
+//! kinetics are unchanged), plus `V_e` in the kinematics. The modelling assumption is the
+//! usual one for a vehicle in a current: the equations of motion hold for the velocity
+//! relative to the water, drag and added mass act on it, and the forces that a non-uniform
+//! flow exerts by its own acceleration (the Froude–Krylov pressure-gradient force and the
+//! added-mass force of the accelerating fluid) are neglected; this is exact for a uniform
+//! current. Without a field `J_w = 0` and no term of it is evaluated.
+//!
 //! # Discretization
 //!
 //! rapier keeps the wrench constant over a step of length `h` and splits it into `k`
@@ -65,7 +85,7 @@
 //! fine RK4; `sim/tests/dynamics.rs`, `docs/BENCHMARKS.md`): Explicit and Rk4Target 1,
 //! Staggered 2.
 
-use model::{AuvModel, Control, NX, State, VehicleParams};
+use model::{AuvModel, Control, CurrentField, ModelInCurrent, NX, State, VehicleParams};
 
 use crate::settings::ForceScheme;
 
@@ -144,8 +164,11 @@ pub struct Wrench {
 pub struct Hydro {
     /// The model whose accelerations the body follows (possibly with scaled coefficients).
     pub model: AuvModel,
-    /// Constant water current `[east, north]`, m/s.
+    /// Extra constant water current `[east, north]`, m/s (`sim.current_mps`: unknown to the
+    /// planner).
     pub current_mps: [f64; 2],
+    /// The scenario's current field (`[current]`), or `None` for still water.
+    pub field: Option<CurrentField>,
     /// rapier body mass `M_b`, kg.
     pub mass_kg: f64,
     /// rapier body yaw inertia `I_b`, kg·m².
@@ -161,16 +184,36 @@ impl Hydro {
         Self {
             model: AuvModel::new(scaled),
             current_mps,
+            field: None,
             mass_kg: params.m,
             inertia_kgm2: params.iz,
+        }
+    }
+
+    /// The same hydrodynamics in the current field `field` as well (see the module docs).
+    pub fn with_field(self, field: Option<CurrentField>) -> Self {
+        Self { field, ..self }
+    }
+
+    /// The water's velocity `[east, north]` at (x, y): the field plus the extra uniform
+    /// current, m/s.
+    #[inline]
+    pub fn water_mps(&self, x_m: f64, y_m: f64) -> [f64; 2] {
+        match &self.field {
+            None => self.current_mps,
+            Some(f) => {
+                let v = f.velocity_mps(x_m, y_m);
+                [v[0] + self.current_mps[0], v[1] + self.current_mps[1]]
+            }
         }
     }
 
     /// The model state with velocities relative to the water, `(x, y, ψ, u_r, v_r, r)`.
     pub fn relative_state(&self, s: &BodyState) -> State {
         let (sn, c) = s.psi_rad.sin_cos();
-        let wx = s.vx_mps - self.current_mps[0];
-        let wy = s.vy_mps - self.current_mps[1];
+        let water = self.water_mps(s.x_m, s.y_m);
+        let wx = s.vx_mps - water[0];
+        let wy = s.vy_mps - water[1];
         [
             s.x_m,
             s.y_m,
@@ -181,10 +224,15 @@ impl Hydro {
         ]
     }
 
-    /// Time derivative of the relative state: the model's f plus the current's drift.
+    /// Time derivative of the relative state: the model's f in the field
+    /// ([`ModelInCurrent`]) plus the extra current's drift.
     #[inline]
     pub fn rhs_relative(&self, x: &State, thrust: &Control, out: &mut State) {
-        self.model.f(x, thrust, out);
+        ModelInCurrent {
+            model: self.model,
+            current: self.field,
+        }
+        .f(x, thrust, out);
         out[0] += self.current_mps[0];
         out[1] += self.current_mps[1];
     }
@@ -196,7 +244,14 @@ impl Hydro {
         let a = self.model.body_accel(u, v, r, thrust);
         let (bx, by) = (a.u_dot - v * r, a.v_dot + u * r);
         let (sn, c) = s.psi_rad.sin_cos();
-        ([c * bx - sn * by, sn * bx + c * by], a.r_dot)
+        let mut acc = [c * bx - sn * by, sn * bx + c * by];
+        if let Some(f) = self.field.as_ref().filter(|f| !f.is_uniform()) {
+            // the water the body moves through changes along its path: J_w V
+            let j = f.jacobian(s.x_m, s.y_m);
+            acc[0] += j[0][0] * s.vx_mps + j[0][1] * s.vy_mps;
+            acc[1] += j[1][0] * s.vx_mps + j[1][1] * s.vy_mps;
+        }
+        (acc, a.r_dot)
     }
 
     /// One RK4 step of length `dt_s` of the model from `s` with `thrust` held.
@@ -225,12 +280,13 @@ impl Hydro {
             x1[i] = x0[i] + dt_s / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
         let (sn, c) = x1[2].sin_cos();
+        let water = self.water_mps(x1[0], x1[1]);
         BodyState {
             x_m: x1[0],
             y_m: x1[1],
             psi_rad: x1[2],
-            vx_mps: c * x1[3] - sn * x1[4] + self.current_mps[0],
-            vy_mps: sn * x1[3] + c * x1[4] + self.current_mps[1],
+            vx_mps: c * x1[3] - sn * x1[4] + water[0],
+            vy_mps: sn * x1[3] + c * x1[4] + water[1],
             r_radps: x1[5],
         }
     }
@@ -363,5 +419,60 @@ mod tests {
             (sp.r_radps - sm.r_radps) / (2.0 * eps),
             epsilon = 1e-7
         );
+    }
+
+    /// In a field that varies in space the world acceleration gains J_w V, and it is still
+    /// the derivative of the world velocity along the model.
+    #[test]
+    fn world_accel_in_a_varying_field_is_derivative_of_world_velocity() {
+        let field = model::CurrentField {
+            uniform_mps: [0.05, 0.0],
+            shear: Some(model::ShearLayer {
+                point_m: [1.0, 1.0],
+                direction: [1.0, 0.5],
+                speed_mps: [0.3, -0.1],
+                width_m: 1.5,
+                other_side_ratio: -1.0,
+            }),
+            vortex: Some(model::Vortex {
+                center_m: [2.0, 3.0],
+                peak_speed_mps: 0.4,
+                core_radius_m: 1.0,
+            }),
+        };
+        let h = Hydro::new(&VehicleParams::default(), 1.0, [0.1, -0.05]).with_field(Some(field));
+        let s0 = BodyState {
+            x_m: 1.3,
+            y_m: 2.1,
+            psi_rad: 0.7,
+            vx_mps: 0.4,
+            vy_mps: -0.3,
+            r_radps: 0.15,
+        };
+        let t = [30.0, -10.0, 5.0];
+        let (a, r_dot) = h.world_accel(&s0, &t);
+        let eps = 1e-5;
+        let sp = h.rk4_step(&s0, &t, eps);
+        let sm = h.rk4_step(&s0, &t, -eps);
+        let fd = [
+            (sp.vx_mps - sm.vx_mps) / (2.0 * eps),
+            (sp.vy_mps - sm.vy_mps) / (2.0 * eps),
+        ];
+        // the field's term is not small here, and it is needed
+        let (a_still, _) = Hydro { field: None, ..h }.world_accel(&s0, &t);
+        assert!((a[0] - a_still[0]).abs() + (a[1] - a_still[1]).abs() > 0.05);
+        assert_relative_eq!(a[0], fd[0], epsilon = 1e-7);
+        assert_relative_eq!(a[1], fd[1], epsilon = 1e-7);
+        assert_relative_eq!(
+            r_dot,
+            (sp.r_radps - sm.r_radps) / (2.0 * eps),
+            epsilon = 1e-7
+        );
+        // and the relative state round-trips through the world state
+        let x = h.relative_state(&s0);
+        let water = h.water_mps(s0.x_m, s0.y_m);
+        let back = BodyState::from_model_state(&x);
+        assert_relative_eq!(back.vx_mps + water[0], s0.vx_mps, epsilon = 1e-15);
+        assert_relative_eq!(back.vy_mps + water[1], s0.vy_mps, epsilon = 1e-15);
     }
 }

@@ -39,7 +39,9 @@ pub struct SimSettings {
     pub solver_iterations: usize,
     /// Hydrodynamic wrench scheme (default [`ForceScheme::Staggered`]).
     pub scheme: ForceScheme,
-    /// Constant water current in the world frame `[east, north]`, m/s (default `[0, 0]`).
+    /// Extra constant water current in the world frame `[east, north]`, m/s (default
+    /// `[0, 0]`): `sim.current_mps`, a disturbance the planner never knows. It adds to the
+    /// scenario's `[current]` field, which [`crate::SimAuv`] takes from the scenario itself.
     pub current_mps: [f64; 2],
     /// Factor on every hydrodynamic coefficient of the simulated vehicle, model mismatch
     /// (default 1; must be > 0).
