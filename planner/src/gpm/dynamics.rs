@@ -26,9 +26,43 @@ pub trait Dynamics {
     }
 }
 
-/// The AUV model of the `model` crate as transcription dynamics.
+/// The AUV model of the `model` crate as transcription dynamics, in still water or in a
+/// water current known to the planner ([`model::ModelInCurrent`]: (u, v) relative to the
+/// water, ẋ and ẏ gain V_c(x, y), and the Jacobian and Hessian its derivatives).
+///
+/// Build it in still water with the function of the same name, `AuvDynamics(model)`, or
+/// with [`AuvDynamics::in_current`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct AuvDynamics(pub model::AuvModel);
+pub struct AuvDynamics {
+    /// The vehicle model.
+    pub model: model::AuvModel,
+    /// The water current the planner knows, `None` for still water.
+    pub current: Option<model::CurrentField>,
+}
+
+/// The dynamics of `model` in still water (the constructor of the former tuple struct, kept
+/// so that `AuvDynamics(model)` reads as before).
+#[allow(non_snake_case)]
+pub fn AuvDynamics(model: model::AuvModel) -> AuvDynamics {
+    AuvDynamics {
+        model,
+        current: None,
+    }
+}
+
+impl AuvDynamics {
+    /// The dynamics of `model` in the water current `current` (`None`: still water).
+    pub fn in_current(model: model::AuvModel, current: Option<model::CurrentField>) -> Self {
+        Self { model, current }
+    }
+
+    fn full(&self) -> model::ModelInCurrent {
+        model::ModelInCurrent {
+            model: self.model,
+            current: self.current,
+        }
+    }
+}
 
 impl Dynamics for AuvDynamics {
     fn nx(&self) -> usize {
@@ -41,7 +75,7 @@ impl Dynamics for AuvDynamics {
         let xs: model::State = [x[0], x[1], x[2], x[3], x[4], x[5]];
         let us: model::Control = [u[0], u[1], u[2]];
         let mut o = [0.0; model::NX];
-        self.0.f(&xs, &us, &mut o);
+        self.full().f(&xs, &us, &mut o);
         out[..model::NX].copy_from_slice(&o);
     }
     fn jacobians(&self, x: &[f64], u: &[f64], jx: &mut [f64], ju: &mut [f64]) {
@@ -49,7 +83,7 @@ impl Dynamics for AuvDynamics {
         let us: model::Control = [u[0], u[1], u[2]];
         let mut a = [[0.0; model::NX]; model::NX];
         let mut b = [[0.0; model::NU]; model::NX];
-        self.0.jacobians(&xs, &us, &mut a, &mut b);
+        self.full().jacobians(&xs, &us, &mut a, &mut b);
         for i in 0..model::NX {
             jx[i * model::NX..(i + 1) * model::NX].copy_from_slice(&a[i]);
             ju[i * model::NU..(i + 1) * model::NU].copy_from_slice(&b[i]);
@@ -62,13 +96,21 @@ impl Dynamics for AuvDynamics {
             lambda[0], lambda[1], lambda[2], lambda[3], lambda[4], lambda[5],
         ];
         let mut hh = [[0.0; model::NX]; model::NX];
-        self.0.hessian_xx(&xs, &us, &ls, &mut hh);
+        self.full().hessian_xx(&xs, &us, &ls, &mut hh);
         for i in 0..model::NX {
             h[i * model::NX..(i + 1) * model::NX].copy_from_slice(&hh[i]);
         }
     }
     fn jx_pattern(&self) -> Vec<(usize, usize)> {
-        vec![
+        // a field that varies in space makes ẋ, ẏ depend on x, y
+        let varying = self.current.is_some_and(|c| !c.is_uniform());
+        let position: &[(usize, usize)] = if varying {
+            &[(0, 0), (0, 1), (1, 0), (1, 1)]
+        } else {
+            &[]
+        };
+        let mut p = position.to_vec();
+        p.extend([
             (0, 2),
             (0, 3),
             (0, 4),
@@ -85,7 +127,9 @@ impl Dynamics for AuvDynamics {
             (5, 3),
             (5, 4),
             (5, 5),
-        ]
+        ]);
+        p.sort_unstable();
+        p
     }
     fn ju_pattern(&self) -> Vec<(usize, usize)> {
         vec![(3, 0), (4, 1), (5, 2)]

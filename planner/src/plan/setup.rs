@@ -123,7 +123,10 @@ pub fn initial_node_values(sc: &Scenario, opts: &PlanOptions) -> Result<Trajecto
 }
 
 /// The dynamics every transcription of the scenario collocates: the vehicle's model with
-/// the drag smoothed by `planner.drag_eps` (|v| v itself when it is 0).
+/// the drag smoothed by `planner.drag_eps` (|v| v itself when it is 0), in the scenario's
+/// `[current]` field when `current.known_to_planner` (still water otherwise, and without
+/// the table). The start and goal velocities are then relative to the water: a goal "at
+/// rest" is reached drifting with the current there.
 pub fn plan_dynamics(sc: &Scenario) -> AuvDynamics {
     let drag = if sc.planner.drag_eps > 0.0 {
         DragForm::Smooth {
@@ -132,10 +135,13 @@ pub fn plan_dynamics(sc: &Scenario) -> AuvDynamics {
     } else {
         DragForm::Abs
     };
-    AuvDynamics(model::AuvModel {
-        params: sc.vehicle,
-        drag,
-    })
+    AuvDynamics::in_current(
+        model::AuvModel {
+            params: sc.vehicle,
+            drag,
+        },
+        sc.current.planner_field(),
+    )
 }
 
 /// The OCP of a scenario with these obstacles (inflated by the caller).
