@@ -46,9 +46,25 @@ const INVALID: &[(&str, &str, &str)] = &[
         "expected a whole number of LG points: 0 (off) or 3..=400, got 2.5",
     ),
     (
+        "current_field_too_fast",
+        "current",
+        "the field's largest speed (|uniform_mps| + |shear.speed_mps| + \
+         |vortex.peak_speed_mps|) must be at most 5 m/s, got 5.5 m/s",
+    ),
+    (
+        "current_shear_unknown_key",
+        "current.shear.width",
+        "unknown field `width`",
+    ),
+    (
         "current_too_fast",
         "sim.current_mps",
         "the current's speed must be at most 5 m/s, got 2000 m/s",
+    ),
+    (
+        "current_vortex_core_zero",
+        "current.vortex.core_radius_m",
+        "must be > 0 m, got 0",
     ),
     (
         "description_too_long",
