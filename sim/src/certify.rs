@@ -9,46 +9,73 @@
 //! linear and angular velocity about the body origin (parry2d's `NonlinearRigidMotion`
 //! with `local_center = 0`).
 //!
+//! # The obstacles over time
+//!
+//! Obstacle `i` at time `t` is the shape [`model::Obstacle::at`]`(t)`: the scenario's
+//! superellipse (any even p, rotated) translated to [`model::Obstacle::center_at`]`(t)`
+//! (piecewise linear in t, standing before t = 0 and after its last waypoint). The pose at
+//! parameter τ of interval k is paired with the obstacle at the same time
+//! `t = t_k + τ·(t_{k+1} − t_k)`.
+//!
 //! # Exact clearance at a pose
 //!
-//! [`HullShape::clearance_m`]: capsule-to-ellipse signed distance in closed form (see
-//! [`crate::obstacles`]); for circles it equals parry2d's `distance` between the capsule and
-//! the ball (checked in the tests); for ellipses it is exact, not the conservative polygon
-//! of the rapier world.
+//! [`HullShape::clearance_m`] against `obstacle.at(t)`: capsule-to-shape signed distance
+//! (see [`crate::obstacles`]): in closed form for p = 2 (rotated or not; for circles it
+//! equals parry2d's `distance` between the capsule and the ball, checked in the tests), by
+//! golden section of the convex point distance along the core segment for p > 2. It is the
+//! true shape, not the conservative polygon of the rapier world.
 //!
 //! # No contact between samples is missed
 //!
 //! On an interval of the motion parametrized by `τ ∈ [0, 1]`, every point of the hull's
-//! core segment moves by at most `L = |Δp| + |Δψ|·h` (h: half-segment), and the clearance is
-//! 1-Lipschitz in that displacement, so `c(τ)` is L-Lipschitz. With the end values `c_a`,
-//! `c_b` of a sub-interval of width `w`,
+//! core segment moves by at most `|Δp| + |Δψ|·h` (h: half-segment), and the obstacle's
+//! centre by at most `v_max·Δt` (v_max: its largest speed over the interval's times, Δt the
+//! interval's duration). The signed distance from a point to a translated set is
+//! 1-Lipschitz in the point and in the translation, so `c(τ)` is L-Lipschitz with
+//!
+//! ```text
+//! L = |Δp| + |Δψ|·h + v_max·Δt
+//! ```
+//!
+//! and, when the obstacle's velocity does not change inside the interval (no waypoint time
+//! strictly inside it, and it does not straddle t = 0), with the smaller
+//! `L = |Δp − Δc| + |Δψ|·h` (Δc: the centre's displacement over the interval; the relative
+//! translation is then linear in τ). With the end values `c_a`, `c_b` of a sub-interval of
+//! width `w`,
 //!
 //! ```text
 //! min c ≥ (c_a + c_b − L w) / 2      (or min(c_a, c_b) when |c_a − c_b| ≥ L w)
 //! ```
 //!
 //! Per obstacle, intervals are visited in increasing order of a cheap version of this bound
-//! (bounding circle of the ellipse); those whose bound cannot beat the best clearance found
-//! so far minus `bound_tol_m` are skipped, the rest are bisected (branch and bound) until
-//! every piece is bounded within `bound_tol_m` of the best value. The best piece is then
-//! polished by golden-section search, so the reported clearance is a value attained on the
-//! path (an upper bound on the true minimum) and *proved* to be within `bound_tol_m` of it
-//! (in practice equal to it to rounding: the clearance is smooth and unimodal on the scale
-//! of one sample interval). When the result is positive but smaller than `bound_tol_m`, the
-//! bound is tightened to half the clearance (down to `min_tol_m`), so "no contact" is
-//! always proved, not sampled.
+//! (`|p − c(t)| − R − h − ρ` at the samples, R = [`model::Shape::circumradius_m`], a
+//! rigorous bound of the shape's circumradius, and c(t) the centre at the sample's time;
+//! it is a lower bound of the clearance and L-Lipschitz too); those whose bound cannot
+//! beat the best clearance found so far minus `bound_tol_m` are skipped, the rest are
+//! bisected (branch and bound) until every piece is bounded within `bound_tol_m` of the
+//! best value. The best piece is then polished by golden-section search, so the reported
+//! clearance is a value attained on the path (an upper bound on the true minimum) and
+//! *proved* to be within `bound_tol_m` of it (in practice equal to it to rounding: the
+//! clearance is smooth and unimodal on the scale of one sample interval). When the result
+//! is positive but smaller than `bound_tol_m`, the bound is tightened to half the
+//! clearance (down to `min_tol_m`), so "no contact" is always proved, not sampled.
+//!
+//! What is proved rests on the exact clearance at the evaluated poses: exact to rounding
+//! for p = 2; for p > 2 as accurate as the model's distance search and the golden section
+//! along the segment (both converge to rounding on these convex problems; the tests check
+//! them against dense boundary sampling).
 //!
 //! # First contact
 //!
 //! For an obstacle whose clearance is ≤ 0, the intervals are scanned in time order with
-//! conservative advancement (`τ ← τ + c(τ)/L`, which can never step over a root) until the
-//! clearance falls to `min_tol_m`: the first contact time is never later than the true one
-//! and is within `min_tol_m / L` of it.
+//! conservative advancement (`τ ← τ + c(τ)/L`, with the same L, which can never step over
+//! a root) until the clearance falls to `min_tol_m`: the first contact time is never later
+//! than the true one and is within `min_tol_m / L` of it.
 
-use model::{ContactEvent, Ellipse, Obstacle, Trajectory, wrap_angle};
+use model::{ContactEvent, Obstacle, Shape, Trajectory, wrap_angle};
 
 use crate::error::SimError;
-use crate::obstacles::HullShape;
+use crate::obstacles::{HullShape, max_speed_between_mps, validate_obstacle};
 
 /// Tolerances of [`certify`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -184,21 +211,75 @@ fn lipschitz_lb(ca: f64, cb: f64, lw: f64) -> f64 {
 struct Evaluator<'a> {
     path: &'a Path<'a>,
     hull: HullShape,
-    obstacle: Ellipse,
+    obstacle: &'a Obstacle,
+    /// The shape, when the obstacle stands still.
+    fixed: Option<Shape>,
+    /// Circumradius bound of the shape, m.
+    r_out_m: f64,
+    /// Lipschitz constant of the clearance per unit τ on each interval, m.
+    lipschitz: Vec<f64>,
     n_eval: usize,
 }
 
-impl Evaluator<'_> {
+impl<'a> Evaluator<'a> {
+    fn new(path: &'a Path<'a>, hull: HullShape, obstacle: &'a Obstacle) -> Self {
+        let fixed = (!obstacle.is_moving()).then(|| obstacle.shape());
+        let h = hull.half_segment_m;
+        let breaks = obstacle.motion_breaks_s();
+        let lipschitz = (0..path.n_intervals())
+            .map(|k| {
+                let l_body = path.lipschitz(k, h);
+                if fixed.is_some() {
+                    return l_body;
+                }
+                let (t0, t1) = (path.t_s[k], path.t_s[k + 1]);
+                let (a, b) = (&path.pose[k], &path.pose[k + 1]);
+                if breaks.iter().any(|&tb| tb > t0 && tb < t1) {
+                    l_body + max_speed_between_mps(obstacle, t0, t1) * (t1 - t0)
+                } else {
+                    // the centre moves linearly over the interval: relative translation
+                    let (c0, c1) = (obstacle.center_at(t0), obstacle.center_at(t1));
+                    let (dx, dy) = (b[0] - a[0] - (c1[0] - c0[0]), b[1] - a[1] - (c1[1] - c0[1]));
+                    dx.hypot(dy) + (b[2] - a[2]).abs() * h
+                }
+            })
+            .collect();
+        Self {
+            path,
+            hull,
+            obstacle,
+            fixed,
+            r_out_m: obstacle.shape().circumradius_m(),
+            lipschitz,
+            n_eval: 0,
+        }
+    }
+
+    /// The shape at time `t_s`.
+    #[inline]
+    fn shape_at(&self, t_s: f64) -> Shape {
+        match self.fixed {
+            Some(s) => s,
+            None => self.obstacle.at(t_s),
+        }
+    }
+
     #[inline]
     fn c(&mut self, k: usize, tau: f64) -> f64 {
         self.n_eval += 1;
         let p = self.path.pose_at(k, tau);
-        self.hull.clearance_m(
-            p[0],
-            p[1],
-            p[2],
-            &model::Shape::ellipse(self.obstacle.center, self.obstacle.radii),
-        )
+        let shape = self.shape_at(self.path.time_at(k, tau));
+        self.hull.clearance_m(p[0], p[1], p[2], &shape)
+    }
+
+    /// The cheap lower bound of the clearance at sample `j` (bounding circles), m.
+    fn cheap(&self, j: usize) -> f64 {
+        let p = &self.path.pose[j];
+        let c = self.shape_at(self.path.t_s[j]).center;
+        (p[0] - c[0]).hypot(p[1] - c[1])
+            - self.r_out_m
+            - self.hull.half_segment_m
+            - self.hull.radius_m
     }
 }
 
@@ -207,7 +288,7 @@ impl Evaluator<'_> {
 /// module docs).
 ///
 /// ```
-/// use model::{Ellipse, Hull, Trajectory};
+/// use model::{Hull, Obstacle, Trajectory};
 /// use sim::{CertifySettings, HullShape, certify};
 /// // a straight pass along y = 0 from x = 0 to x = 10 in 10 s, past a circle of radius 1
 /// // centred at (5, 1.21): the capsule (beam 0.4 m) clears it by 1 cm between the samples
@@ -216,7 +297,7 @@ impl Evaluator<'_> {
 ///     states: vec![[0.0, 0.0, 0.0, 1.0, 0.0, 0.0], [10.0, 0.0, 0.0, 1.0, 0.0, 0.0]],
 ///     controls: vec![[0.0; 3]; 2],
 /// };
-/// let obstacles = [Ellipse::circle([5.0, 1.21], 1.0)];
+/// let obstacles = [Obstacle::circle([5.0, 1.21], 1.0)];
 /// let hull = HullShape::from_hull(&Hull::default());
 /// let cert = certify(&tr, &hull, &obstacles, &CertifySettings::default()).unwrap();
 /// assert!(cert.is_clear());
@@ -247,16 +328,7 @@ pub fn certify(
         });
     }
     for (index, o) in obstacles.iter().enumerate() {
-        let e = crate::obstacles::legacy_ellipse(o);
-        let ok = e.center.iter().chain(e.radii.iter()).all(|v| v.is_finite())
-            && e.radii[0] > 0.0
-            && e.radii[1] > 0.0;
-        if !ok {
-            return Err(SimError::InvalidObstacle {
-                index,
-                reason: format!("centre and semi-axes must be finite, semi-axes > 0, got {e:?}"),
-            });
-        }
+        validate_obstacle(index, o)?;
     }
     let mut pose = Vec::with_capacity(trajectory.len());
     for (k, x) in trajectory.states.iter().enumerate() {
@@ -277,12 +349,7 @@ pub fn certify(
     let mut first_contact: Option<ContactEvent> = None;
     let mut n_eval = 0;
     for (i, e) in obstacles.iter().enumerate() {
-        let mut ev = Evaluator {
-            path: &path,
-            hull: *hull,
-            obstacle: crate::obstacles::legacy_ellipse(e),
-            n_eval: 0,
-        };
+        let mut ev = Evaluator::new(&path, *hull, e);
         let (clearance_m, k, tau) = min_clearance(&mut ev, settings);
         per_obstacle.push(ObstacleClearance {
             obstacle: i,
@@ -319,23 +386,11 @@ fn min_clearance(ev: &mut Evaluator<'_>, settings: &CertifySettings) -> (f64, us
     if n == 1 {
         return (ev.c(0, 0.0), 0, 0.0);
     }
-    let h = ev.hull.half_segment_m;
-    // cheap lower bound at the samples: bounding circle of the obstacle, circumradius of the
-    // core segment
-    let e = ev.obstacle;
-    let r_out = e.radii[0].max(e.radii[1]);
-    let cheap: Vec<f64> = path
-        .pose
-        .iter()
-        .map(|p| (p[0] - e.center[0]).hypot(p[1] - e.center[1]) - r_out - h - ev.hull.radius_m)
-        .collect();
+    // cheap lower bound at the samples: bounding circle of the obstacle at the sample's
+    // time, circumradius of the core segment
+    let cheap: Vec<f64> = (0..n).map(|j| ev.cheap(j)).collect();
     let mut order: Vec<(f64, usize)> = (0..n - 1)
-        .map(|k| {
-            (
-                lipschitz_lb(cheap[k], cheap[k + 1], path.lipschitz(k, h)),
-                k,
-            )
-        })
+        .map(|k| (lipschitz_lb(cheap[k], cheap[k + 1], ev.lipschitz[k]), k))
         .collect();
     order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
     let mut exact: Vec<f64> = vec![f64::NAN; n];
@@ -359,7 +414,7 @@ fn min_clearance(ev: &mut Evaluator<'_>, settings: &CertifySettings) -> (f64, us
                     }
                 }
             }
-            let l = path.lipschitz(k, h);
+            let l = ev.lipschitz[k];
             stack.clear();
             stack.push((0.0, 1.0, exact[k], exact[k + 1]));
             while let Some((ta, tb, ca, cb)) = stack.pop() {
@@ -408,13 +463,12 @@ fn golden_min(lo: f64, hi: f64, mut f: impl FnMut(f64) -> f64) -> (f64, f64) {
 /// First time with clearance ≤ `min_tol_m`, by conservative advancement in time order.
 fn first_contact_time(ev: &mut Evaluator<'_>, settings: &CertifySettings) -> Option<f64> {
     let path = ev.path;
-    let h = ev.hull.half_segment_m;
     let eps = settings.min_tol_m;
     if path.pose.len() == 1 {
         return (ev.c(0, 0.0) <= eps).then(|| path.t_s[0]);
     }
     for k in 0..path.n_intervals() {
-        let l = path.lipschitz(k, h);
+        let l = ev.lipschitz[k];
         let mut tau = 0.0;
         let mut c = ev.c(k, 0.0);
         if c <= eps {

@@ -1,8 +1,8 @@
 //! The AUV in a rapier2d world, and exact collision certification of planned paths.
 //!
 //! - [`World`] (`world.rs`): rapier2d-f64 world, no gravity, fixed step, the AUV as a
-//!   dynamic body with a capsule hull, obstacles as static colliders (circles exact,
-//!   ellipses by a circumscribed polygon), collision events and contact pairs recorded.
+//!   dynamic body with a capsule hull, obstacles as fixed or kinematic colliders (circles exact,
+//!   other shapes by a circumscribing polygon), collision events and contact pairs recorded.
 //! - [`Hydro`] (`hydro.rs`): the world-frame wrench that makes the rigid body follow the
 //!   one model of crate `model`:
 //!
@@ -39,6 +39,6 @@ pub use auv::SimAuv;
 pub use certify::{Certificate, CertifySettings, ObstacleClearance, certify};
 pub use error::SimError;
 pub use hydro::{BodyState, Hydro, Wrench};
-pub use obstacles::{EllipsePolygon, HullShape, clearances_of};
+pub use obstacles::{HullShape, ObstaclePolygon, clearances_of, validate_obstacle};
 pub use settings::{ForceScheme, SimSettings, THRUST_SEED_SALT};
 pub use world::{CollisionRecord, ContactPairRecord, World};

@@ -2,16 +2,37 @@
 //!
 //! # Colliders (rapier world)
 //!
-//! - A circle becomes a ball: exact.
-//! - A non-circular ellipse `(x/a)² + (y/b)² ≤ 1` becomes the convex polygon circumscribed
-//!   about it: the image under `diag(a, b)` of the regular `n`-gon circumscribed about the
-//!   unit circle (its edges are tangent to the ellipse at the angles `2πj/n`), scaled by
-//!   `1 + 1e-9` so that rounding can never put a boundary point of the ellipse outside.
-//!   It contains the ellipse, so it is never smaller; its worst over-size (the largest
-//!   distance from the polygon to the ellipse, attained at a vertex since the distance to a
-//!   convex set is convex along each edge) is at most `max(a, b)·(1/cos(π/n) − 1)` and is
-//!   computed exactly per obstacle ([`EllipsePolygon::oversize_m`]): 0.60 mm for a = 2 m
-//!   at the default n = 128.
+//! Every collider contains its obstacle's shape (it is never smaller) and carries the
+//! obstacle's rotation:
+//!
+//! - A circle (p = 2, equal semi-axes) becomes a ball: exact.
+//! - Every other shape becomes a circumscribing convex `n`-gon ([`ObstaclePolygon`], `n` =
+//!   [`crate::SimSettings::ellipse_vertices`]). In the scaled frame `(X, Y) = (u/a, v/b)` the
+//!   shape is the unit p-ball `|X|^p + |Y|^p ≤ 1`; the polygon there is the intersection of
+//!   its `n` support half-planes with the normals at the angles `α_j = 2πj/n`,
+//!   `{z : n_j·z ≤ h(n_j)}`, where `h(n) = (|n_x|^r + |n_y|^r)^(1/r)`, `r = p/(p − 1)`, is
+//!   the support function of the unit p-ball (the dual norm). Its vertices are the
+//!   intersections of consecutive support lines, scaled by `1 + 1e-9` so that rounding can
+//!   never put a boundary point outside (every support value is ≥ 1, the unit p-ball
+//!   containing the unit disc, and the rounding of a vertex is ~1e-16). `diag(a, b)` maps
+//!   it onto a polygon circumscribing the obstacle (an affine map keeps support lines
+//!   support lines), in the obstacle's own frame; the collider is placed at the centre
+//!   with the obstacle's rotation. For p = 2 this is the image of the regular `n`-gon
+//!   circumscribed about the unit circle (its edges tangent to the ellipse at the
+//!   parameter angles `2πj/n`).
+//! - Its worst over-size (the largest distance from a point of the polygon to the shape)
+//!   is attained at a vertex, since the distance to a convex set is convex along each
+//!   edge; it is computed per obstacle as the largest distance from a vertex to the shape
+//!   ([`ObstaclePolygon::oversize_m`]: exact for p = 2, for p > 2 the distance to the
+//!   nearest boundary point that [`model::Shape::signed_distance`]'s refined search finds,
+//!   never below the true distance). A rigorous a-priori bound is `(ρ − 1)·R`, with `ρ` the
+//!   largest gauge of a vertex (the polygon lies inside the shape scaled by `ρ` about its
+//!   centre) and `R` = [`model::Shape::circumradius_m`] ([`ObstaclePolygon::oversize_bound_m`]);
+//!   for p = 2, `ρ = (1 + 1e-9)/cos(π/n)` and the over-size is at most
+//!   `max(a, b)·(ρ − 1)`: 0.60 mm for a = 2 m at the default n = 128.
+//! - A moving obstacle's collider is attached to a kinematic (position-based) rigid body
+//!   that the world moves to [`model::Obstacle::center_at`] the world's time at every step
+//!   (see [`crate::world`]).
 //!
 //! # Exact clearance (certification)
 //!
@@ -22,8 +43,13 @@
 //! c = min_{|s| ≤ h} d_E(p + s·e_ψ) − ρ
 //! ```
 //!
-//! with `d_E` the exact signed distance to the ellipse ([`model::Ellipse::signed_distance`]).
-//! `c > 0` is the true gap; `c ≤ 0` means contact (then `−c` measures the depth). The
+//! with `d_E` the signed distance to the obstacle's shape ([`model::Shape::signed_distance`]).
+//! `c > 0` is the true gap; `c ≤ 0` means contact (then `−c` measures the depth).
+//!
+//! For p > 2 ([`shape_segment_signed_distance_m`]) `d_E` is convex along the segment (the
+//! shape is convex) and its minimum is found by golden section to rounding, each value
+//! from the model's refined distance search. For an ellipse (p = 2), rotated or not, the
+//! segment is taken to the ellipse's own frame (a rotation keeps distances) and the
 //! minimum is found in closed form ([`segment_signed_distance_m`]): if the segment does not
 //! enter E, either the segment's line misses E and the minimum is at the foot of E's
 //! support point in the direction of the line (when inside the segment), or the minimum
@@ -35,12 +61,77 @@
 
 use model::{Ellipse, Hull, Obstacle, Shape};
 
-/// The obstacle as an axis-aligned ellipse at t = 0 (only exact for those).
-pub(crate) fn legacy_ellipse(o: &Obstacle) -> Ellipse {
-    Ellipse {
-        center: o.center,
-        radii: o.radii,
+use crate::error::SimError;
+
+/// Checks that an obstacle can be simulated and certified: finite centre, semi-axes > 0,
+/// even exponent 2..=[`model::MAX_P`], finite rotation, finite velocity, waypoints finite
+/// with strictly increasing times after t = 0.
+///
+/// # Errors
+/// [`SimError::InvalidObstacle`] with its index, naming the bad field.
+pub fn validate_obstacle(index: usize, o: &Obstacle) -> Result<(), SimError> {
+    let bad = |reason: String| Err(SimError::InvalidObstacle { index, reason });
+    if !o.center.iter().all(|v| v.is_finite()) {
+        return bad(format!("center must be finite, got {:?}", o.center));
     }
+    if !o.radii.iter().all(|v| v.is_finite() && *v > 0.0) {
+        return bad(format!(
+            "radii (semi-axes) must be finite and > 0, got {:?}",
+            o.radii
+        ));
+    }
+    if !(2..=model::MAX_P).contains(&o.p) || !o.p.is_multiple_of(2) {
+        return bad(format!(
+            "p must be even in 2..={}, got {}",
+            model::MAX_P,
+            o.p
+        ));
+    }
+    if !o.rotation_deg.is_finite() {
+        return bad(format!(
+            "rotation_deg must be finite, got {}",
+            o.rotation_deg
+        ));
+    }
+    if let Some(v) = o.velocity {
+        if !v.iter().all(|x| x.is_finite()) {
+            return bad(format!("velocity must be finite, got {v:?}"));
+        }
+        if !o.waypoints.is_empty() {
+            return bad("give either velocity or waypoints, not both".into());
+        }
+    }
+    let mut t_prev = 0.0;
+    for (k, w) in o.waypoints.iter().enumerate() {
+        if !w.iter().all(|x| x.is_finite()) || w[0] <= t_prev {
+            return bad(format!(
+                "waypoints[{k}] must be finite with its time after the previous one's \
+                 ({t_prev} s), got {w:?}"
+            ));
+        }
+        t_prev = w[0];
+    }
+    Ok(())
+}
+
+/// The largest speed of the obstacle's centre over the times `[t0_s, t1_s]`, m/s.
+pub fn max_speed_between_mps(o: &Obstacle, t0_s: f64, t1_s: f64) -> f64 {
+    if t1_s <= 0.0 || !o.is_moving() {
+        return 0.0;
+    }
+    if let Some(v) = o.velocity {
+        return v[0].hypot(v[1]);
+    }
+    let mut prev = [0.0, o.center[0], o.center[1]];
+    let mut vmax: f64 = 0.0;
+    for w in &o.waypoints {
+        // the leg [prev_t, w_t] overlaps [t0, t1]
+        if w[0] > t0_s && prev[0] < t1_s {
+            vmax = vmax.max((w[1] - prev[1]).hypot(w[2] - prev[2]) / (w[0] - prev[0]));
+        }
+        prev = *w;
+    }
+    vmax
 }
 
 /// The hull as a capsule: core segment of half-length `half_segment_m` along the surge
@@ -178,45 +269,116 @@ fn golden_min(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     r.f1.min(r.f2).min(f(lo)).min(f(hi))
 }
 
-/// The convex polygon that stands in for a non-circular ellipse in the rapier world.
+/// The convex polygon that stands in for a non-circular obstacle in the rapier world
+/// (module doc).
 #[derive(Debug, Clone, PartialEq)]
-pub struct EllipsePolygon {
-    /// Vertices relative to the ellipse centre, counter-clockwise, m.
+pub struct ObstaclePolygon {
+    /// Vertices relative to the centre in the obstacle's own frame (rotate them by the
+    /// obstacle's rotation for the world, [`ObstaclePolygon::world_vertices_m`]),
+    /// counter-clockwise, m.
     pub vertices_m: Vec<[f64; 2]>,
-    /// Largest distance from the polygon to the ellipse (the over-size), m.
+    /// Largest distance from the polygon to the shape (the over-size, attained at a
+    /// vertex), m.
     pub oversize_m: f64,
+    /// Largest gauge `(|X|^p + |Y|^p)^(1/p)` of a vertex: the polygon lies inside the shape
+    /// scaled by this factor about its centre (dimensionless, > 1).
+    pub gauge_scale: f64,
 }
 
 /// Relative inflation of the circumscribed polygon against rounding.
 const POLYGON_ROUNDING_MARGIN: f64 = 1e-9;
 
-impl EllipsePolygon {
-    /// The circumscribed `n`-gon of `e` (see the module docs), `n ≥ 3`.
-    pub fn circumscribed(e: &Ellipse, n: usize) -> Self {
+impl ObstaclePolygon {
+    /// The circumscribing `n`-gon of `shape` (see the module docs), `n ≥ 3`; the shape's
+    /// centre and rotation do not matter (the vertices are in its own frame).
+    pub fn circumscribing(shape: &Shape, n: usize) -> Self {
         let n = n.max(3);
-        let step = 2.0 * std::f64::consts::PI / n as f64;
-        let scale = (1.0 + POLYGON_ROUNDING_MARGIN) / (0.5 * step).cos();
+        let p = shape.p.max(2);
+        let pf = f64::from(p);
+        let r = pf / (pf - 1.0);
+        let step = std::f64::consts::TAU / n as f64;
+        // unit normals and support values of the unit p-ball
+        let normals: Vec<([f64; 2], f64)> = (0..n)
+            .map(|j| {
+                let (s, c) = (step * j as f64).sin_cos();
+                let h = if p == 2 {
+                    1.0
+                } else {
+                    let m = c.abs().max(s.abs());
+                    m * ((c.abs() / m).powf(r) + (s.abs() / m).powf(r)).powf(1.0 / r)
+                };
+                ([c, s], h)
+            })
+            .collect();
+        let [a, b] = shape.radii;
+        let local = Shape {
+            center: [0.0, 0.0],
+            rotation_rad: 0.0,
+            ..*shape
+        };
+        let mut gauge_scale: f64 = 0.0;
         let vertices_m: Vec<[f64; 2]> = (0..n)
             .map(|j| {
-                let th = (j as f64 + 0.5) * step;
-                let (s, c) = th.sin_cos();
-                [scale * e.radii[0] * c, scale * e.radii[1] * s]
+                let ([c0, s0], h0) = normals[j];
+                let ([c1, s1], h1) = normals[(j + 1) % n];
+                let det = c0 * s1 - s0 * c1;
+                let (x, y) = if p == 2 {
+                    // the regular n-gon's vertex, in closed form
+                    let (s, c) = ((j as f64 + 0.5) * step).sin_cos();
+                    let k = 1.0 / (0.5 * step).cos();
+                    (k * c, k * s)
+                } else {
+                    ((h0 * s1 - h1 * s0) / det, (c0 * h1 - c1 * h0) / det)
+                };
+                let (x, y) = (
+                    (1.0 + POLYGON_ROUNDING_MARGIN) * x,
+                    (1.0 + POLYGON_ROUNDING_MARGIN) * y,
+                );
+                gauge_scale = gauge_scale.max(unit_gauge(x, y, p));
+                [a * x, b * y]
             })
             .collect();
         let oversize_m = vertices_m
             .iter()
-            .map(|v| e.signed_distance(e.center[0] + v[0], e.center[1] + v[1]).0)
+            .map(|v| local.signed_distance(v[0], v[1]).0)
             .fold(0.0, f64::max);
         Self {
             vertices_m,
             oversize_m,
+            gauge_scale,
         }
     }
 
-    /// The a-priori bound `max(a, b)·((1 + 1e-9)/cos(π/n) − 1)` on the over-size, m.
-    pub fn oversize_bound_m(e: &Ellipse, n: usize) -> f64 {
+    /// The vertices in the world for the obstacle placed as `shape` (its centre and
+    /// rotation), m.
+    pub fn world_vertices_m(&self, shape: &Shape) -> Vec<[f64; 2]> {
+        self.vertices_m
+            .iter()
+            .map(|v| shape.to_world(v[0], v[1]))
+            .collect()
+    }
+
+    /// The rigorous bound `(ρ − 1)·R` on the over-size of this polygon for `shape`, m: ρ
+    /// its [`gauge_scale`](Self::gauge_scale), R the shape's circumradius bound.
+    pub fn oversize_bound_m(&self, shape: &Shape) -> f64 {
+        (self.gauge_scale - 1.0).max(0.0) * shape.circumradius_m()
+    }
+
+    /// The a-priori bound `max(a, b)·((1 + 1e-9)/cos(π/n) − 1)` on the over-size of the
+    /// `n`-gon of an ellipse (p = 2) with semi-axes `radii`, m.
+    pub fn ellipse_oversize_bound_m(radii: [f64; 2], n: usize) -> f64 {
         let n = n.max(3) as f64;
-        e.radii[0].max(e.radii[1])
+        radii[0].max(radii[1])
             * ((1.0 + POLYGON_ROUNDING_MARGIN) / (std::f64::consts::PI / n).cos() - 1.0)
     }
+}
+
+/// The gauge `(|x|^p + |y|^p)^(1/p)` of the unit p-ball, without overflow.
+fn unit_gauge(x: f64, y: f64, p: u32) -> f64 {
+    let m = x.abs().max(y.abs());
+    if m == 0.0 {
+        return 0.0;
+    }
+    let k = p as i32;
+    m * ((x / m).powi(k) + (y / m).powi(k)).powf(1.0 / f64::from(p))
 }

@@ -52,9 +52,10 @@ pub struct SimSettings {
     pub thrust_noise_n: f64,
     /// Seed of the thrust noise's random stream.
     pub thrust_noise_seed: u64,
-    /// Vertices of the convex polygon that stands in for a non-circular ellipse in the
-    /// rapier world (default 128; allowed 8 ..= 4096). Worst over-size
-    /// `max(a, b)·(1/cos(π/n) − 1)`: 0.60 mm for a 2 m semi-axis at 128.
+    /// Vertices of the convex polygon that stands in for a non-circular obstacle in the
+    /// rapier world (default 128; allowed 8 ..= 4096; [`crate::ObstaclePolygon`]). Worst
+    /// over-size for an ellipse `max(a, b)·(1/cos(π/n) − 1)`: 0.60 mm for a 2 m semi-axis at
+    /// 128; for p > 2 computed per obstacle ([`crate::World::obstacle_polygon`]).
     pub ellipse_vertices: usize,
     /// Hull–obstacle distance at or below which a touch is recorded as a
     /// [`model::ContactEvent`], m (default 1e-3).

@@ -1,6 +1,14 @@
 //! The rapier2d world: the AUV as a dynamic rigid body with its hull collider, the
-//! obstacles as static colliders, a fixed step, and the contact bookkeeping.
+//! obstacles as colliders never smaller than their shapes ([`crate::obstacles`]), a fixed
+//! step, and the contact bookkeeping.
 //!
+//! - An obstacle standing still is a fixed collider at its centre, with its rotation. A
+//!   moving one is a collider on a kinematic, position-based rigid body: before every
+//!   rapier step from `t` to `t + dt` the body's next position is set to
+//!   [`Obstacle::center_at`]`(t + dt)` (the world's time, steps × step length, starting
+//!   at 0), with the obstacle's rotation; rapier moves it there over the step with the
+//!   velocity that implies, so the narrow phase, the contact events and the solver see it
+//!   (it pushes the hull and is never pushed: its mass is infinite).
 //! - No gravity (the horizontal plane); no friction or restitution on any collider
 //!   (contact is a failure to detect, not a manoeuvre to model).
 //! - Fixed rapier step `SimSettings::dt_s / SimSettings::substeps` (default 0.01 s; the
@@ -24,7 +32,7 @@ use rapier2d_f64::prelude::*;
 
 use crate::error::SimError;
 use crate::hydro::{BodyState, Wrench};
-use crate::obstacles::{EllipsePolygon, HullShape};
+use crate::obstacles::{HullShape, ObstaclePolygon, validate_obstacle};
 use crate::settings::SimSettings;
 
 /// A rapier collision event between the hull and an obstacle.
@@ -88,7 +96,7 @@ impl EventHandler for EventCollector {
 /// `user_data` of the hull collider (obstacles carry their index).
 const HULL_TAG: u128 = u128::MAX;
 
-/// The rapier world with one AUV and static obstacles.
+/// The rapier world with one AUV and its obstacles, standing or moving.
 pub struct World {
     physics: PhysicsWorld,
     settings: SimSettings,
@@ -97,7 +105,9 @@ pub struct World {
     hull_collider: ColliderHandle,
     obstacles: Vec<Obstacle>,
     obstacle_colliders: Vec<ColliderHandle>,
-    polygons: Vec<Option<EllipsePolygon>>,
+    /// The kinematic body of each moving obstacle (`None`: standing still, fixed collider).
+    obstacle_bodies: Vec<Option<RigidBodyHandle>>,
+    polygons: Vec<Option<ObstaclePolygon>>,
     collector: EventCollector,
     n_steps: u64,
     collision_events: Vec<CollisionRecord>,
@@ -113,7 +123,8 @@ impl World {
     ///
     /// # Errors
     /// [`SimError::InvalidSettings`] for bad settings, [`SimError::InvalidObstacle`] for a
-    /// non-finite or non-positive obstacle, [`SimError::NonFinite`] for a non-finite start.
+    /// non-finite, non-positive or otherwise invalid obstacle ([`crate::obstacles::validate_obstacle`]),
+    /// [`SimError::NonFinite`] for a non-finite start.
     pub fn new(
         params: &VehicleParams,
         hull: &Hull,
@@ -184,24 +195,15 @@ impl World {
         );
 
         let mut obstacle_colliders = Vec::with_capacity(obstacles.len());
+        let mut obstacle_bodies = Vec::with_capacity(obstacles.len());
         let mut polygons = Vec::with_capacity(obstacles.len());
         for (index, o) in obstacles.iter().enumerate() {
-            let e = &crate::obstacles::legacy_ellipse(o);
-            let ok = e.center.iter().chain(e.radii.iter()).all(|v| v.is_finite())
-                && e.radii[0] > 0.0
-                && e.radii[1] > 0.0;
-            if !ok {
-                return Err(SimError::InvalidObstacle {
-                    index,
-                    reason: format!(
-                        "centre and semi-axes must be finite, semi-axes > 0, got {e:?}"
-                    ),
-                });
-            }
-            let (builder, poly) = if e.is_circle() {
-                (ColliderBuilder::ball(e.radii[0].max(e.radii[1])), None)
+            validate_obstacle(index, o)?;
+            let shape = o.shape();
+            let (builder, poly) = if shape.is_circle() {
+                (ColliderBuilder::ball(o.radii[0].max(o.radii[1])), None)
             } else {
-                let poly = EllipsePolygon::circumscribed(e, settings.ellipse_vertices);
+                let poly = ObstaclePolygon::circumscribing(&shape, settings.ellipse_vertices);
                 let pts: Vec<Vector> = poly
                     .vertices_m
                     .iter()
@@ -209,24 +211,41 @@ impl World {
                     .collect();
                 // unmodified: parry's `from_convex_polyline` drops nearly collinear vertices,
                 // which would cut corners off the circumscribed polygon
-                let shape =
-                    ConvexPolygon::from_convex_polyline_unmodified(pts).ok_or_else(|| {
-                        SimError::InvalidObstacle {
-                            index,
-                            reason: "could not build the circumscribed polygon".into(),
-                        }
-                    })?;
-                (ColliderBuilder::new(SharedShape::new(shape)), Some(poly))
+                let cp = ConvexPolygon::from_convex_polyline_unmodified(pts).ok_or_else(|| {
+                    SimError::InvalidObstacle {
+                        index,
+                        reason: "could not build the circumscribing polygon".into(),
+                    }
+                })?;
+                (ColliderBuilder::new(SharedShape::new(cp)), Some(poly))
             };
-            let h = physics.colliders.insert(
-                builder
-                    .translation(Vector::new(e.center[0], e.center[1]))
-                    .friction(0.0)
-                    .restitution(0.0)
-                    .user_data(index as u128)
-                    .build(),
-            );
+            let builder = builder
+                .friction(0.0)
+                .restitution(0.0)
+                .user_data(index as u128);
+            let (h, body) = if o.is_moving() {
+                let rb = RigidBodyBuilder::kinematic_position_based()
+                    .translation(Vector::new(shape.center[0], shape.center[1]))
+                    .rotation(shape.rotation_rad)
+                    .can_sleep(false)
+                    .build();
+                let bh = physics.bodies.insert(rb);
+                let h =
+                    physics
+                        .colliders
+                        .insert_with_parent(builder.build(), bh, &mut physics.bodies);
+                (h, Some(bh))
+            } else {
+                let h = physics.colliders.insert(
+                    builder
+                        .translation(Vector::new(shape.center[0], shape.center[1]))
+                        .rotation(shape.rotation_rad)
+                        .build(),
+                );
+                (h, None)
+            };
             obstacle_colliders.push(h);
+            obstacle_bodies.push(body);
             polygons.push(poly);
         }
         let n = obstacles.len();
@@ -238,6 +257,7 @@ impl World {
             hull_collider,
             obstacles: obstacles.to_vec(),
             obstacle_colliders,
+            obstacle_bodies,
             polygons,
             collector: EventCollector::default(),
             n_steps: 0,
@@ -264,9 +284,21 @@ impl World {
         &self.obstacles
     }
 
-    /// The polygon standing in for obstacle `index` (`None` for a circle, simulated exactly).
-    pub fn obstacle_polygon(&self, index: usize) -> Option<&EllipsePolygon> {
+    /// The polygon standing in for obstacle `index` (`None` for a circle, simulated exactly),
+    /// in the obstacle's own frame.
+    pub fn obstacle_polygon(&self, index: usize) -> Option<&ObstaclePolygon> {
         self.polygons.get(index).and_then(|p| p.as_ref())
+    }
+
+    /// Where obstacle `index`'s collider is now: centre `[x_m, y_m]` and rotation, rad.
+    /// `None` for an unknown index.
+    pub fn obstacle_pose(&self, index: usize) -> Option<([f64; 2], f64)> {
+        let c = self
+            .physics
+            .colliders
+            .get(*self.obstacle_colliders.get(index)?)?;
+        let t = c.translation();
+        Some(([t.x, t.y], c.rotation().angle()))
     }
 
     /// rapier step length, s.
@@ -335,6 +367,15 @@ impl World {
             return Err(SimError::NonFinite { body: "auv", step });
         }
         let t0 = self.time_s();
+        let t1 = (self.n_steps + 1) as f64 * self.dt_s();
+        for (o, body) in self.obstacles.iter().zip(&self.obstacle_bodies) {
+            if let Some(bh) = body
+                && let Some(rb) = self.physics.bodies.get_mut(*bh)
+            {
+                let c = o.center_at(t1);
+                rb.set_next_kinematic_translation(Vector::new(c[0], c[1]));
+            }
+        }
         {
             let rb = &mut self.physics.bodies[self.body];
             rb.reset_forces(false);

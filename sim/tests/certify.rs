@@ -1,7 +1,7 @@
 //! The certifier: contacts between samples are caught, with the right obstacle and time;
 //! close passes are not flagged; clearances are exact.
 
-use model::{Ellipse, Hull, Trajectory};
+use model::{Hull, Obstacle, Trajectory};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query::{self, NonlinearRigidMotion};
 use parry2d_f64::shape::{Ball, Capsule};
@@ -29,13 +29,10 @@ fn crossing_between_two_samples_is_caught_with_the_right_obstacle() {
     // two samples 20 m apart on y = 0; obstacle 2 sits between them
     let tr = traj(&[(0.0, [0.0, 0.0, 0.0]), (20.0, [20.0, 0.0, 0.0])]);
     let obstacles = [
-        Ellipse::circle([5.0, 4.0], 1.0),
-        Ellipse::circle([15.0, -3.0], 1.0),
-        Ellipse::circle([10.0, 0.5], 1.0),
-        Ellipse {
-            center: [12.0, 3.0],
-            radii: [2.0, 0.5],
-        },
+        Obstacle::circle([5.0, 4.0], 1.0),
+        Obstacle::circle([15.0, -3.0], 1.0),
+        Obstacle::circle([10.0, 0.5], 1.0),
+        Obstacle::ellipse([12.0, 3.0], [2.0, 0.5]),
     ];
     let cert = certify(&tr, &hull(), &obstacles, &CertifySettings::default()).unwrap();
     let fc = cert.first_contact.expect("contact must be found");
@@ -59,7 +56,7 @@ fn crossing_between_two_samples_is_caught_with_the_right_obstacle() {
     let h = hull();
     for k in 0..2 {
         let s = tr.states[k];
-        assert!(h.clearance_m(s[0], s[1], s[2], &obstacles[2]) > 1.0);
+        assert!(h.clearance_m(s[0], s[1], s[2], &obstacles[2].shape()) > 1.0);
     }
 }
 
@@ -72,11 +69,8 @@ fn one_centimetre_pass_is_not_flagged_and_exact() {
         (20.0, [20.0, 0.0, 0.0]),
     ]);
     let obstacles = [
-        Ellipse::circle([5.0, 1.0 + 0.2 + 0.01], 1.0),
-        Ellipse {
-            center: [15.0, -(0.5 + 0.2 + 0.01)],
-            radii: [2.0, 0.5],
-        },
+        Obstacle::circle([5.0, 1.0 + 0.2 + 0.01], 1.0),
+        Obstacle::ellipse([15.0, -(0.5 + 0.2 + 0.01)], [2.0, 0.5]),
     ];
     let cert = certify(&tr, &hull(), &obstacles, &CertifySettings::default()).unwrap();
     assert!(cert.is_clear(), "{cert:?}");
@@ -96,10 +90,10 @@ fn rotation_between_samples_sweeps_the_nose_into_an_obstacle() {
         (0.0, [0.0, 0.0, 0.0]),
         (1.0, [0.0, 0.0, std::f64::consts::FRAC_PI_2]),
     ]);
-    let obstacles = [Ellipse::circle([c, c], 0.15)];
+    let obstacles = [Obstacle::circle([c, c], 0.15)];
     let h = hull();
     for s in &tr.states {
-        assert!(h.clearance_m(s[0], s[1], s[2], &obstacles[0]) > 0.0);
+        assert!(h.clearance_m(s[0], s[1], s[2], &obstacles[0].shape()) > 0.0);
     }
     let cert = certify(&tr, &h, &obstacles, &CertifySettings::default()).unwrap();
     let fc = cert.first_contact.expect("contact");
@@ -113,7 +107,7 @@ fn heading_wrap_is_taken_the_short_way() {
     let a = 179f64.to_radians();
     let tr = traj(&[(0.0, [0.0, 0.0, a]), (1.0, [0.0, 0.0, -a])]);
     // an obstacle just beside the short turn's sweep is clear; one the long turn would hit
-    let obstacles = [Ellipse::circle([0.0, 0.75], 0.2)];
+    let obstacles = [Obstacle::circle([0.0, 0.75], 0.2)];
     let cert = certify(&tr, &hull(), &obstacles, &CertifySettings::default()).unwrap();
     assert!(cert.is_clear(), "{cert:?}");
 }
@@ -138,7 +132,7 @@ fn first_contact_agrees_with_parry_time_of_impact() {
         ];
         let r = rng.uniform(0.2, 1.0);
         let centre = [rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)];
-        let obstacles = [Ellipse::circle(centre, r)];
+        let obstacles = [Obstacle::circle(centre, r)];
         let tr = traj(&[(0.0, p0), (1.0, p1)]);
         let cert = certify(&tr, &hull(), &obstacles, &CertifySettings::default()).unwrap();
         let motion = NonlinearRigidMotion::new(
@@ -191,10 +185,12 @@ fn clearance_matches_dense_sampling_of_the_path() {
             y += 0.5 * psi.sin();
         }
         let tr = traj(&poses);
-        let obstacles: Vec<Ellipse> = (0..5)
-            .map(|_| Ellipse {
-                center: [rng.uniform(-6.0, 6.0), rng.uniform(-6.0, 6.0)],
-                radii: [rng.uniform(0.3, 2.0), rng.uniform(0.3, 2.0)],
+        let obstacles: Vec<Obstacle> = (0..5)
+            .map(|_| {
+                Obstacle::ellipse(
+                    [rng.uniform(-6.0, 6.0), rng.uniform(-6.0, 6.0)],
+                    [rng.uniform(0.3, 2.0), rng.uniform(0.3, 2.0)],
+                )
             })
             .collect();
         let cert = certify(&tr, &h, &obstacles, &CertifySettings::default()).unwrap();
@@ -204,7 +200,7 @@ fn clearance_matches_dense_sampling_of_the_path() {
             for j in 0..=(m * (n - 1)) {
                 let t = j as f64 / m as f64;
                 let (s, _) = tr.sample(t);
-                best = best.min(h.clearance_m(s[0], s[1], s[2], e));
+                best = best.min(h.clearance_m(s[0], s[1], s[2], &e.shape()));
             }
             let c = cert.per_obstacle[i].clearance_m;
             assert!(
@@ -228,7 +224,7 @@ fn clearance_matches_dense_sampling_of_the_path() {
 #[test]
 fn bad_inputs_are_errors() {
     let h = hull();
-    let obs = [Ellipse::circle([1.0, 1.0], 1.0)];
+    let obs = [Obstacle::circle([1.0, 1.0], 1.0)];
     let s = CertifySettings::default();
     assert!(matches!(
         certify(&Trajectory::default(), &h, &obs, &s),
@@ -239,7 +235,7 @@ fn bad_inputs_are_errors() {
     assert!(certify(&tr, &h, &obs, &s).is_err());
     let tr = traj(&[(0.0, [0.0; 3]), (1.0, [1.0, 0.0, 0.0])]);
     assert!(matches!(
-        certify(&tr, &h, &[Ellipse::circle([0.0, 0.0], -1.0)], &s),
+        certify(&tr, &h, &[Obstacle::circle([0.0, 0.0], -1.0)], &s),
         Err(SimError::InvalidObstacle { index: 0, .. })
     ));
     let bad = CertifySettings {

@@ -1,9 +1,9 @@
 //! Shared helpers: the reference integrator and scenarios built in code.
 
-use model::{AuvModel, Control, Ellipse, Hull, NX, Scenario, State, VehicleParams};
+use model::{AuvModel, Control, Hull, NX, Obstacle, Scenario, State, VehicleParams};
 
 /// The paper scenario with the given obstacles and hull.
-pub fn scenario(obstacles: Vec<Ellipse>, hull: Hull) -> Scenario {
+pub fn scenario(obstacles: Vec<Obstacle>, hull: Hull) -> Scenario {
     let mut sc = Scenario::paper();
     sc.obstacles = obstacles;
     sc.hull = hull;

@@ -1,6 +1,6 @@
 //! The exact capsule–ellipse clearance against parry2d (circles) and dense sampling.
 
-use model::Ellipse;
+use model::{Ellipse, Shape};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, Capsule};
@@ -36,7 +36,7 @@ fn circle_clearance_equals_parry_distance() {
             rng.uniform(-5.0, 5.0),
             rng.uniform(-4.0, 4.0),
         );
-        let c = hull.clearance_m(x, y, psi, &e);
+        let c = hull.clearance_m(x, y, psi, &Shape::ellipse(e.center, e.radii));
         let d = query::distance(
             &Pose::new(Vector::new(x, y), psi),
             &capsule,
@@ -92,10 +92,7 @@ fn segment_ellipse_distance_matches_dense_sampling() {
 
 #[test]
 fn clearance_of_a_grazing_capsule_is_exact() {
-    let e = Ellipse {
-        center: [2.0, 1.0],
-        radii: [3.0, 0.5],
-    };
+    let e = Shape::ellipse([2.0, 1.0], [3.0, 0.5]);
     let hull = HullShape {
         half_segment_m: 0.3,
         radius_m: 0.2,

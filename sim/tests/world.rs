@@ -1,11 +1,12 @@
 //! The rapier world: collision events and touches with the right obstacle and time,
 //! conservative ellipse colliders.
 
-use model::{AuvModel, Ellipse, Hull, Plant, State};
+use model::Shape;
+use model::{AuvModel, Hull, Obstacle, Plant, State};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query::PointQuery;
 use parry2d_f64::shape::ConvexPolygon;
-use sim::{EllipsePolygon, SimAuv, SimSettings};
+use sim::{ObstaclePolygon, SimAuv, SimSettings};
 
 use crate::common::scenario;
 
@@ -36,7 +37,7 @@ fn surge_time_to(x_m: f64) -> f64 {
     t
 }
 
-fn drive_east(obstacles: Vec<Ellipse>, seconds: f64) -> SimAuv {
+fn drive_east(obstacles: Vec<Obstacle>, seconds: f64) -> SimAuv {
     let sc = scenario(obstacles, Hull::default());
     let mut auv = SimAuv::with_start(&sc, &[0.0; 6], SimSettings::default()).unwrap();
     auv.set_thrust([74.0, 0.0, 0.0]);
@@ -52,9 +53,9 @@ fn drive_east(obstacles: Vec<Ellipse>, seconds: f64) -> SimAuv {
 fn driving_into_a_circle_raises_event_with_index_and_time() {
     // obstacle 1 is in the way: its west point at x = 4.0; the nose is 0.5 m ahead
     let obstacles = vec![
-        Ellipse::circle([3.0, 5.0], 1.0),
-        Ellipse::circle([5.0, 0.0], 1.0),
-        Ellipse::circle([9.0, -3.0], 1.0),
+        Obstacle::circle([3.0, 5.0], 1.0),
+        Obstacle::circle([5.0, 0.0], 1.0),
+        Obstacle::circle([9.0, -3.0], 1.0),
     ];
     let t_touch = surge_time_to(3.5);
     let auv = drive_east(obstacles, t_touch + 2.0);
@@ -93,14 +94,11 @@ fn driving_into_a_circle_raises_event_with_index_and_time() {
 
 #[test]
 fn driving_into_an_ellipse_touches_its_polygon_first() {
-    let e = Ellipse {
-        center: [5.0, 0.3],
-        radii: [1.0, 2.0],
-    };
+    let e = Obstacle::ellipse([5.0, 0.3], [1.0, 2.0]);
     // west point of the exact ellipse at y = 0: x = 5 − 1·sqrt(1 − (0.3/2)²)
     let west = 5.0 - (1.0_f64 - 0.0225).sqrt();
     let t_exact = surge_time_to(west - 0.5);
-    let auv = drive_east(vec![Ellipse::circle([0.0, 10.0], 1.0), e], t_exact + 1.0);
+    let auv = drive_east(vec![Obstacle::circle([0.0, 10.0], 1.0), e], t_exact + 1.0);
     let touches = auv.contacts();
     assert_eq!(touches.len(), 1, "{touches:?}");
     assert_eq!(touches[0].obstacle, 1);
@@ -123,9 +121,39 @@ fn driving_into_an_ellipse_touches_its_polygon_first() {
 #[test]
 fn no_event_when_passing_clear() {
     // passes 5 cm below a circle
-    let auv = drive_east(vec![Ellipse::circle([5.0, 1.25], 1.0)], 14.0);
+    let auv = drive_east(vec![Obstacle::circle([5.0, 1.25], 1.0)], 14.0);
     assert!(auv.contacts().is_empty());
     assert!(auv.state()[0] > 6.5);
+}
+
+/// Every one of `m` boundary points of `shape` is inside every edge's half-plane of the
+/// polygon placed in the world (counter-clockwise vertices), and parry2d agrees.
+fn assert_polygon_contains(shape: &Shape, poly: &ObstaclePolygon, m: usize, what: &str) {
+    let v = poly.world_vertices_m(shape);
+    let n = v.len();
+    let local: Vec<Vector> = poly
+        .vertices_m
+        .iter()
+        .map(|v| Vector::new(v[0], v[1]))
+        .collect();
+    let cp = ConvexPolygon::from_convex_polyline_unmodified(local).unwrap();
+    let pose = Pose::new(
+        Vector::new(shape.center[0], shape.center[1]),
+        shape.rotation_rad,
+    );
+    for k in 0..m {
+        let th = std::f64::consts::TAU * k as f64 / m as f64;
+        let q = shape.boundary_point(th);
+        for j in 0..n {
+            let (a0, a1) = (v[j], v[(j + 1) % n]);
+            let cross = (a1[0] - a0[0]) * (q[1] - a0[1]) - (a1[1] - a0[1]) * (q[0] - a0[0]);
+            assert!(cross >= 0.0, "{what}: θ {th} edge {j}: {cross}");
+        }
+        if k % 97 == 0 {
+            let d = cp.distance_to_point(&pose, Vector::new(q[0], q[1]), true);
+            assert!(d <= 1e-9, "{what}: parry distance {d}");
+        }
+    }
 }
 
 #[test]
@@ -137,48 +165,88 @@ fn ellipse_polygons_are_never_smaller_than_the_ellipse() {
         (5.0, 0.1),
         (1.0, 1.0001),
     ] {
-        let e = Ellipse {
-            center: [3.0, -2.0],
-            radii: [a, b],
-        };
+        let e = Shape::ellipse([3.0, -2.0], [a, b]);
         for n in [8, 32, 128, 1024] {
-            let poly = EllipsePolygon::circumscribed(&e, n);
-            let pts: Vec<Vector> = poly
-                .vertices_m
-                .iter()
-                .map(|v| Vector::new(v[0], v[1]))
-                .collect();
-            let cp = ConvexPolygon::from_convex_polyline_unmodified(pts).unwrap();
-            let pose = Pose::translation(e.center[0], e.center[1]);
-            let v = &poly.vertices_m;
+            let poly = ObstaclePolygon::circumscribing(&e, n);
             let m = if n <= 128 { 100_000 } else { 10_000 };
-            for k in 0..m {
-                let th = std::f64::consts::TAU * k as f64 / m as f64;
-                let p = e.boundary_point(th);
-                let q = [p[0] - e.center[0], p[1] - e.center[1]];
-                // inside every edge's half-plane (counter-clockwise vertices)
-                for j in 0..n {
-                    let (a0, a1) = (v[j], v[(j + 1) % n]);
-                    let cross = (a1[0] - a0[0]) * (q[1] - a0[1]) - (a1[1] - a0[1]) * (q[0] - a0[0]);
-                    assert!(cross >= 0.0, "a {a} b {b} n {n} θ {th} edge {j}: {cross}");
-                }
-                if k % 97 == 0 {
-                    // and parry2d agrees the polygon encloses the point (up to its tolerance)
-                    let d = cp.distance_to_point(&pose, Vector::new(p[0], p[1]), true);
-                    assert!(d <= 1e-9, "parry distance {d}");
-                }
-            }
-            let bound = EllipsePolygon::oversize_bound_m(&e, n);
+            assert_polygon_contains(&e, &poly, m, &format!("a {a} b {b} n {n}"));
+            let bound = ObstaclePolygon::ellipse_oversize_bound_m([a, b], n);
             assert!(poly.oversize_m <= bound * (1.0 + 1e-9) && poly.oversize_m > 0.0);
+            assert!(poly.oversize_m <= poly.oversize_bound_m(&e) * (1.0 + 1e-9));
         }
         // the default: worst over-size for a 2 m semi-axis below 0.61 mm
-        let d = EllipsePolygon::oversize_bound_m(
-            &Ellipse {
-                center: [0.0, 0.0],
-                radii: [2.0, 1.0],
-            },
-            128,
-        );
+        let d = ObstaclePolygon::ellipse_oversize_bound_m([2.0, 1.0], 128);
         assert!(d < 6.1e-4, "{d}");
     }
+}
+
+/// Dense distance from a point to the shape's boundary: the nearest of `m` boundary points
+/// (polar angles of the scaled frame), then `m` more across the two grid intervals beside
+/// it. Never below the true distance.
+fn dense_boundary_distance(shape: &Shape, x: f64, y: f64, m: usize) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let d = |th: f64| {
+        let q = shape.boundary_point(th);
+        (q[0] - x).hypot(q[1] - y)
+    };
+    let step = tau / m as f64;
+    let k_best = (0..m)
+        .min_by(|&i, &j| d(step * i as f64).total_cmp(&d(step * j as f64)))
+        .unwrap();
+    let lo = step * (k_best as f64 - 1.0);
+    (0..=m)
+        .map(|i| d(lo + 2.0 * step * i as f64 / m as f64))
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn superellipse_polygons_are_never_smaller_and_their_oversize_is_right() {
+    for p in [2, 4, 8, 12] {
+        for rot_deg in [0.0, 17.0, 45.0, 133.0, -60.0] {
+            for (a, b) in [(2.0, 1.0), (0.5, 3.0), (1.0, 1.0)] {
+                let o = Obstacle::superellipse([3.0, -2.0], [a, b], p, rot_deg);
+                let shape = o.shape();
+                for n in [8, 37, 128] {
+                    let what = format!("p {p} rot {rot_deg} a {a} b {b} n {n}");
+                    let poly = ObstaclePolygon::circumscribing(&shape, n);
+                    assert_eq!(poly.vertices_m.len(), n);
+                    assert_polygon_contains(&shape, &poly, 20_000, &what);
+                    // the over-size is the largest vertex distance, bounded a priori
+                    let world = poly.world_vertices_m(&shape);
+                    let mut worst: f64 = 0.0;
+                    for v in &world {
+                        let d = dense_boundary_distance(&shape, v[0], v[1], 3000);
+                        // the reported over-size bounds every vertex's distance
+                        assert!(
+                            d <= poly.oversize_m + 1e-8,
+                            "{what}: vertex at {d} beyond the over-size {}",
+                            poly.oversize_m
+                        );
+                        worst = worst.max(d);
+                    }
+                    // and is attained (not a loose bound): within the grid's resolution
+                    assert!(
+                        poly.oversize_m <= worst + 1e-9,
+                        "{what}: over-size {} but the worst vertex is at {worst}",
+                        poly.oversize_m
+                    );
+                    assert!(
+                        poly.oversize_m <= poly.oversize_bound_m(&shape) * (1.0 + 1e-9),
+                        "{what}: {} vs bound {}",
+                        poly.oversize_m,
+                        poly.oversize_bound_m(&shape)
+                    );
+                }
+            }
+        }
+    }
+    // the default vertex count keeps a 2 m × 1 m box-like shape within a few mm
+    let poly = ObstaclePolygon::circumscribing(
+        &Shape {
+            p: 8,
+            ..Shape::ellipse([0.0, 0.0], [2.0, 1.0])
+        },
+        128,
+    );
+    assert!(poly.oversize_m < 5e-3, "{}", poly.oversize_m);
 }
