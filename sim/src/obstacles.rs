@@ -47,8 +47,9 @@
 //! `c > 0` is the true gap; `c ≤ 0` means contact (then `−c` measures the depth).
 //!
 //! For p > 2 ([`shape_segment_signed_distance_m`]) `d_E` is convex along the segment (the
-//! shape is convex) and its minimum is found by golden section to rounding, each value
-//! from the model's refined distance search. For an ellipse (p = 2), rotated or not, the
+//! shape is convex) and its minimum is found by golden section (to a bracket of 1e-9 of
+//! the segment: the value to ~1e-18 m outside, 1e-9 m inside), each value from the model's
+//! refined distance search. For an ellipse (p = 2), rotated or not, the
 //! segment is taken to the ellipse's own frame (a rotation keeps distances) and the
 //! minimum is found in closed form ([`segment_signed_distance_m`]): if the segment does not
 //! enter E, either the segment's line misses E and the minimum is at the foot of E's
@@ -208,8 +209,16 @@ pub fn shape_segment_signed_distance_m(p: [f64; 2], u: [f64; 2], h: f64, s: &Sha
     if h <= 0.0 {
         return at(0.0);
     }
-    golden_min(-h, h, at)
+    golden_min_to(-h, h, SHAPE_SEGMENT_REL_WIDTH, at)
 }
+
+/// Final bracket of the golden section along the segment for p > 2, relative to
+/// `1 + h`: outside the shape the signed distance is smooth along the segment with
+/// curvature at most 1/R_min (R_min the boundary's smallest radius of curvature), so
+/// stopping at a width w leaves the value within w²/(8 R_min) of the minimum (~1e-18 m);
+/// inside (a contact already) the medial axis's kinks leave it within w (~1e-9 m). Half
+/// the distance evaluations of a search to rounding in the argument.
+const SHAPE_SEGMENT_REL_WIDTH: f64 = 1e-9;
 
 /// `min_{|s| ≤ h} d_E(p + s·u)` for a unit vector `u`: the signed distance from the
 /// segment to the ellipse (exact; see the module docs), m.
@@ -261,10 +270,12 @@ pub fn segment_signed_distance_m(p: [f64; 2], u: [f64; 2], h: f64, e: &Ellipse) 
 
 /// Minimum of a convex function on `[lo, hi]` by golden-section search (to rounding).
 fn golden_min(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let stop = model::GoldenStop::RelativeWidth {
-        max_steps: 90,
-        rel: 1e-15,
-    };
+    golden_min_to(lo, hi, 1e-15, f)
+}
+
+/// [`golden_min`] stopped at a bracket `rel·(1 + max(|lo|, |hi|))` wide.
+fn golden_min_to(lo: f64, hi: f64, rel: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let stop = model::GoldenStop::RelativeWidth { max_steps: 90, rel };
     let r = model::golden_section(lo, hi, stop, true, &f);
     r.f1.min(r.f2).min(f(lo)).min(f(hi))
 }

@@ -104,3 +104,72 @@ fn clearance_of_a_grazing_capsule_is_exact() {
     let c = hull.clearance_m(2.0 + 3.0 + 0.2 + 0.01, 1.1, std::f64::consts::FRAC_PI_2, &e);
     assert!((c - 0.01).abs() < 1e-12, "{c}");
 }
+
+/// Distance from point `q` to the segment `p + s·u`, `|s| ≤ h`.
+fn point_segment_distance(q: [f64; 2], p: [f64; 2], u: [f64; 2], h: f64) -> f64 {
+    let s = ((q[0] - p[0]) * u[0] + (q[1] - p[1]) * u[1]).clamp(-h, h);
+    (q[0] - p[0] - s * u[0]).hypot(q[1] - p[1] - s * u[1])
+}
+
+/// Dense distance from the boundary of `shape` to the segment: the nearest of `m` boundary
+/// points (polar angles of the scaled frame), then `m` more across the two grid intervals
+/// beside it. Never below the true distance.
+fn dense_boundary_to_segment(shape: &Shape, p: [f64; 2], u: [f64; 2], h: f64, m: usize) -> f64 {
+    let d = |th: f64| point_segment_distance(shape.boundary_point(th), p, u, h);
+    let step = std::f64::consts::TAU / m as f64;
+    let k_best = (0..m)
+        .min_by(|&i, &j| d(step * i as f64).total_cmp(&d(step * j as f64)))
+        .unwrap();
+    let lo = step * (k_best as f64 - 1.0);
+    (0..=m)
+        .map(|i| d(lo + 2.0 * step * i as f64 / m as f64))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The capsule's clearance to a rotated superellipse equals the distance from the shape's
+/// boundary to the core segment minus the radius (densely sampled) when the segment stays
+/// outside, and is ≤ 0 when a point of the segment is inside.
+#[test]
+fn capsule_clearance_to_rotated_superellipses_matches_dense_boundary_sampling() {
+    let mut rng = Rng(23);
+    let hull = HullShape {
+        half_segment_m: 0.3,
+        radius_m: 0.2,
+    };
+    let (mut n_out, mut n_in) = (0, 0);
+    for p in [2, 4, 8] {
+        for rot_deg in [0.0, 30.0, 45.0, 90.0, 117.0, -75.0] {
+            for case in 0..40 {
+                let o = model::Obstacle::superellipse(
+                    [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)],
+                    [rng.uniform(0.2, 2.5), rng.uniform(0.2, 2.5)],
+                    p,
+                    rot_deg,
+                );
+                let s = o.shape();
+                let (x, y, psi) = (
+                    rng.uniform(-4.0, 4.0),
+                    rng.uniform(-4.0, 4.0),
+                    rng.uniform(-4.0, 4.0),
+                );
+                let u = [psi.cos(), psi.sin()];
+                let c = hull.clearance_m(x, y, psi, &s);
+                let what = format!("p {p} rot {rot_deg} case {case}: {o:?} at ({x}, {y}, {psi})");
+                let enters = (0..=2000).any(|i| {
+                    let t = -0.3 + 0.6 * i as f64 / 2000.0;
+                    s.h(x + t * u[0], y + t * u[1]) < 0.0
+                });
+                if enters {
+                    n_in += 1;
+                    assert!(c <= -hull.radius_m + 1e-12, "{what}: {c}");
+                    continue;
+                }
+                n_out += 1;
+                let dense = dense_boundary_to_segment(&s, [x, y], u, 0.3, 3000) - hull.radius_m;
+                assert!(c <= dense + 1e-9, "{what}: clearance {c} dense {dense}");
+                assert!(dense - c < 1e-7, "{what}: clearance {c} dense {dense}");
+            }
+        }
+    }
+    assert!(n_out > 400 && n_in > 20, "{n_out} outside, {n_in} inside");
+}

@@ -250,3 +250,91 @@ fn superellipse_polygons_are_never_smaller_and_their_oversize_is_right() {
     );
     assert!(poly.oversize_m < 5e-3, "{}", poly.oversize_m);
 }
+
+/// A vehicle standing still at the origin (heading east, thrust 0) among `obstacles`, run
+/// for `seconds`.
+fn stand_still(obstacles: Vec<Obstacle>, seconds: f64) -> SimAuv {
+    let sc = scenario(obstacles, Hull::default());
+    let mut auv = SimAuv::with_start(&sc, &[0.0; 6], SimSettings::default()).unwrap();
+    auv.set_thrust([0.0; 3]);
+    let n = (seconds / auv.dt_s()).round() as usize;
+    for _ in 0..n {
+        auv.step().unwrap();
+    }
+    auv
+}
+
+#[test]
+fn an_obstacle_moving_into_a_vehicle_standing_still_collides() {
+    let dt = SimSettings::default().dt_s;
+    // obstacle 1, a disc of radius 0.5 m, comes west at 0.5 m/s from x = 3: its west point
+    // meets the nose (x = 0.5) at t = 4 s; obstacle 2, a rotated p = 4 superellipse whose
+    // x half-width is its b = 1 m (rotated 90°), comes north from 10 m south of the
+    // vehicle's tail to touch at t = 6 s (not before: obstacle 1 pushed the vehicle west)
+    let obstacles = vec![
+        Obstacle::circle([0.0, 20.0], 1.0),
+        Obstacle::circle([3.0, 0.0], 0.5).moving([-0.5, 0.0]),
+    ];
+    let auv = stand_still(obstacles, 5.0);
+    let touches = auv.contacts();
+    assert_eq!(touches.len(), 1, "{touches:?}");
+    assert_eq!(touches[0].obstacle, 1);
+    assert!(
+        (touches[0].time_s - 4.0).abs() <= 2.0 * dt,
+        "touch at {}",
+        touches[0].time_s
+    );
+    let started: Vec<_> = auv
+        .world()
+        .collision_events()
+        .iter()
+        .filter(|e| e.started)
+        .collect();
+    assert_eq!(started.len(), 1, "{started:?}");
+    assert_eq!(started[0].obstacle, 1);
+    assert!(started[0].time_s <= 4.0 + dt && started[0].time_s > 3.9);
+    // the kinematic obstacle went where its motion says and pushed the vehicle west
+    let (c, _) = auv.world().obstacle_pose(1).unwrap();
+    assert!((c[0] - 0.5).abs() < 1e-9 && c[1].abs() < 1e-12, "{c:?}");
+    assert!(auv.state()[0] < -0.4, "x = {}", auv.state()[0]);
+    assert!(!auv.world().contact_log().is_empty());
+}
+
+#[test]
+fn a_rotated_superellipse_moving_into_the_vehicle_collides_at_its_flat() {
+    let dt = SimSettings::default().dt_s;
+    // p = 4, semi-axes 0.5 × 1 m rotated 90°: along world x its half-width is 1 m, at its
+    // flat side; it comes west at 0.5 m/s from x = 4: touches the nose at t = 5 s
+    let o = Obstacle::superellipse([4.0, 0.0], [0.5, 1.0], 4, 90.0).moving([-0.5, 0.0]);
+    let auv = stand_still(vec![o], 5.5);
+    let touches = auv.contacts();
+    assert_eq!(touches.len(), 1, "{touches:?}");
+    let over = auv.world().obstacle_polygon(0).unwrap().oversize_m;
+    assert!(over < 2e-3, "{over}");
+    // never after the exact touch, at most the over-size earlier
+    assert!(
+        touches[0].time_s <= 5.0 + dt && touches[0].time_s >= 5.0 - over / 0.5 - 2.0 * dt,
+        "touch at {}",
+        touches[0].time_s
+    );
+    let (_, rot) = auv.world().obstacle_pose(0).unwrap();
+    assert!((rot - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{rot}");
+}
+
+#[test]
+fn an_obstacle_passing_clear_of_a_vehicle_standing_still_raises_nothing() {
+    // a disc of radius 0.5 m going north at 1 m/s along x = 1.05: 5 cm from the nose
+    // (x = 0.5), and a rotated ellipse crossing 5 cm behind the tail (x = −0.5)
+    let obstacles = vec![
+        Obstacle::circle([1.05, -5.0], 0.5).moving([0.0, 1.0]),
+        Obstacle::superellipse([-1.05, 5.0], [0.5, 2.0], 2, 90.0)
+            .through(vec![[6.0, -0.55 - 2.0, 0.0], [10.0, -0.55 - 2.0, -5.0]]),
+    ];
+    let auv = stand_still(obstacles, 10.0);
+    assert!(auv.contacts().is_empty(), "{:?}", auv.contacts());
+    assert!(auv.world().collision_events().is_empty());
+    let (c, _) = auv.world().obstacle_pose(0).unwrap();
+    assert!((c[1] - 5.0).abs() < 1e-9, "{c:?}");
+    let s = auv.state();
+    assert!(s[0].abs() < 1e-9 && s[1].abs() < 1e-9, "{s:?}");
+}
