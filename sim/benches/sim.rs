@@ -6,6 +6,12 @@
 //!   simulated seconds per wall second (the real-time factor).
 //! - `certify/1000_samples_{4,64}_obstacles`: [`sim::certify`] of a 1000-sample path
 //!   against the paper's 4 obstacles and against an 8 × 8 grid of circles and ellipses.
+//! - `certify/1000_samples_64_obstacles_{rot30,p4,p4_rot30,moving}`: the same grid path
+//!   with the grid's ellipses rotated by 30°, made p = 4 superellipses (unrotated and
+//!   rotated), or with every obstacle moving at 5 cm/s; and
+//!   `certify/1000_samples_4_obstacles_{p4_rot30,moving}` for the paper's obstacles.
+//!   Their clearance evaluation counts are printed (p > 2 evaluations cost more each: the
+//!   model's distance search).
 //!
 //! `cargo bench -p sim --bench sim`
 
@@ -165,6 +171,37 @@ pub fn grid_obstacles() -> Vec<Obstacle> {
     v
 }
 
+/// `obstacles` with every non-circle made a superellipse of exponent `p` rotated by
+/// `rot_deg`.
+fn reshaped(obstacles: &[Obstacle], p: u32, rot_deg: f64) -> Vec<Obstacle> {
+    obstacles
+        .iter()
+        .map(|o| {
+            if o.is_circle() {
+                o.clone()
+            } else {
+                Obstacle {
+                    p,
+                    rotation_deg: rot_deg,
+                    ..o.clone()
+                }
+            }
+        })
+        .collect()
+}
+
+/// `obstacles` each moving at 5 cm/s, in directions turning by 50° from one to the next.
+fn moving(obstacles: &[Obstacle]) -> Vec<Obstacle> {
+    obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            let a = (50.0 * i as f64).to_radians();
+            o.clone().moving([0.05 * a.cos(), 0.05 * a.sin()])
+        })
+        .collect()
+}
+
 fn certify_paths(c: &mut Criterion) {
     let sc = paper_scenario();
     let hull = HullShape::from_hull(&sc.hull);
@@ -199,8 +236,47 @@ fn certify_paths(c: &mut Criterion) {
             false,
         ),
     ];
-    for (name, tr, obstacles, clear) in &cases {
-        let (tr, obstacles) = (tr, obstacles.as_slice());
+    let variants = [
+        (
+            "1000_samples_64_obstacles_rot30",
+            grid_clear_path(1000),
+            reshaped(&grid, 2, 30.0),
+        ),
+        (
+            "1000_samples_64_obstacles_p4",
+            grid_clear_path(1000),
+            reshaped(&grid, 4, 0.0),
+        ),
+        (
+            "1000_samples_64_obstacles_p4_rot30",
+            grid_clear_path(1000),
+            reshaped(&grid, 4, 30.0),
+        ),
+        (
+            "1000_samples_64_obstacles_moving",
+            grid_clear_path(1000),
+            moving(&grid),
+        ),
+        (
+            "1000_samples_4_obstacles_p4_rot30",
+            paper_clear_path(1000),
+            reshaped(&paper, 4, 30.0),
+        ),
+        (
+            "1000_samples_4_obstacles_moving",
+            paper_clear_path(1000),
+            moving(&paper),
+        ),
+    ];
+    let all = cases
+        .iter()
+        .map(|(name, tr, obstacles, clear)| (*name, tr, obstacles.as_slice(), Some(*clear)))
+        .chain(
+            variants
+                .iter()
+                .map(|(name, tr, obstacles)| (*name, tr, obstacles.as_slice(), None)),
+        );
+    for (name, tr, obstacles, clear) in all {
         let cert = certify(tr, &hull, obstacles, &settings).unwrap();
         eprintln!(
             "certify/{name}: clear {}, min clearance {:?}, first contact {:?}, \
@@ -210,8 +286,10 @@ fn certify_paths(c: &mut Criterion) {
             cert.first_contact,
             cert.n_clearance_eval
         );
-        assert_eq!(cert.is_clear(), *clear, "{name}");
-        g.bench_function(*name, |b| {
+        if let Some(clear) = clear {
+            assert_eq!(cert.is_clear(), clear, "{name}");
+        }
+        g.bench_function(name, |b| {
             b.iter(|| black_box(certify(tr, &hull, obstacles, &settings).unwrap()))
         });
     }
