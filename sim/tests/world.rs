@@ -268,9 +268,7 @@ fn stand_still(obstacles: Vec<Obstacle>, seconds: f64) -> SimAuv {
 fn an_obstacle_moving_into_a_vehicle_standing_still_collides() {
     let dt = SimSettings::default().dt_s;
     // obstacle 1, a disc of radius 0.5 m, comes west at 0.5 m/s from x = 3: its west point
-    // meets the nose (x = 0.5) at t = 4 s; obstacle 2, a rotated p = 4 superellipse whose
-    // x half-width is its b = 1 m (rotated 90°), comes north from 10 m south of the
-    // vehicle's tail to touch at t = 6 s (not before: obstacle 1 pushed the vehicle west)
+    // meets the nose (x = 0.5) at t = 4 s; obstacle 0 stands far away
     let obstacles = vec![
         Obstacle::circle([0.0, 20.0], 1.0),
         Obstacle::circle([3.0, 0.0], 0.5).moving([-0.5, 0.0]),
