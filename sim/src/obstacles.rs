@@ -205,11 +205,137 @@ pub fn shape_segment_signed_distance_m(p: [f64; 2], u: [f64; 2], h: f64, s: &Sha
         let ul = [cs * u[0] + sn * u[1], -sn * u[0] + cs * u[1]];
         return segment_signed_distance_m(pl, ul, h, &e);
     }
+    if let Some(d) = support_distance_m(p, u, h, s) {
+        return d;
+    }
     let at = |t: f64| s.signed_distance(p[0] + t * u[0], p[1] + t * u[1]).0;
     if h <= 0.0 {
         return at(0.0);
     }
     golden_min_to(-h, h, SHAPE_SEGMENT_REL_WIDTH, at)
+}
+
+/// The distance between the segment `p + t·u`, |t| ≤ h, and a p > 2 shape `s` that it
+/// stays clear of, by the support functions; `None` when no separating direction is found
+/// (the segment touches or enters the shape, or is too close for the search to start).
+///
+/// For a direction n, `g(n) = min_{x ∈ segment} n·x − max_{y ∈ shape} n·y` separates the
+/// two along n: every g(n) is a lower bound of their distance, and the largest is the
+/// distance (convex sets; the dual of the closest-pair problem). Both terms have closed
+/// forms: the segment's is `n·p − h |n·u|`, the shape's its support function
+/// `n·c + ‖(a m_u, b m_v)‖_q` (m = R(−θ) n, q = p/(p − 1) the dual exponent of the
+/// P-criterion's norm). g is −h_K(n) for the convex K = shape − segment, so every set
+/// {n : g(n) ≥ t}, t > 0, is an arc of the circle: g is unimodal where it is positive, and
+/// a search that keeps its best point (with g > 0) and compares every new point against it
+/// cannot lose the maximum. The search starts at the shape's outward normal through the
+/// segment point of smallest gauge, brackets by doubling steps, and narrows the bracket by
+/// golden-section steps to 1e-12 rad. A few hundred closed-form evaluations instead of
+/// tens of thousands of point-to-shape searches; whatever the search returns is a lower
+/// bound of the distance (so the certifier's bounds stay valid), and at its end the
+/// maximum to rounding.
+fn support_distance_m(p: [f64; 2], u: [f64; 2], h: f64, s: &Shape) -> Option<f64> {
+    let [a, b] = s.radii;
+    let pe = f64::from(s.p);
+    let q = pe / (pe - 1.0);
+    let (sn, cs) = s.rotation_rad.sin_cos();
+    let (dx, dy) = (p[0] - s.center[0], p[1] - s.center[1]);
+    let g = |th: f64| {
+        let (ny, nx) = th.sin_cos();
+        let seg = dx * nx + dy * ny - h * (u[0] * nx + u[1] * ny).abs();
+        let (mu, mv) = (
+            (a * (cs * nx + sn * ny)).abs(),
+            (b * (-sn * nx + cs * ny)).abs(),
+        );
+        let m = mu.max(mv);
+        let support = if m > 0.0 {
+            m * ((mu / m).powf(q) + (mv / m).powf(q)).powf(1.0 / q)
+        } else {
+            0.0
+        };
+        seg - support
+    };
+    // the start: the outward normal of the gauge's level set through the segment point
+    // of smallest gauge (the gauge is convex along the segment)
+    let gauge_at = |t: f64| {
+        let l = s.to_local(p[0] + t * u[0], p[1] + t * u[1]);
+        let (x, y) = ((l[0] / a).abs(), (l[1] / b).abs());
+        let m = x.max(y);
+        if m > 0.0 {
+            m * ((x / m).powi(s.p as i32) + (y / m).powi(s.p as i32)).powf(1.0 / pe)
+        } else {
+            0.0
+        }
+    };
+    let t0 = if h > 0.0 {
+        let r = model::golden_section(-h, h, model::GoldenStop::Steps(40), true, gauge_at);
+        let (t, v) = r.best();
+        [(-h, gauge_at(-h)), (h, gauge_at(h))]
+            .into_iter()
+            .fold((t, v), |best, c| if c.1 < best.1 { c } else { best })
+            .0
+    } else {
+        0.0
+    };
+    let l = s.to_local(p[0] + t0 * u[0], p[1] + t0 * u[1]);
+    let k = s.p as i32 - 1;
+    let (gu, gv) = ((l[0] / a).powi(k) / a, (l[1] / b).powi(k) / b);
+    let (gx, gy) = (cs * gu - sn * gv, sn * gu + cs * gv);
+    if !(gx.is_finite() && gy.is_finite()) || (gx == 0.0 && gy == 0.0) {
+        return None;
+    }
+    let mut best = (gy.atan2(gx), 0.0);
+    best.1 = g(best.0);
+    if !(best.1 > 0.0) {
+        return None;
+    }
+    // bracket: step away from the best point, doubling, on the side where g grows
+    let mut step = 1e-3;
+    let (lo_v, hi_v) = (g(best.0 - step), g(best.0 + step));
+    let (mut lo, mut hi);
+    if lo_v <= best.1 && hi_v <= best.1 {
+        (lo, hi) = (best.0 - step, best.0 + step);
+    } else {
+        let dir = if hi_v > lo_v { 1.0 } else { -1.0 };
+        let mut prev = best.0 - dir * step;
+        loop {
+            let x = best.0 + dir * step;
+            let v = g(x);
+            if v > best.1 && step < std::f64::consts::PI {
+                prev = best.0;
+                best = (x, v);
+                step *= 2.0;
+            } else {
+                (lo, hi) = if dir > 0.0 { (prev, x) } else { (x, prev) };
+                break;
+            }
+        }
+    }
+    // narrow by golden-section steps into the larger side of the best point
+    const SHRINK: f64 = 0.381_966_011_250_105_1;
+    for _ in 0..200 {
+        if hi - lo <= 1e-12 {
+            break;
+        }
+        let x = if hi - best.0 > best.0 - lo {
+            best.0 + SHRINK * (hi - best.0)
+        } else {
+            best.0 - SHRINK * (best.0 - lo)
+        };
+        let v = g(x);
+        if v > best.1 {
+            if x > best.0 {
+                lo = best.0;
+            } else {
+                hi = best.0;
+            }
+            best = (x, v);
+        } else if x > best.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+    }
+    Some(best.1)
 }
 
 /// Final bracket of the golden section along the segment for p > 2, relative to
@@ -392,4 +518,63 @@ fn unit_gauge(x: f64, y: f64, p: u32) -> f64 {
     }
     let k = p as i32;
     m * ((x / m).powi(k) + (y / m).powi(k)).powf(1.0 / f64::from(p))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The support-function distance of a segment clear of a p > 2 shape is found (the
+    /// search starts on the positive arc) and equals the golden-section search along the
+    /// segment of the exact point distance, for near and far segments in every direction.
+    #[test]
+    fn support_distance_matches_the_point_distance_search() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let mut found = 0;
+        for case in 0..400 {
+            let s = Shape {
+                center: [uniform(-5.0, 5.0), uniform(-5.0, 5.0)],
+                radii: [uniform(0.3, 12.0), uniform(0.3, 3.0)],
+                p: [4, 6, 8, 12][case % 4],
+                rotation_rad: uniform(-3.2, 3.2),
+            };
+            // a segment whose nearest point is `gap` outside the boundary point at `phi`
+            let phi = uniform(0.0, std::f64::consts::TAU);
+            let gap = 10f64.powf(uniform(-2.0, 0.5));
+            let b = s.boundary_point(phi);
+            let (dx, dy) = (b[0] - s.center[0], b[1] - s.center[1]);
+            let r = dx.hypot(dy);
+            let p = [b[0] + gap * dx / r, b[1] + gap * dy / r];
+            let th = uniform(0.0, std::f64::consts::TAU);
+            let u = [th.cos(), th.sin()];
+            let h = uniform(0.0, 0.6);
+            let slow = golden_min_to(-h, h, 1e-12, |t| {
+                s.signed_distance(p[0] + t * u[0], p[1] + t * u[1]).0
+            });
+            if slow <= 1e-3 {
+                continue;
+            }
+            let fast = support_distance_m(p, u, h, &s);
+            let fast = fast.unwrap_or_else(|| panic!("case {case}: no separation found, {slow}"));
+            assert!(fast <= slow + 1e-9, "case {case}: {fast} above {slow}");
+            assert!(fast >= slow - 1e-9, "case {case}: {fast} below {slow}");
+            found += 1;
+        }
+        // (about half the segments, of random direction, cut into the shape)
+        assert!(found > 150, "{found} separated cases");
+        // a segment through the shape has no separating direction
+        let s = Shape {
+            center: [0.0, 0.0],
+            radii: [2.0, 1.0],
+            p: 4,
+            rotation_rad: 0.3,
+        };
+        assert!(support_distance_m([0.0, 0.0], [1.0, 0.0], 0.5, &s).is_none());
+    }
 }

@@ -243,6 +243,34 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
 fn sea_line(sc: &Scenario) -> String {
     let s = &sc.sim;
     let mut parts = Vec::new();
+    let c = &sc.current;
+    let mut field = Vec::new();
+    let [ue, un] = c.uniform_mps;
+    if ue != 0.0 || un != 0.0 {
+        field.push(format!("uniform ({ue}, {un}) m/s"));
+    }
+    if let Some(sh) = &c.shear {
+        field.push(format!(
+            "a shear layer of {} m width, ({}, {}) m/s on its left",
+            sh.width_m, sh.speed_mps[0], sh.speed_mps[1]
+        ));
+    }
+    if let Some(v) = &c.vortex {
+        field.push(format!(
+            "a vortex at ({}, {}) m, {} m/s peak at {} m",
+            v.center_m[0], v.center_m[1], v.peak_speed_mps, v.core_radius_m
+        ));
+    }
+    // the water the planner plans in, and what it does not know
+    let mut water = None;
+    if !field.is_empty() {
+        let f = format!("[current] {}", field.join(" + "));
+        if c.known_to_planner {
+            water = Some(format!("{f}, known to the planner"));
+        } else {
+            parts.push(f);
+        }
+    }
     let [e, n] = s.current_mps;
     if e != 0.0 || n != 0.0 {
         parts.push(format!("current ({e}, {n}) m/s"));
@@ -259,10 +287,11 @@ fn sea_line(sc: &Scenario) -> String {
     if !s.noise_is_zero() {
         parts.push(format!("sensor noise (seed {})", s.noise_seed));
     }
-    if parts.is_empty() {
-        "still water, the planner's vehicle, exact thrust and state".into()
-    } else {
-        format!("{} (the planner knows none of it)", parts.join(", "))
+    match (water, parts.is_empty()) {
+        (None, true) => "still water, the planner's vehicle, exact thrust and state".into(),
+        (Some(w), true) => w,
+        (None, false) => format!("{} (the planner knows none of it)", parts.join(", ")),
+        (Some(w), false) => format!("{w}; {} (the planner knows none of it)", parts.join(", ")),
     }
 }
 
@@ -449,6 +478,17 @@ mod tests {
             "{s}"
         );
         assert!(s.contains("[1]:           circle at (12, 7) m"), "{s}");
+        let mut known = sc.clone();
+        known.current.uniform_mps = [0.0, 0.15];
+        known.sim.current_mps = [0.1, 0.0];
+        assert!(
+            summary(&known).contains(
+                "sea:             [current] uniform (0, 0.15) m/s, known to the planner; \
+                 current (0.1, 0) m/s (the planner knows none of it)"
+            ),
+            "{}",
+            summary(&known)
+        );
         // on the line while its centre is within 1 m of (12, 12): t = 8 .. 12 s (a sample
         // every 0.25 s; the line is oblique, so a little less)
         let line = s
