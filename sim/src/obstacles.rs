@@ -285,7 +285,7 @@ fn support_distance_m(p: [f64; 2], u: [f64; 2], h: f64, s: &Shape) -> Option<f64
     }
     let mut best = (gy.atan2(gx), 0.0);
     best.1 = g(best.0);
-    if !(best.1 > 0.0) {
+    if best.1.is_nan() || best.1 <= 0.0 {
         return None;
     }
     // bracket: step away from the best point, doubling, on the side where g grows
