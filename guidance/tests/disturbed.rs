@@ -1,6 +1,6 @@
 //! Every shipped scenario in a 0.2 m/s cross current that the planner does not know, with
 //! every hydrodynamic coefficient of the simulated vehicle 20 % low: the loop arrives
-//! without a collision; open loop misses.
+//! without a collision (moving obstacles included); open loop misses.
 
 use std::path::Path;
 
@@ -110,6 +110,19 @@ fn moving_start() {
 #[test]
 fn narrow() {
     every_objective("narrow", true);
+}
+
+/// Rotated P-criterion piers, a moored hull and a breakwater.
+#[test]
+fn harbour() {
+    every_objective("harbour", false);
+}
+
+/// Two vessels moving across the line, in a current the planner knows and one it does not:
+/// every replan sees the vessels where they will be.
+#[test]
+fn crossing_traffic() {
+    every_objective("crossing_traffic", false);
 }
 
 #[test]
