@@ -5,6 +5,7 @@
 
 mod adaptive;
 mod bench;
+mod bench_kinds;
 mod campaign;
 mod cli;
 mod costates;

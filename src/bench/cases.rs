@@ -4,7 +4,7 @@
 use model::{Formulation, GuessKind, Scenario, SolverKind};
 use planner::PlanOptions;
 
-use super::obstacles;
+use super::obstacles::{self, ObstacleKind};
 use super::settings::{BenchSettings, Sweep};
 use crate::error::invalid_input;
 
@@ -15,6 +15,8 @@ pub struct Case {
     pub sweep: Sweep,
     /// The scenario planned (the base one, or a generated one).
     pub scenario: Scenario,
+    /// The kind of the generated obstacles (obstacle sweep only).
+    pub obstacle_kind: Option<ObstacleKind>,
     /// Total LG points N.
     pub nodes: usize,
     /// Objective name.
@@ -78,6 +80,17 @@ fn check(s: &BenchSettings) -> anyhow::Result<()> {
     if let Some(n) = duplicate(&s.obstacle_counts) {
         return Err(invalid_input(format!("--obstacles: {n} is listed twice")));
     }
+    if !s.obstacle_counts.is_empty() && s.obstacle_kinds.is_empty() {
+        return Err(invalid_input(format!(
+            "--obstacle-kinds: give at least one kind ({})",
+            ObstacleKind::NAMES
+        )));
+    }
+    if let Some(k) = duplicate(&s.obstacle_kinds) {
+        return Err(invalid_input(format!(
+            "--obstacle-kinds: {k} is listed twice"
+        )));
+    }
     if let Some(g) = duplicate(&s.guesses) {
         return Err(invalid_input(format!(
             "--guesses: {} is listed twice",
@@ -137,28 +150,35 @@ fn objectives(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<String>>
     Ok(s.objectives.clone())
 }
 
+/// A scenario of the run: its sweep, the scenario, its node count and, in the obstacle
+/// sweep, the kind of its obstacles.
+type SweepPoint = (Sweep, Scenario, usize, Option<ObstacleKind>);
+
 /// The scenarios of the run with their sweep and node count: the base scenario per node
-/// count, then one generated scenario per obstacle count.
-fn scenarios(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<(Sweep, Scenario, usize)>> {
+/// count, then per obstacle kind (in the order given) one generated scenario per obstacle
+/// count.
+fn scenarios(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<SweepPoint>> {
     let layout = obstacles::Layout::square_60m();
-    let mut out: Vec<(Sweep, Scenario, usize)> = s
+    let mut out: Vec<SweepPoint> = s
         .nodes
         .iter()
-        .map(|&n| (Sweep::Nodes, base.clone(), n))
+        .map(|&n| (Sweep::Nodes, base.clone(), n, None))
         .collect();
-    for &count in &s.obstacle_counts {
-        let obs = obstacles::generate(&layout, count, s.seed).map_err(|e| {
-            invalid_input(format!(
-                "--obstacles {count}: {e} (60 m x 60 m area, seed {})",
-                s.seed
-            ))
-        })?;
-        let sc = obstacles::scenario(base, &layout, obs, s.seed).map_err(|e| {
-            invalid_input(format!(
-                "--obstacles {count}: the generated scenario is invalid: {e}"
-            ))
-        })?;
-        out.push((Sweep::Obstacles, sc, s.obstacle_nodes));
+    for &kind in &s.obstacle_kinds {
+        for &count in &s.obstacle_counts {
+            // the ellipse field's messages are those of the sweep before it had kinds
+            let option = match kind {
+                ObstacleKind::Ellipse => format!("--obstacles {count}"),
+                _ => format!("--obstacles {count} --obstacle-kinds {kind}"),
+            };
+            let obs = obstacles::field(&layout, kind, count, s.seed).map_err(|e| {
+                invalid_input(format!("{option}: {e} (60 m x 60 m area, seed {})", s.seed))
+            })?;
+            let sc = obstacles::scenario_of(base, &layout, kind, obs, s.seed).map_err(|e| {
+                invalid_input(format!("{option}: the generated scenario is invalid: {e}"))
+            })?;
+            out.push((Sweep::Obstacles, sc, s.obstacle_nodes, Some(kind)));
+        }
     }
     Ok(out)
 }
@@ -183,7 +203,7 @@ fn options(
 }
 
 /// The configurations of a run, in run order: the node sweep (N × objective × guess), then
-/// the obstacle sweep (count × objective × guess), all with one solver (`s.solver`, else
+/// the obstacle sweep (kind × count × objective × guess), all with one solver (`s.solver`, else
 /// the base scenario's). Every argument is checked and every scenario generated here,
 /// before anything is planned.
 ///
@@ -191,7 +211,7 @@ fn options(
 /// Invalid input naming the option: an empty run, a repeated list entry, a node count out
 /// of 2..=400, a segment count that does not divide a node count, an objective the base
 /// scenario does not have, zero repeats or iterations, an obstacle count that does not fit
-/// the area.
+/// the area, no or a repeated obstacle kind.
 pub fn cases(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<Case>> {
     check(s)?;
     let objectives = objectives(base, s)?;
@@ -201,12 +221,13 @@ pub fn cases(base: &Scenario, s: &BenchSettings) -> anyhow::Result<Vec<Case>> {
         base.planner.max_iter = m;
     }
     let mut out = Vec::new();
-    for (sweep, sc, nodes) in scenarios(&base, s)? {
+    for (sweep, sc, nodes, obstacle_kind) in scenarios(&base, s)? {
         for objective in &objectives {
             for &guess in &s.guesses {
                 out.push(Case {
                     sweep,
                     scenario: sc.clone(),
+                    obstacle_kind,
                     nodes,
                     objective: objective.clone(),
                     guess,
@@ -265,6 +286,63 @@ mod tests {
     }
 
     #[test]
+    fn the_obstacle_sweep_runs_every_kind_at_every_count() {
+        let settings = BenchSettings {
+            nodes: Vec::new(),
+            obstacle_counts: vec![4, 8],
+            obstacle_kinds: vec![
+                ObstacleKind::Ellipse,
+                ObstacleKind::P(4),
+                ObstacleKind::Moving,
+            ],
+            objectives: vec!["min-time".into()],
+            guesses: vec![GuessKind::Spline],
+            ..Default::default()
+        };
+        let cs = cases(&Scenario::paper(), &settings).expect("cases");
+        let names: Vec<&str> = cs.iter().map(|c| c.scenario.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "random4-seed1",
+                "random8-seed1",
+                "random4-p4-seed1",
+                "random8-p4-seed1",
+                "random4-moving-seed1",
+                "random8-moving-seed1"
+            ]
+        );
+        let kinds: Vec<Option<ObstacleKind>> = cs.iter().map(|c| c.obstacle_kind).collect();
+        assert_eq!(
+            kinds,
+            [
+                Some(ObstacleKind::Ellipse),
+                Some(ObstacleKind::Ellipse),
+                Some(ObstacleKind::P(4)),
+                Some(ObstacleKind::P(4)),
+                Some(ObstacleKind::Moving),
+                Some(ObstacleKind::Moving)
+            ]
+        );
+        assert!(cs[2].scenario.obstacles.iter().all(|o| o.p == 4));
+        assert_eq!(
+            cs[5]
+                .scenario
+                .obstacles
+                .iter()
+                .filter(|o| o.is_moving())
+                .count(),
+            4
+        );
+        // the default: the ellipse field only, as before the kinds; the node sweep has none
+        let cs = cases(&Scenario::paper(), &BenchSettings::default()).expect("cases");
+        assert!(cs.iter().all(|c| match c.sweep {
+            Sweep::Nodes => c.obstacle_kind.is_none(),
+            Sweep::Obstacles => c.obstacle_kind == Some(ObstacleKind::Ellipse),
+        }));
+    }
+
+    #[test]
     fn bad_settings_name_their_option() {
         let sc = Scenario::paper();
         let bad = |s: BenchSettings, option: &str| {
@@ -303,6 +381,28 @@ mod tests {
             "--obstacles 1000",
         );
         bad(BenchSettings { repeats: 0, ..d() }, "--repeats");
+        bad(
+            BenchSettings {
+                obstacle_kinds: vec![ObstacleKind::P(4), ObstacleKind::P(4)],
+                ..d()
+            },
+            "--obstacle-kinds: p4 is listed twice",
+        );
+        bad(
+            BenchSettings {
+                obstacle_kinds: Vec::new(),
+                ..d()
+            },
+            "--obstacle-kinds: give at least one kind",
+        );
+        bad(
+            BenchSettings {
+                obstacle_counts: vec![1000],
+                obstacle_kinds: vec![ObstacleKind::Moving],
+                ..d()
+            },
+            "--obstacles 1000 --obstacle-kinds moving",
+        );
         bad(
             BenchSettings {
                 nodes: Vec::new(),

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use model::Scenario;
 
 use super::machine;
+use super::obstacles::ObstacleKind;
 use super::running::Measured;
 use super::settings::{BenchSettings, Sweep};
 use super::stats::{Growth, Row};
@@ -315,37 +316,70 @@ fn growth_table(rows: &[&Row], sweep: Sweep) -> String {
     s
 }
 
-/// The markdown tables of `rows` (one per sweep present, each with its growth table),
-/// without the header.
+/// The kinds of the obstacle sweep's rows, in order of first appearance.
+fn obstacle_kinds(rows: &[&Row]) -> Vec<ObstacleKind> {
+    let mut kinds: Vec<ObstacleKind> = Vec::new();
+    for k in rows.iter().filter_map(|r| r.case.obstacle_kind) {
+        if !kinds.contains(&k) {
+            kinds.push(k);
+        }
+    }
+    kinds
+}
+
+/// One sweep table with its growth table.
+fn sweep_table(s: &mut String, part: &[&Row], sweep: Sweep) {
+    s.push_str(&table_head());
+    for r in part {
+        s.push_str(&table_row(r));
+    }
+    s.push('\n');
+    s.push_str(&growth_table(part, sweep));
+}
+
+/// The markdown tables of `rows` (the node sweep's, then one obstacle-sweep table per
+/// obstacle kind, each with its growth table), without the header.
 pub fn tables(rows: &[Row], settings: &BenchSettings) -> String {
     let mut s = String::new();
-    for sweep in [Sweep::Nodes, Sweep::Obstacles] {
-        let part: Vec<&Row> = rows.iter().filter(|r| r.case.sweep == sweep).collect();
-        let Some(first) = part.first() else { continue };
-        match sweep {
-            Sweep::Nodes => {
-                let _ = writeln!(
-                    s,
-                    "## Node sweep: scenario `{}` ({} obstacles)\n",
-                    first.case.scenario.name,
-                    first.case.scenario.obstacles.len()
-                );
-            }
-            Sweep::Obstacles => {
-                let _ = writeln!(
-                    s,
-                    "## Obstacle sweep: random circles and ellipses in 60 m × 60 m, seed {}, \
-                     N = {}\n",
-                    settings.seed, first.case.nodes
-                );
-            }
-        }
-        s.push_str(&table_head());
-        for r in &part {
-            s.push_str(&table_row(r));
-        }
-        s.push('\n');
-        s.push_str(&growth_table(&part, sweep));
+    let part: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.case.sweep == Sweep::Nodes)
+        .collect();
+    if let Some(first) = part.first() {
+        let _ = writeln!(
+            s,
+            "## Node sweep: scenario `{}` ({} obstacles)\n",
+            first.case.scenario.name,
+            first.case.scenario.obstacles.len()
+        );
+        sweep_table(&mut s, &part, Sweep::Nodes);
+    }
+    let part: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.case.sweep == Sweep::Obstacles)
+        .collect();
+    for kind in obstacle_kinds(&part) {
+        let of_kind: Vec<&Row> = part
+            .iter()
+            .copied()
+            .filter(|r| r.case.obstacle_kind == Some(kind))
+            .collect();
+        let Some(first) = of_kind.first() else {
+            continue;
+        };
+        // the ellipse field keeps the heading the sweep had before it had kinds
+        let title = match kind {
+            ObstacleKind::Ellipse => "## Obstacle sweep".to_string(),
+            _ => format!("## Obstacle sweep, kind `{kind}`"),
+        };
+        let _ = writeln!(
+            s,
+            "{title}: {} in 60 m × 60 m, seed {}, N = {}\n",
+            kind.describe(),
+            settings.seed,
+            first.case.nodes
+        );
+        sweep_table(&mut s, &of_kind, Sweep::Obstacles);
     }
     s
 }
@@ -472,6 +506,76 @@ mod tests {
             outcomes: vec![super::super::Outcome::Error("boom".into())],
         };
         assert_eq!(table_row(&none).matches('|').count(), TABLE.len() + 1);
+    }
+
+    #[test]
+    fn the_obstacle_sweep_has_one_table_per_kind() {
+        use super::super::obstacles::ObstacleKind;
+        let settings = BenchSettings {
+            nodes: vec![10],
+            obstacle_counts: vec![4, 8],
+            obstacle_kinds: vec![
+                ObstacleKind::Ellipse,
+                ObstacleKind::P(4),
+                ObstacleKind::Moving,
+            ],
+            obstacle_nodes: 10,
+            objectives: vec!["min-time".into()],
+            guesses: vec![GuessKind::Spline],
+            ..Default::default()
+        };
+        let cs = super::super::cases(&Scenario::paper(), &settings).expect("cases");
+        let rows: Vec<Row> = cs
+            .iter()
+            .map(|c| Row {
+                case: c.clone(),
+                outcomes: vec![measured(
+                    "converged",
+                    true,
+                    1e-3 * c.scenario.obstacles.len() as f64,
+                )],
+            })
+            .collect();
+        let md = tables(&rows, &settings);
+        let headings: Vec<&str> = md.lines().filter(|l| l.starts_with("## ")).collect();
+        assert_eq!(
+            headings,
+            [
+                "## Node sweep: scenario `paper` (4 obstacles)",
+                "## Obstacle sweep: random circles and ellipses in 60 m × 60 m, seed 1, N = 10",
+                "## Obstacle sweep, kind `p4`: random rotated P-criterion shapes (p = 4) in \
+                 60 m × 60 m, seed 1, N = 10",
+                "## Obstacle sweep, kind `moving`: random circles and ellipses, every other one \
+                 moving (4-8 m in 30-60 s, then standing) in 60 m × 60 m, seed 1, N = 10",
+            ]
+        );
+        // each kind its table (one head each: 4) and its growth fit over 4 and 8 obstacles
+        assert_eq!(
+            md.matches("| obstacles | N | segments |").count(),
+            4,
+            "{md}"
+        );
+        assert_eq!(md.matches("Growth with obstacles").count(), 3, "{md}");
+        assert_eq!(
+            md.matches("| min-time | spline | 4 … 8 (2) |").count(),
+            3,
+            "{md}"
+        );
+        // the rows of a kind are under its heading
+        let p4 = md.find("kind `p4`").expect("p4");
+        let moving = md.find("kind `moving`").expect("moving");
+        let rows_of = |from: usize, to: usize| {
+            md[from..to]
+                .lines()
+                .filter(|l| l.starts_with("| 4 | 10 |") || l.starts_with("| 8 | 10 |"))
+                .count()
+        };
+        assert_eq!(
+            rows_of(md.find("## Obstacle sweep:").expect("ellipse"), p4),
+            2
+        );
+        assert_eq!(rows_of(p4, moving), 2);
+        assert_eq!(rows_of(moving, md.len()), 2);
     }
 
     #[test]

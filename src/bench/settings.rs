@@ -2,6 +2,8 @@
 
 use model::{Formulation, GuessKind, SolverKind};
 
+use super::obstacles::ObstacleKind;
+
 /// Which sweep a configuration belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sweep {
@@ -28,6 +30,9 @@ pub struct BenchSettings {
     pub nodes: Vec<usize>,
     /// Obstacle counts of the obstacle sweep.
     pub obstacle_counts: Vec<usize>,
+    /// Obstacle kinds of the obstacle sweep: every count is run with each (default: the
+    /// ellipse field only).
+    pub obstacle_kinds: Vec<ObstacleKind>,
     /// Node count N of the obstacle sweep (2..=400).
     pub obstacle_nodes: usize,
     /// Seed of the obstacle generator.
@@ -65,12 +70,13 @@ impl BenchSettings {
 
 impl Default for BenchSettings {
     /// The full default sweep: N = 10, 20, 30, 50, 80, 120, 200; 4, 8, 16, 32, 64 obstacles
-    /// at N = 30, seed 1; both guesses, every objective, the paper formulation, automatic
+    /// of the ellipse kind at N = 30, seed 1; both guesses, every objective, the paper formulation, automatic
     /// segments, 5 repeats, the scenario's solver and iteration limit.
     fn default() -> Self {
         Self {
             nodes: Self::DEFAULT_NODES.to_vec(),
             obstacle_counts: Self::DEFAULT_OBSTACLES.to_vec(),
+            obstacle_kinds: vec![ObstacleKind::Ellipse],
             obstacle_nodes: Self::DEFAULT_OBSTACLE_NODES,
             seed: 1,
             guesses: vec![GuessKind::Linear, GuessKind::Spline],

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Context as _;
+use auv::bench::obstacles::ObstacleKind;
 use auv::bench::{self, BenchSettings, Header, machine};
 use auv::error::invalid_input;
 use auv::{output, table};
@@ -52,6 +53,7 @@ pub enum SweepArg {
         Examples:\n    cargo run --release -- bench --quick\n    \
         auv bench --nodes 10,20,50 --obstacles 8,16 --objectives joint --repeats 3\n    \
         auv bench --sweeps nodes --nodes 50 --objectives min-time --guesses spline\n    \
+        auv bench --sweeps obstacles --obstacles 4,8,16 --obstacle-kinds ellipse,p4,moving\n    \
         auv bench scenarios/cluttered.toml --formulation safe --out /tmp/bench"
 )]
 pub struct Args {
@@ -89,6 +91,20 @@ pub struct Args {
         value_parser = clap::value_parser!(u16).range(0..=200)
     )]
     pub obstacles: Option<Vec<u16>>,
+
+    /// Obstacle kinds of the obstacle sweep, comma-separated; every count is run with each:
+    /// `ellipse` (circles and axis-aligned ellipses), `p<p>` for an even p in 2..=12 (the
+    /// same field as rotated P-criterion shapes |X|^p + |Y|^p <= 1, shrunk to stay in the
+    /// ellipses' bounding circles), `moving` (the ellipse field with every other obstacle
+    /// moving 4-8 m in 30-60 s, then standing).
+    #[arg(
+        long,
+        value_name = "KIND,...",
+        value_delimiter = ',',
+        default_value = "ellipse",
+        value_parser = parse_obstacle_kind
+    )]
+    pub obstacle_kinds: Vec<ObstacleKind>,
 
     /// LG points N of the obstacle sweep, 2..=400.
     #[arg(
@@ -159,6 +175,11 @@ pub struct Args {
     pub out: PathBuf,
 }
 
+/// One `--obstacle-kinds` entry.
+fn parse_obstacle_kind(s: &str) -> Result<ObstacleKind, String> {
+    ObstacleKind::parse(s)
+}
+
 /// `auv bench --help`'s text, with the column list of `bench.csv`.
 fn long_about() -> String {
     // bench.csv's line, then its column list (wrapped after a comma, the next lines aligned
@@ -172,7 +193,9 @@ fn long_about() -> String {
         start (3, 3) m and goal (57, 57) m, and --obstacles random non-overlapping circles \
         and axis-aligned ellipses generated from --seed (the same seed always gives the same \
         obstacles; the field of n obstacles is the first n of a larger one), at \
-        --obstacle-nodes LG points. --sweeps picks one or both. Each point of a sweep is planned for every objective \
+        --obstacle-nodes LG points; --obstacle-kinds runs each count also (or instead) as \
+        rotated P-criterion shapes (p4, ...) or with every other obstacle moving (moving), \
+        scenarios named random<count>-<kind>-seed<seed>, one table per kind. --sweeps picks one or both. Each point of a sweep is planned for every objective \
         and guess, --repeats times, as `auv plan` would plan it.\n\n\
         For every configuration: the median, min and max wall time of the plans; from the \
         run of median time the SQP iterations, QP solves, Clarabel interior-point \
@@ -213,6 +236,7 @@ impl Args {
             } else {
                 Vec::new()
             },
+            obstacle_kinds: self.obstacle_kinds.clone(),
             obstacle_nodes: usize::from(self.obstacle_nodes),
             seed: self.seed,
             guesses: self.guesses.iter().map(|&g| g.into()).collect(),
