@@ -14,6 +14,7 @@
 //! ├ time slider, play/pause, speed ──────────────────────────────────────┤
 //! ```
 
+mod layout;
 mod plots;
 
 use std::sync::Arc;
@@ -37,7 +38,7 @@ pub fn run(mut state: ViewerState) -> anyhow::Result<()> {
         viewport: egui::ViewportBuilder::default()
             .with_title(title.clone())
             .with_inner_size([1400.0, 900.0])
-            .with_min_inner_size([900.0, 600.0]),
+            .with_min_inner_size(layout::MIN_WINDOW_PX),
         ..Default::default()
     };
     eframe::run_native(
@@ -86,15 +87,18 @@ impl eframe::App for ViewerApp {
         }
         egui::Panel::top("status").show(ui, |ui| status_bar(ui, s));
         egui::Panel::bottom("timeline").show(ui, |ui| timeline(ui, s));
+        // the window's width, before the panels take their parts of it
+        let plot_widths = layout::plot_panel_widths(ui.max_rect().width());
         egui::Panel::left("controls")
             .resizable(true)
-            .default_size(300.0)
+            .default_size(layout::CONTROLS_WIDTH_PX)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| controls(ui, s));
             });
         egui::Panel::right("plots")
             .resizable(true)
-            .default_size(520.0)
+            .size_range(plot_widths.min_px..=plot_widths.max_px)
+            .default_size(plot_widths.default_px)
             .show(ui, |ui| plots::time_plots(ui, s));
         egui::CentralPanel::default().show(ui, |ui| plots::plane(ui, s));
     }

@@ -146,6 +146,9 @@ pub fn plane(ui: &mut egui::Ui, s: &ViewerState) {
 /// Thrust with its bounds, velocities and clearance against time, each with a cursor at
 /// the slider time; the three share the time axis.
 pub fn time_plots(ui: &mut egui::Ui, s: &ViewerState) {
+    // claim the panel's whole width: egui remembers a resizable panel's width as the width
+    // its contents used, so a short label ("no plan yet") would shrink it for good
+    ui.set_min_width(ui.available_width());
     let Some(case) = s.current() else {
         ui.label("no plan yet");
         return;
