@@ -220,6 +220,12 @@ impl Shape {
             }
             .signed_distance(u, v)
         } else {
+            // outside: the support-function separation of the point (a segment of length
+            // 0), its closest point along the best direction; inside (or too close for that
+            // search): the quadrant search
+            if let Some((d, n)) = self.separation_m([x, y], [1.0, 0.0], 0.0) {
+                return (d, [x - d * n[0], y - d * n[1]]);
+            }
             self.superellipse_distance(u, v)
         };
         (d, self.to_world(qu, qv))
@@ -274,6 +280,132 @@ impl Shape {
         let inside = (u / self.radii[0]).powi(p) + (v / self.radii[1]).powi(p) < 1.0;
         let d = best.max(0.0).sqrt();
         (if inside { -d } else { d }, q)
+    }
+
+    /// The distance between the segment `p + t·u` (|t| ≤ h, `u` a unit vector) and this shape
+    /// when the segment stays clear of it, and the unit direction n that separates them best
+    /// (from the shape towards the segment); `None` when no separating direction is found (the
+    /// segment touches or enters the shape, or is too close for the search to start).
+    ///
+    /// For a direction n, `g(n) = min_{x ∈ segment} n·x − max_{y ∈ shape} n·y` separates the
+    /// two along n: every g(n) is a lower bound of their distance, and the largest is the
+    /// distance (convex sets; the dual of the closest-pair problem). Both terms have closed
+    /// forms: the segment's is `n·p − h |n·u|`, the shape's its support function
+    /// `n·c + ‖(a m_u, b m_v)‖_q` (m = R(−θ) n, q = p/(p − 1) the dual exponent of the
+    /// P-criterion's norm). g is −h_K(n) for the convex K = shape − segment, so every set
+    /// {n : g(n) ≥ t}, t > 0, is an arc of the circle: g is unimodal where it is positive, and
+    /// a search that keeps its best point (with g > 0) and compares every new point against it
+    /// cannot lose the maximum. The search starts at the shape's outward normal through the
+    /// segment point of smallest gauge, brackets by doubling steps, and narrows the bracket by
+    /// golden-section steps to 1e-12 rad. A few hundred closed-form evaluations instead of
+    /// tens of thousands of point-to-shape searches; whatever the search returns is a lower
+    /// bound of the distance (so the certifier's bounds stay valid), and at its end the
+    /// maximum to rounding.
+    pub fn separation_m(&self, p: [f64; 2], u: [f64; 2], h: f64) -> Option<(f64, [f64; 2])> {
+        let s = self;
+        let [a, b] = s.radii;
+        let pe = f64::from(s.p);
+        let q = pe / (pe - 1.0);
+        let (sn, cs) = s.rotation_rad.sin_cos();
+        let (dx, dy) = (p[0] - s.center[0], p[1] - s.center[1]);
+        let g = |th: f64| {
+            let (ny, nx) = th.sin_cos();
+            let seg = dx * nx + dy * ny - h * (u[0] * nx + u[1] * ny).abs();
+            let (mu, mv) = (
+                (a * (cs * nx + sn * ny)).abs(),
+                (b * (-sn * nx + cs * ny)).abs(),
+            );
+            let m = mu.max(mv);
+            let support = if m > 0.0 {
+                m * ((mu / m).powf(q) + (mv / m).powf(q)).powf(1.0 / q)
+            } else {
+                0.0
+            };
+            seg - support
+        };
+        // the start: the outward normal of the gauge's level set through the segment point
+        // of smallest gauge (the gauge is convex along the segment)
+        let gauge_at = |t: f64| {
+            let l = s.to_local(p[0] + t * u[0], p[1] + t * u[1]);
+            let (x, y) = ((l[0] / a).abs(), (l[1] / b).abs());
+            let m = x.max(y);
+            if m > 0.0 {
+                m * ((x / m).powi(s.p as i32) + (y / m).powi(s.p as i32)).powf(1.0 / pe)
+            } else {
+                0.0
+            }
+        };
+        let t0 = if h > 0.0 {
+            let r = golden_section(-h, h, GoldenStop::Steps(40), true, gauge_at);
+            let (t, v) = r.best();
+            [(-h, gauge_at(-h)), (h, gauge_at(h))]
+                .into_iter()
+                .fold((t, v), |best, c| if c.1 < best.1 { c } else { best })
+                .0
+        } else {
+            0.0
+        };
+        let l = s.to_local(p[0] + t0 * u[0], p[1] + t0 * u[1]);
+        let k = s.p as i32 - 1;
+        let (gu, gv) = ((l[0] / a).powi(k) / a, (l[1] / b).powi(k) / b);
+        let (gx, gy) = (cs * gu - sn * gv, sn * gu + cs * gv);
+        if !(gx.is_finite() && gy.is_finite()) || (gx == 0.0 && gy == 0.0) {
+            return None;
+        }
+        let mut best = (gy.atan2(gx), 0.0);
+        best.1 = g(best.0);
+        if best.1.is_nan() || best.1 <= 0.0 {
+            return None;
+        }
+        // bracket: step away from the best point, doubling, on the side where g grows
+        let mut step = 1e-3;
+        let (lo_v, hi_v) = (g(best.0 - step), g(best.0 + step));
+        let (mut lo, mut hi);
+        if lo_v <= best.1 && hi_v <= best.1 {
+            (lo, hi) = (best.0 - step, best.0 + step);
+        } else {
+            let dir = if hi_v > lo_v { 1.0 } else { -1.0 };
+            let mut prev = best.0 - dir * step;
+            loop {
+                let x = best.0 + dir * step;
+                let v = g(x);
+                if v > best.1 && step < std::f64::consts::PI {
+                    prev = best.0;
+                    best = (x, v);
+                    step *= 2.0;
+                } else {
+                    (lo, hi) = if dir > 0.0 { (prev, x) } else { (x, prev) };
+                    break;
+                }
+            }
+        }
+        // narrow by golden-section steps into the larger side of the best point
+        const SHRINK: f64 = 0.381_966_011_250_105_1;
+        for _ in 0..200 {
+            if hi - lo <= 1e-12 {
+                break;
+            }
+            let x = if hi - best.0 > best.0 - lo {
+                best.0 + SHRINK * (hi - best.0)
+            } else {
+                best.0 - SHRINK * (best.0 - lo)
+            };
+            let v = g(x);
+            if v > best.1 {
+                if x > best.0 {
+                    lo = best.0;
+                } else {
+                    hi = best.0;
+                }
+                best = (x, v);
+            } else if x > best.0 {
+                hi = x;
+            } else {
+                lo = x;
+            }
+        }
+        let (ny, nx) = best.0.sin_cos();
+        Some((best.1, [nx, ny]))
     }
 
     /// A shape with the same centre, exponent and rotation that contains every point within
