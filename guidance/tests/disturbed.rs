@@ -14,6 +14,14 @@ use guidance::PlannerReplanner;
 const ARRIVE_M: f64 = 0.1;
 const ARRIVE_RAD: f64 = 0.05;
 
+/// The smallest hull clearance of a run, m.
+fn min_clearance_m(m: &tracker::TrackMetrics) -> f64 {
+    m.min_clearance_m
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+}
+
 fn shipped(name: &str) -> Scenario {
     let path = format!("{}/../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     Scenario::from_file(Path::new(&path)).expect("a shipped scenario")
@@ -32,11 +40,7 @@ fn arrives(sc: &Scenario, objective: &str) {
     let run = guided(&sea, &plan, &mut PlannerReplanner::new(&sea, objective));
     let m = &run.track.metrics;
     let end = m.terminal();
-    let clearance = m
-        .min_clearance_m
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
+    let clearance = min_clearance_m(m);
     println!(
         "{what}: open loop misses by {:.2} m; loop {:.4} m {:.4} rad at the end ({:.3} m at \
          tf), {} collisions, clearance {clearance:.3} m, {} replans, {} failed",
@@ -128,11 +132,7 @@ fn crossing_traffic_keeps_clear_of_the_moving_vessels() {
     let sea = disturbed(&sc);
     let run = guided(&sea, &plan, &mut PlannerReplanner::new(&sea, "min-time"));
     let m = &run.track.metrics;
-    let clearance = m
-        .min_clearance_m
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
+    let clearance = min_clearance_m(m);
     println!(
         "crossing_traffic min-time: {} collisions, clearance {clearance:.3} m, {} replans, \
          {} failed, {:.3} m off at the end",

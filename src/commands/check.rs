@@ -102,34 +102,14 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
             b.y[1]
         ),
     )?;
-    let count = |f: &dyn Fn(&model::Obstacle) -> bool| sc.obstacles.iter().filter(|e| f(e)).count();
-    let n_circles = count(&|e| e.is_circle());
-    let n_super = count(&|e| e.p > 2);
-    let mut kinds = format!(
-        "{} circles, {} ellipses",
-        n_circles,
-        sc.obstacles.len() - n_circles - n_super
-    );
-    for (n, what) in [
-        (n_super, "P-criterion p > 2"),
-        (
-            count(&|e| e.rotation_deg != 0.0 && !e.is_circle()),
-            "rotated",
-        ),
-        (count(&|e| e.is_moving()), "moving"),
-    ] {
-        if n > 0 {
-            kinds.push_str(&format!(", {n} {what}"));
-        }
-    }
     row(
         out,
         "obstacles",
-        format_args!("{} ({kinds})", sc.obstacles.len()),
+        format_args!("{} ({})", sc.obstacles.len(), obstacle_kinds(sc)),
     )?;
     // every obstacle that is more than a still, axis-aligned ellipse, one line each
     for (k, e) in sc.obstacles.iter().enumerate() {
-        if e.p > 2 || e.is_moving() || (e.rotation_deg != 0.0 && !e.is_circle()) {
+        if !is_plain(e) {
             row(out, &format!("  [{k}]"), e.describe())?;
         }
     }
@@ -237,6 +217,37 @@ pub fn write_summary(out: &mut impl Write, file: &Path, sc: &Scenario) -> io::Re
     row(out, "sea", sea_line(sc))?;
     row(out, "replanning", replanning_line(sc))?;
     Ok(())
+}
+
+/// True for an obstacle that is a still, axis-aligned ellipse (or a circle).
+fn is_plain(e: &model::Obstacle) -> bool {
+    e.p == 2 && !e.is_moving() && (e.rotation_deg == 0.0 || e.is_circle())
+}
+
+/// The obstacles by kind: circles and ellipses, then the P-criterion, rotated and moving
+/// ones when there are any.
+fn obstacle_kinds(sc: &Scenario) -> String {
+    let count = |f: &dyn Fn(&model::Obstacle) -> bool| sc.obstacles.iter().filter(|e| f(e)).count();
+    let n_circles = count(&|e| e.is_circle());
+    let n_super = count(&|e| e.p > 2);
+    let mut kinds = format!(
+        "{} circles, {} ellipses",
+        n_circles,
+        sc.obstacles.len() - n_circles - n_super
+    );
+    for (n, what) in [
+        (n_super, "P-criterion p > 2"),
+        (
+            count(&|e| e.rotation_deg != 0.0 && !e.is_circle()),
+            "rotated",
+        ),
+        (count(&|e| e.is_moving()), "moving"),
+    ] {
+        if n > 0 {
+            kinds.push_str(&format!(", {n} {what}"));
+        }
+    }
+    kinds
 }
 
 /// What the simulation adds to the planner's world: current, model mismatch, noise.

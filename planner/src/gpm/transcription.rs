@@ -1160,6 +1160,36 @@ mod tests {
             .collect()
     }
 
+    /// Path points of the derivative test: in the first segment (its start is the fixed
+    /// X_start) and, with several segments, in the last (its start is a variable); and on
+    /// the moving obstacles, whose rows couple the support points with tf.
+    fn test_path_points(problem: &OcpProblem<AuvDynamics>, segs: usize) -> Vec<PathPoint> {
+        let mut points = vec![PathPoint {
+            segment: 0,
+            tau: 0.3,
+            obstacle: problem.obstacles[0].clone(),
+        }];
+        if segs > 1 {
+            points.push(PathPoint {
+                segment: segs - 1,
+                tau: -0.7,
+                obstacle: problem.obstacles[1].clone(),
+            });
+        }
+        // moving obstacles at path points: their rows couple the support points with tf
+        points.push(PathPoint {
+            segment: 0,
+            tau: -0.2,
+            obstacle: problem.obstacles[3].clone(),
+        });
+        points.push(PathPoint {
+            segment: segs - 1,
+            tau: 0.6,
+            obstacle: problem.obstacles[4].clone(),
+        });
+        points
+    }
+
     /// Gradient, Jacobian and Lagrangian Hessian against central differences, single- and
     /// multi-interval, free and fixed tf.
     #[test]
@@ -1177,31 +1207,7 @@ mod tests {
         ] {
             let segs = mesh.len();
             let problem = auv_problem(ft, 2.7e-3);
-            // path points in the first segment (its start is the fixed X_start) and, with
-            // several segments, in the last (its start is a variable)
-            let mut points = vec![PathPoint {
-                segment: 0,
-                tau: 0.3,
-                obstacle: problem.obstacles[0].clone(),
-            }];
-            if segs > 1 {
-                points.push(PathPoint {
-                    segment: segs - 1,
-                    tau: -0.7,
-                    obstacle: problem.obstacles[1].clone(),
-                });
-            }
-            // moving obstacles at path points: their rows couple the support points with tf
-            points.push(PathPoint {
-                segment: 0,
-                tau: -0.2,
-                obstacle: problem.obstacles[3].clone(),
-            });
-            points.push(PathPoint {
-                segment: segs - 1,
-                tau: 0.6,
-                obstacle: problem.obstacles[4].clone(),
-            });
+            let points = test_path_points(&problem, segs);
             let n_points = points.len();
             let t = GpmTranscription::new(problem, Mesh::new(mesh).unwrap(), 60.0, 200.0)
                 .unwrap()
