@@ -169,6 +169,19 @@ fn first_contact_agrees_with_parry_time_of_impact() {
     assert!(n_hits > 30, "too few contact cases: {n_hits}");
 }
 
+/// `n` poses 1 s apart on a random walk of 0.5 m steps, turning by up to 0.3 rad a step.
+fn random_walk(rng: &mut Rng, n: usize) -> Vec<(f64, [f64; 3])> {
+    let mut poses = Vec::new();
+    let (mut x, mut y, mut psi) = (0.0, 0.0, rng.uniform(-3.0, 3.0));
+    for k in 0..n {
+        poses.push((k as f64, [x, y, psi]));
+        psi += rng.uniform(-0.3, 0.3);
+        x += 0.5 * psi.cos();
+        y += 0.5 * psi.sin();
+    }
+    poses
+}
+
 /// Clearance over a random multi-sample path matches brute-force dense sampling.
 #[test]
 fn clearance_matches_dense_sampling_of_the_path() {
@@ -176,14 +189,7 @@ fn clearance_matches_dense_sampling_of_the_path() {
     let h = hull();
     for case in 0..15 {
         let n = 20;
-        let mut poses = Vec::new();
-        let (mut x, mut y, mut psi) = (0.0, 0.0, rng.uniform(-3.0, 3.0));
-        for k in 0..n {
-            poses.push((k as f64, [x, y, psi]));
-            psi += rng.uniform(-0.3, 0.3);
-            x += 0.5 * psi.cos();
-            y += 0.5 * psi.sin();
-        }
+        let poses = random_walk(&mut rng, n);
         let tr = traj(&poses);
         let obstacles: Vec<Obstacle> = (0..5)
             .map(|_| {
@@ -391,14 +397,7 @@ fn rotated_and_moving_superellipses_match_dense_sampling_of_the_path() {
     let h = hull();
     for case in 0..4 {
         let n = 20;
-        let mut poses = Vec::new();
-        let (mut x, mut y, mut psi) = (0.0, 0.0, rng.uniform(-3.0, 3.0));
-        for k in 0..n {
-            poses.push((k as f64, [x, y, psi]));
-            psi += rng.uniform(-0.3, 0.3);
-            x += 0.5 * psi.cos();
-            y += 0.5 * psi.sin();
-        }
+        let poses = random_walk(&mut rng, n);
         let tr = traj(&poses);
         let mut obstacles = Vec::new();
         for j in 0..4 {

@@ -66,3 +66,18 @@ pub fn rk4_reference(
     }
     x
 }
+
+/// The smallest `d(b)` over the boundary points b of `shape`: the nearest of `m` points (polar
+/// angles of the scaled frame), then `m` more across the two grid intervals beside it. For
+/// a distance to the boundary, never below the true distance.
+pub fn dense_boundary_min(shape: &model::Shape, m: usize, d: impl Fn([f64; 2]) -> f64) -> f64 {
+    let at = |th: f64| d(shape.boundary_point(th));
+    let step = std::f64::consts::TAU / m as f64;
+    let k_best = (0..m)
+        .min_by(|&i, &j| at(step * i as f64).total_cmp(&at(step * j as f64)))
+        .unwrap_or(0);
+    let lo = step * (k_best as f64 - 1.0);
+    (0..=m)
+        .map(|i| at(lo + 2.0 * step * i as f64 / m as f64))
+        .fold(f64::INFINITY, f64::min)
+}

@@ -115,15 +115,7 @@ fn point_segment_distance(q: [f64; 2], p: [f64; 2], u: [f64; 2], h: f64) -> f64 
 /// points (polar angles of the scaled frame), then `m` more across the two grid intervals
 /// beside it. Never below the true distance.
 fn dense_boundary_to_segment(shape: &Shape, p: [f64; 2], u: [f64; 2], h: f64, m: usize) -> f64 {
-    let d = |th: f64| point_segment_distance(shape.boundary_point(th), p, u, h);
-    let step = std::f64::consts::TAU / m as f64;
-    let k_best = (0..m)
-        .min_by(|&i, &j| d(step * i as f64).total_cmp(&d(step * j as f64)))
-        .unwrap();
-    let lo = step * (k_best as f64 - 1.0);
-    (0..=m)
-        .map(|i| d(lo + 2.0 * step * i as f64 / m as f64))
-        .fold(f64::INFINITY, f64::min)
+    crate::common::dense_boundary_min(shape, m, |b| point_segment_distance(b, p, u, h))
 }
 
 /// The capsule's clearance to a rotated superellipse equals the distance from the shape's

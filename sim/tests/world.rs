@@ -184,19 +184,7 @@ fn ellipse_polygons_are_never_smaller_than_the_ellipse() {
 /// (polar angles of the scaled frame), then `m` more across the two grid intervals beside
 /// it. Never below the true distance.
 fn dense_boundary_distance(shape: &Shape, x: f64, y: f64, m: usize) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let d = |th: f64| {
-        let q = shape.boundary_point(th);
-        (q[0] - x).hypot(q[1] - y)
-    };
-    let step = tau / m as f64;
-    let k_best = (0..m)
-        .min_by(|&i, &j| d(step * i as f64).total_cmp(&d(step * j as f64)))
-        .unwrap();
-    let lo = step * (k_best as f64 - 1.0);
-    (0..=m)
-        .map(|i| d(lo + 2.0 * step * i as f64 / m as f64))
-        .fold(f64::INFINITY, f64::min)
+    crate::common::dense_boundary_min(shape, m, |q| (q[0] - x).hypot(q[1] - y))
 }
 
 #[test]
