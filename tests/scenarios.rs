@@ -67,6 +67,11 @@ const INVALID: &[(&str, &str, &str)] = &[
         "must be > 0 m, got 0",
     ),
     (
+        "current_start_beyond_bounds",
+        "start[4]",
+        "relative to the known current ([current] boundary_velocities = \"ground\") v = ",
+    ),
+    (
         "description_too_long",
         "description",
         "must be at most 4096 characters, got 5000",

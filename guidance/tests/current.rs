@@ -55,13 +55,68 @@ fn a_plan_that_knows_the_current_ends_at_its_goal_in_it() {
         "open-loop terminal error: known current {known:.4} m (tf {tf_known:.2} s), \
          unknown {unknown:.4} m (tf {tf_unknown:.2} s)"
     );
-    // measured: 0.24 m after 177 s (the |v|v drag's kink where the crabbing vehicle's
-    // sway crosses zero limits the collocation's accuracy: ODE error 0.02 against 0.002 in
-    // still water) against 30 m
+    // measured: 0.06 m after 177 s (start and goal at rest over ground) against 30 m
     assert!(known < 0.5, "known current: {known} m off the goal");
     assert!(
         unknown > 10.0,
         "unknown current: only {unknown} m off the goal"
     );
     assert!(unknown > 50.0 * known);
+}
+
+/// A goal at rest over ground in a known current: the plan ends moving against the water,
+/// and the tracker's settling reference holds the goal at rest over ground (in the plant's
+/// terms (u, v) = −Rᵀ(ψ)·V_c), so PD with the loop's integral keeps station there.
+#[test]
+fn a_goal_at_rest_over_ground_is_held_against_a_known_current() {
+    let sc = cross_current(true);
+    let opts = PlanOptions {
+        objective: Some("joint".into()),
+        ..PlanOptions::default()
+    };
+    let plan = planner::plan(&sc, &opts).expect("plans");
+    assert!(plan.status.is_success(), "{}", plan.status.as_str());
+    let w = sc.current.uniform_mps;
+    let over_ground = |s: &model::State| {
+        let (sin, cos) = s[2].sin_cos();
+        [
+            cos * s[3] - sin * s[4] + w[0],
+            sin * s[3] + cos * s[4] + w[1],
+        ]
+    };
+    let tr = plan.dense(((plan.tf_s / 0.05).ceil() as usize + 1).max(200));
+    let g = over_ground(&tr.states[tr.len() - 1]);
+    assert!(
+        g[0].hypot(g[1]) < 1e-6,
+        "the plan ends moving {g:?} m/s over ground"
+    );
+    let mut auv = SimAuv::from_scenario(&sc).expect("sim");
+    let settings = tracker::TrackSettings {
+        ki: sc.guidance.ki,
+        ..tracker::TrackSettings::from_scenario(&sc).with_settle_s(20.0)
+    };
+    let run = tracker::track(
+        &mut auv,
+        &tr,
+        tracker::Mode::Pd,
+        &settings,
+        &sim::clearances_of(&sc),
+    )
+    .expect("tracks");
+    let settling: Vec<_> = run
+        .samples
+        .iter()
+        .filter(|s| s.t_s > plan.tf_s + 1.0)
+        .collect();
+    assert!(settling.len() > 100);
+    for s in &settling {
+        let r = over_ground(&s.reference);
+        assert!(r[0].hypot(r[1]) < 1e-12, "t = {} s: {r:?}", s.t_s);
+    }
+    let end = run.metrics.terminal();
+    eprintln!(
+        "held in the current: {:.4} m, {:.4} rad",
+        end.pos_err_m, end.heading_err_rad
+    );
+    assert!(end.pos_err_m < 0.02, "{} m off the goal", end.pos_err_m);
 }

@@ -41,8 +41,8 @@ pub use params::VehicleParams;
 pub use plant::{ContactEvent, Plant, PlantError};
 pub use rng::SplitMix64;
 pub use scenario::{
-    Bounds, CurrentSpec, Formulation, GuessKind, Hull, MAX_NODES, MAX_STARTS, MIN_NODES, MeshKind,
-    Objective, PlannerSpec, STAGE_NODES_RULE, STARTS_RULE, Scenario, SimSpec, SolverKind,
-    TrackerSpec, is_plan_nodes, is_stage_nodes,
+    BoundaryVelocities, Bounds, CurrentSpec, Formulation, GuessKind, Hull, MAX_NODES, MAX_STARTS,
+    MIN_NODES, MeshKind, Objective, PlannerSpec, STAGE_NODES_RULE, STARTS_RULE, Scenario, SimSpec,
+    SolverKind, TrackerSpec, is_plan_nodes, is_stage_nodes,
 };
 pub use trajectory::Trajectory;

@@ -558,15 +558,18 @@ impl Default for TrackerSpec {
 /// core_radius_m = 2.0          # where the speed peaks
 /// ```
 ///
-/// Start and goal velocities (u, v) are relative to the water: "at rest" is drifting with
-/// the current. `[sim] current_mps` stays a separate, extra uniform current that the planner
-/// never knows.
+/// The scenario's start and goal velocities (u, v) are over ground by default
+/// (`boundary_velocities = "ground"`: "at rest" is holding station against the current);
+/// `"water"` makes them relative to the known water ("at rest" is drifting with it).
+/// `[sim] current_mps` stays a separate, extra uniform current that the planner never knows.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CurrentSpec {
     /// Whether the planner's model includes the field (default true); the simulation applies
     /// it either way.
     pub known_to_planner: bool,
+    /// What the scenario's start and goal (u, v) are measured against (default over ground).
+    pub boundary_velocities: BoundaryVelocities,
     /// Uniform stream `[east, north]`, m/s (default [0, 0]).
     #[serde(deserialize_with = "crate::de::east_north")]
     pub uniform_mps: [f64; 2],
@@ -585,13 +588,26 @@ pub struct CurrentSpec {
 }
 
 impl crate::de::Table for CurrentSpec {
-    const KEYS: &'static str = "known_to_planner, uniform_mps, shear, vortex";
+    const KEYS: &'static str = "known_to_planner, boundary_velocities, uniform_mps, shear, vortex";
+}
+
+/// What a scenario's start and goal body velocities (u, v) are measured against in a
+/// current the planner knows (`[current] boundary_velocities`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BoundaryVelocities {
+    /// Over ground (the default): a start or goal at rest holds station against the water.
+    #[default]
+    Ground,
+    /// Relative to the water the planner knows: at rest is drifting with the current.
+    Water,
 }
 
 impl Default for CurrentSpec {
     fn default() -> Self {
         Self {
             known_to_planner: true,
+            boundary_velocities: BoundaryVelocities::Ground,
             uniform_mps: [0.0, 0.0],
             shear: None,
             vortex: None,
@@ -620,6 +636,22 @@ impl CurrentSpec {
     /// `known_to_planner`, else `None`.
     pub fn planner_field(&self) -> Option<CurrentField> {
         self.field().filter(|_| self.known_to_planner)
+    }
+
+    /// A state of the scenario's (its start or goal) in the planner's terms: (u, v) relative
+    /// to the water the planner knows. With `boundary_velocities = "ground"` and a known
+    /// field V_c that is (u, v) − Rᵀ(ψ)·V_c(x, y); otherwise the state as it is.
+    pub fn in_water(&self, state: &[f64; 6]) -> [f64; 6] {
+        let mut s = *state;
+        if self.boundary_velocities == BoundaryVelocities::Ground
+            && let Some(f) = self.planner_field()
+        {
+            let w = f.velocity_mps(s[0], s[1]);
+            let (sin, cos) = s[2].sin_cos();
+            s[3] -= cos * w[0] + sin * w[1];
+            s[4] -= -sin * w[0] + cos * w[1];
+        }
+        s
     }
 }
 
@@ -832,6 +864,17 @@ impl Scenario {
             field: b.field,
             reason: b.reason,
         })
+    }
+
+    /// The start in the planner's terms: (u, v) relative to the water the planner knows
+    /// ([`CurrentSpec::in_water`]; the start itself without a known current).
+    pub fn start_in_water(&self) -> [f64; 6] {
+        self.current.in_water(&self.start)
+    }
+
+    /// The goal in the planner's terms, as [`Scenario::start_in_water`].
+    pub fn goal_in_water(&self) -> [f64; 6] {
+        self.current.in_water(&self.goal)
     }
 
     /// Looks an objective up by name.
@@ -1373,6 +1416,7 @@ impl Scenario {
         self.validate_sim_mismatch()?;
         self.validate_current()?;
         self.check_stiffness()?;
+        self.validate_boundary_in_water()?;
         finite("tracker.kp", &self.tracker.kp)?;
         finite("tracker.kd", &self.tracker.kd)?;
         for (f, g) in [
@@ -1384,6 +1428,28 @@ impl Scenario {
                     format!("{f}[{i}]"),
                     format!("gain must be >= 0, got {}", g[i]),
                 ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Start and goal over ground in a known current: their velocities relative to the water,
+    /// which the planner bounds, inside the state bounds too.
+    fn validate_boundary_in_water(&self) -> Result<(), Bad> {
+        let (lb, ub) = self.bounds.state_bounds();
+        for (what, st) in [("start", &self.start), ("goal", &self.goal)] {
+            let w = self.current.in_water(st);
+            for i in 3..5 {
+                if w[i] < lb[i] || w[i] > ub[i] {
+                    return Err(bad(
+                        format!("{what}[{i}]"),
+                        format!(
+                            "relative to the known current ([current] boundary_velocities = \
+                             \"ground\") {} = {} is outside bounds.{} = [{}, {}]",
+                            STATE_NAMES[i], w[i], STATE_NAMES[i], lb[i], ub[i]
+                        ),
+                    ));
+                }
             }
         }
         Ok(())
@@ -1601,6 +1667,64 @@ mod tests {
         )
         .expect("valid");
         assert!(sh.current.shear.expect("shear").other_side_ratio.abs() < 1e-300);
+    }
+
+    /// Over ground, a start or goal at rest is moving against the known water: R(ψ)·(u, v)
+    /// in the planner's terms plus V_c is the velocity over ground, zero; relative to the
+    /// water (or in a current the planner does not know) the state is as given.
+    #[test]
+    fn boundary_velocities_over_ground_move_against_the_known_water() {
+        let mut sc = with_current("uniform_mps = [0.12, -0.05]").expect("valid");
+        assert_eq!(sc.current.boundary_velocities, BoundaryVelocities::Ground);
+        sc.goal[2] = 0.7;
+        sc.goal[3] = 0.3;
+        sc.goal[4] = -0.1;
+        let w = sc.goal_in_water();
+        let (sin, cos) = sc.goal[2].sin_cos();
+        // R(ψ)·(u, v) in the world frame: relative to the water plus the water is the given
+        let world = |b: &[f64; 6]| [cos * b[3] - sin * b[4], sin * b[3] + cos * b[4]];
+        let (relative, given) = (world(&w), world(&sc.goal));
+        assert!(
+            (relative[0] + 0.12 - given[0]).abs() < 1e-15,
+            "{relative:?}"
+        );
+        assert!(
+            (relative[1] - 0.05 - given[1]).abs() < 1e-15,
+            "{relative:?}"
+        );
+        let same = |a: &[f64; 6], b: &[f64; 6]| a.map(f64::to_bits) == b.map(f64::to_bits);
+        assert!(same(&[w[0], w[1], w[2], 0.0, 0.0, w[5]], &{
+            let mut g = sc.goal;
+            g[3] = 0.0;
+            g[4] = 0.0;
+            g
+        }));
+        let rest = sc.start_in_water();
+        assert!((rest[3].hypot(rest[4]) - 0.13).abs() < 1e-15, "{rest:?}");
+        let mut water = sc.clone();
+        water.current.boundary_velocities = BoundaryVelocities::Water;
+        assert!(same(&water.goal_in_water(), &water.goal));
+        let mut unknown = sc.clone();
+        unknown.current.known_to_planner = false;
+        assert!(same(&unknown.goal_in_water(), &unknown.goal));
+        assert!(same(
+            &Scenario::paper().goal_in_water(),
+            &Scenario::paper().goal
+        ));
+        let read = with_current("uniform_mps = [0.1, 0]\nboundary_velocities = \"water\"");
+        assert_eq!(
+            read.expect("valid").current.boundary_velocities,
+            BoundaryVelocities::Water
+        );
+        let e = with_current("uniform_mps = [0.1, 0]\nboundary_velocities = \"sea\"")
+            .expect_err("unknown frame");
+        assert!(e.to_string().contains("current.boundary_velocities"), "{e}");
+        // a start at rest over ground in a current faster than the sway bound allows
+        let fast = with_current("uniform_mps = [0, 1.9]").expect_err("outside the bounds");
+        assert!(
+            fast.to_string().contains("relative to the known current"),
+            "{fast}"
+        );
     }
 
     #[test]

@@ -66,7 +66,7 @@ impl SimAuv {
     /// # Errors
     /// [`SimError`] for invalid settings or obstacles.
     pub fn new(scenario: &Scenario, settings: SimSettings) -> Result<Self, SimError> {
-        Self::with_start(scenario, &scenario.start, settings)
+        Self::with_start(scenario, &scenario.start_in_water(), settings)
     }
 
     /// As [`SimAuv::new`] but starting from `start` (u, v over ground, or relative to the

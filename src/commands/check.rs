@@ -277,7 +277,13 @@ fn sea_line(sc: &Scenario) -> String {
     if !field.is_empty() {
         let f = format!("[current] {}", field.join(" + "));
         if c.known_to_planner {
-            water = Some(format!("{f}, known to the planner"));
+            let rest = match c.boundary_velocities {
+                model::BoundaryVelocities::Ground => "over ground",
+                model::BoundaryVelocities::Water => "relative to the water",
+            };
+            water = Some(format!(
+                "{f}, known to the planner (start and goal velocities {rest})"
+            ));
         } else {
             parts.push(f);
         }
@@ -494,8 +500,9 @@ mod tests {
         known.sim.current_mps = [0.1, 0.0];
         assert!(
             summary(&known).contains(
-                "sea:             [current] uniform (0, 0.15) m/s, known to the planner; \
-                 current (0.1, 0) m/s (the planner knows none of it)"
+                "sea:             [current] uniform (0, 0.15) m/s, known to the planner (start \
+                 and goal velocities over ground); current (0.1, 0) m/s (the planner knows none \
+                 of it)"
             ),
             "{}",
             summary(&known)

@@ -72,7 +72,7 @@ impl<'a, P: Plant + ?Sized> Flight<'a, P> {
     ) -> Result<Self, TrackError> {
         settings.validate()?;
         let reference = PlanReference::new(plan)?;
-        let hold = reference.hold();
+        let hold = settings.hold(&reference.hold());
         let dt_s = plant.dt_s();
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return Err(TrackError::InvalidPlant {
@@ -167,6 +167,13 @@ impl<'a, P: Plant + ?Sized> Flight<'a, P> {
         &self.flown
     }
 
+    /// The samples recorded so far, one per step taken: a replanner's observer reads the
+    /// thrust applied over each step from them (their states are the true ones, which a
+    /// loop that only has its fixes must not read).
+    pub fn samples(&self) -> &[TrackSample] {
+        &self.samples
+    }
+
     /// True when every sample of the run has been recorded.
     pub fn is_done(&self) -> bool {
         self.k > self.n_steps
@@ -195,7 +202,7 @@ impl<'a, P: Plant + ?Sized> Flight<'a, P> {
             });
         }
         let n_steps = self.steps_to(r.t_end_s())?.max(self.k);
-        let hold = r.hold();
+        let hold = self.settings.hold(&r.hold());
         let start = r.t_start_s();
         let keep = self.flown.t_s.partition_point(|&t| t < start);
         self.flown.t_s.truncate(keep);

@@ -49,7 +49,8 @@ impl<'a> PlanReference<'a> {
         Self { plan, hold }
     }
 
-    /// The reference after the plan's final time: its final pose, at rest.
+    /// The reference after the plan's final time: its final pose, at rest in still water
+    /// ([`crate::TrackSettings::hold`] puts it at rest over ground in a known current).
     pub fn hold(&self) -> State {
         self.hold
     }

@@ -3,7 +3,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use model::{Scenario, TrackerSpec};
+use model::{CurrentField, Scenario, State, TrackerSpec};
 
 use crate::error::TrackError;
 use crate::noise::SensorNoise;
@@ -83,11 +83,16 @@ pub struct TrackSettings {
     pub thrust_ub: [f64; 3],
     /// Time the run continues after the plan's final time, s (default 0).
     ///
-    /// During settling the reference is the plan's final pose with zero velocity and the
+    /// During settling the reference is the plan's final pose at rest over ground (zero
+    /// velocity, or in [`TrackSettings::known_water`] the velocity against it) and the
     /// feed-forward thrust is zero, so PD holds the goal pose and open loop coasts. It is
     /// meant for plans that end at rest. Terminal errors are reported both at the plan's
     /// final time and, when `settle_s > 0`, at the end of settling.
     pub settle_s: f64,
+    /// The water the plant's velocities are measured against (the scenario's `[current]`
+    /// when the planner knows it, default none: over ground); at rest over ground is then
+    /// (u, v) = −Rᵀ(ψ)·V_c(x, y).
+    pub known_water: Option<CurrentField>,
     /// Largest number of plant steps a run may take (default 1 000 000, i.e. 10 000 s at
     /// dt = 0.01 s); guards against a tiny step or a huge horizon exhausting memory.
     pub max_steps: usize,
@@ -104,6 +109,7 @@ impl Default for TrackSettings {
             thrust_lb: [-53.0; 3],
             thrust_ub: [74.0; 3],
             settle_s: 0.0,
+            known_water: None,
             max_steps: 1_000_000,
             noise: SensorNoise::default(),
         }
@@ -119,8 +125,21 @@ impl TrackSettings {
             thrust_lb: scenario.bounds.thrust_lb,
             thrust_ub: scenario.bounds.thrust_ub,
             noise: SensorNoise::from_spec(&scenario.sim),
+            known_water: scenario.current.planner_field(),
             ..Self::default()
         }
+    }
+
+    /// The settling reference of a plan ending in `last`: its pose, at rest over ground.
+    pub fn hold(&self, last: &State) -> State {
+        let mut hold = [last[0], last[1], last[2], 0.0, 0.0, 0.0];
+        if let Some(f) = &self.known_water {
+            let w = f.velocity_mps(last[0], last[1]);
+            let (sin, cos) = last[2].sin_cos();
+            hold[3] = -(cos * w[0] + sin * w[1]);
+            hold[4] = -(-sin * w[0] + cos * w[1]);
+        }
+        hold
     }
 
     /// Returns a copy with the settle time set, s.

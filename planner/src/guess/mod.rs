@@ -72,12 +72,13 @@ pub fn linear(sc: &Scenario) -> Guess {
         .max(sc.planner.tf_bounds_s[0] * 1.01);
     let tf = tf.min(sc.planner.tf_bounds_s[1] * 0.99);
     let n = 101;
+    let (x0, xf) = (sc.start_in_water(), sc.goal_in_water());
     let mut tr = Trajectory::default();
     for k in 0..n {
         let s = k as f64 / (n - 1) as f64;
         let mut x = [0.0; 6];
         for i in 0..6 {
-            x[i] = sc.start[i] + s * (sc.goal[i] - sc.start[i]);
+            x[i] = x0[i] + s * (xf[i] - x0[i]);
         }
         tr.t_s.push(s * tf);
         tr.states.push(x);

@@ -155,8 +155,8 @@ fn ocp(
     let (x_lb, x_ub) = sc.bounds.state_bounds();
     OcpProblem {
         dynamics: plan_dynamics(sc),
-        x0: sc.start.to_vec(),
-        xf: sc.goal.to_vec(),
+        x0: sc.start_in_water().to_vec(),
+        xf: sc.goal_in_water().to_vec(),
         x_lb: x_lb.to_vec(),
         x_ub: x_ub.to_vec(),
         u_lb: u_lb.to_vec(),
