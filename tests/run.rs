@@ -366,8 +366,21 @@ fn run_with_the_replanning_loop_writes_its_run_and_replans() {
     let (header, per_replan) = read_csv(&case.join("replans.csv"));
     assert_eq!(
         header.join(","),
-        "t_s,status,solve_time_s,iterations,tf_s,t_end_s,reason"
+        "t_s,status,solve_time_s,iterations,tf_s,t_end_s,current_east_mps,current_north_mps,\
+         reason"
     );
+    // the disturbance is the sim's 0.2 m/s current to the north-west with drag 20 % low:
+    // near the goal, where the vehicle is slow, the current that pushes as hard in the
+    // planner's model is about 0.8 x 0.2 = 0.16 m/s (measured 0.154 along, 0.027 across)
+    let last = per_replan.last().expect("replans");
+    let estimate = [
+        num(last, "current_east_mps"),
+        num(last, "current_north_mps"),
+    ];
+    let along = (estimate[1] - estimate[0]) / 2f64.sqrt();
+    let across = (estimate[1] + estimate[0]) / 2f64.sqrt();
+    assert!(along > 0.12 && along < 0.2, "{estimate:?}");
+    assert!(across.abs() < 0.05, "{estimate:?}");
     assert_eq!(per_replan.len().to_string(), replan["replans"]);
     let failures = per_replan.iter().filter(|r| r["status"] != "ok").count();
     assert_eq!(replan["replan_failures"], failures.to_string());

@@ -2,17 +2,56 @@
 //! paper scenario in a 0.2 m/s cross current with every hydrodynamic coefficient 20 % low
 //! (the planner knows neither). Prints a markdown table: replans, failures, median and
 //! largest wall time of a replan, and the real-time factor (the replan period over the
-//! solve time: above 1, a replan is done before the next one is due).
+//! solve time: above 1, a replan is done before the next one is due), and the wall time of
+//! the current observer's fit at each fix.
 //!
 //! ```text
 //! cargo run --release -p guidance --example replan_bench [-- OBJECTIVE ...]
 //! ```
 
-use guidance::{PlannerReplanner, fly};
-use model::{Scenario, SolverKind};
+use std::time::Instant;
+
+use guidance::{PlannerReplanner, Replan, ReplanFailure, Replanner, fly};
+use model::{Control, Scenario, SolverKind, State, Trajectory};
 use planner::PlanOptions;
 use sim::SimAuv;
 use tracker::TrackSettings;
+
+/// The planner's replanner, with the wall time of every observer fit recorded.
+struct Timed {
+    inner: PlannerReplanner,
+    observe_s: Vec<f64>,
+}
+
+impl Replanner for Timed {
+    fn replan(
+        &mut self,
+        t_s: f64,
+        fix: &State,
+        in_force: &Trajectory,
+    ) -> Result<Replan, ReplanFailure> {
+        self.inner.replan(t_s, fix, in_force)
+    }
+
+    fn observe(&mut self, fix: &State, thrusts: &[Control], dt_s: f64) {
+        let start = Instant::now();
+        self.inner.observe(fix, thrusts, dt_s);
+        self.observe_s.push(start.elapsed().as_secs_f64());
+    }
+
+    fn estimated_current(&self) -> [f64; 2] {
+        self.inner.estimated_current()
+    }
+}
+
+/// Median and largest of `t`.
+fn median_max(mut t: Vec<f64>) -> (f64, f64) {
+    t.sort_by(f64::total_cmp);
+    match t.len() {
+        0 => (f64::NAN, f64::NAN),
+        k => (t[k / 2], t[k - 1]),
+    }
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let objectives: Vec<String> = std::env::args().skip(1).collect();
@@ -27,9 +66,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     sea.sim.hydro_scale = 0.8;
     println!(
         "| objective | solver | N | replans | failed | median (s) | max (s) | period (s) | \
-         real-time factor (median / max) |"
+         real-time factor (median / max) | observer fit median / max (ms) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for objective in &objectives {
         let opts = PlanOptions {
             objective: Some(objective.clone()),
@@ -48,28 +87,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 sc.guidance.nodes = nodes;
                 let clearance = sim::clearances_of(&sc);
                 let mut auv = SimAuv::from_scenario(&sc)?;
+                let mut replanner = Timed {
+                    inner: PlannerReplanner::new(&sc, objective),
+                    observe_s: Vec::new(),
+                };
                 let run = fly(
                     &mut auv,
                     &reference,
-                    &mut PlannerReplanner::new(&sc, objective),
+                    &mut replanner,
                     &sc.guidance,
                     &TrackSettings::from_scenario(&sc).with_settle_s(10.0),
                     &clearance,
                 )?;
-                let mut t: Vec<f64> = run.replans.iter().map(|r| r.solve_time_s).collect();
-                t.sort_by(f64::total_cmp);
-                let (median, max) = match t.len() {
-                    0 => (f64::NAN, f64::NAN),
-                    k => (t[k / 2], t[k - 1]),
-                };
+                let (median, max) =
+                    median_max(run.replans.iter().map(|r| r.solve_time_s).collect());
+                let (obs_median, obs_max) = median_max(replanner.observe_s);
                 let period = sc.guidance.replan_period_s;
                 println!(
                     "| {objective} | {solver} | {nodes} | {} | {} | {median:.4} | {max:.4} | \
-                     {period} | {:.0} / {:.0} |",
+                     {period} | {:.0} / {:.0} | {:.2} / {:.2} |",
                     run.replans.len(),
                     run.failures(),
                     period / median,
-                    period / max
+                    period / max,
+                    1e3 * obs_median,
+                    1e3 * obs_max
                 );
             }
         }

@@ -13,16 +13,19 @@
 //! objective, formulation and bounds, from the fix to the goal (a shrinking horizon) or,
 //! with `guidance.horizon_s`, over a window that ends on the plan in force (whose tail is
 //! then the cost-to-go), warm-started from the plan in force shifted in time, under the
-//! wall-time budget `guidance.budget_s`.
+//! wall-time budget `guidance.budget_s`. With `guidance.estimate_current` (the default) it
+//! plans in the scenario's known water plus the uniform current that the
+//! [`CurrentObserver`] fits to the fixes and the thrust applied between them.
 //!
 //! What is not modelled: the computation's latency (a replan is applied at the time of its
 //! fix, as if it took no time on the vehicle's clock; its wall time is recorded and compared
-//! with the period in docs/GUIDANCE.md); a disturbance estimate (the planner plans with its
-//! own model, in still water, and the PD corrector meets whatever differs).
+//! with the period in docs/GUIDANCE.md).
 
+pub mod observer;
 pub mod replan_loop;
 pub mod replanner;
 pub mod window;
 
+pub use observer::CurrentObserver;
 pub use replan_loop::{GuidedRun, ReplanRecord, fly};
 pub use replanner::{PlannerReplanner, Replan, ReplanFailure, Replanner};

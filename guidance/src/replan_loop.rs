@@ -22,6 +22,9 @@ pub struct ReplanRecord {
     pub tf_s: f64,
     /// Final time of the reference in force after this replan, s.
     pub t_end_s: f64,
+    /// The uniform current the replan planned in beyond the scenario's known water, world
+    /// frame `[east, north]`, m/s ([`Replanner::estimated_current`]; zero without one).
+    pub current_mps: [f64; 2],
 }
 
 impl ReplanRecord {
@@ -77,13 +80,23 @@ pub fn fly<P: Plant + ?Sized>(
     let mut replans = Vec::new();
     let mut trajectories = vec![plan.clone()];
     let mut step = 0usize;
+    // the samples up to the fix before: the thrust since then is what the observer sees
+    let mut observed = 0usize;
     while !flight.is_done() {
         if step > 0 && step.is_multiple_of(every) {
             let t_s = flight.time_s();
             if flight.reference().t_end_s() - t_s >= spec.min_remaining_s {
                 let fix = flight.fix();
+                let samples = flight.samples();
+                let thrusts: Vec<_> = samples[observed.min(samples.len())..]
+                    .iter()
+                    .map(|s| s.thrust)
+                    .collect();
+                observed = samples.len();
+                replanner.observe(&fix, &thrusts, flight.dt_s());
                 let outcome = replanner.replan(t_s, &fix, flight.reference());
-                let record = apply(&mut flight, t_s, outcome, &mut trajectories);
+                let mut record = apply(&mut flight, t_s, outcome, &mut trajectories);
+                record.current_mps = replanner.estimated_current();
                 replans.push(record);
             }
         }
@@ -112,6 +125,7 @@ fn apply<P: Plant + ?Sized>(
         iterations: f.iterations,
         tf_s: f64::NAN,
         t_end_s: flight.reference().t_end_s(),
+        current_mps: [0.0, 0.0],
     };
     match outcome {
         Err(f) => failed(f, flight),
@@ -126,6 +140,7 @@ fn apply<P: Plant + ?Sized>(
                     iterations: r.iterations,
                     tf_s: r.tf_s,
                     t_end_s: flight.reference().t_end_s(),
+                    current_mps: [0.0, 0.0],
                 }
             }
             Err(e) => failed(

@@ -3,10 +3,11 @@
 
 use std::path::Path;
 
-use model::{Formulation, GuidanceSpec, MeshKind, Scenario, State, Trajectory};
+use model::{Control, Formulation, GuidanceSpec, MeshKind, Scenario, State, Trajectory};
 use planner::guess::Guess;
 use planner::{GuessChoice, PlanOptions};
 
+use crate::observer::CurrentObserver;
 use crate::window::{between, joined, shifted};
 
 /// A new reference from a replan.
@@ -62,6 +63,19 @@ pub trait Replanner {
         fix: &State,
         in_force: &Trajectory,
     ) -> Result<Replan, ReplanFailure>;
+
+    /// A navigation fix (the one the next [`Replanner::replan`] gets) and the thrust applied
+    /// over each plant step of `dt_s` since the fix before (none at the first): what an
+    /// observer of the water may use. The default ignores it.
+    fn observe(&mut self, fix: &State, thrusts: &[Control], dt_s: f64) {
+        let _ = (fix, thrusts, dt_s);
+    }
+
+    /// The uniform current the replans plan in beyond the scenario's known water, world
+    /// frame `[east, north]`, m/s (the default: none, zero).
+    fn estimated_current(&self) -> [f64; 2] {
+        [0.0, 0.0]
+    }
 }
 
 /// A check of a replanned trajectory before it is flown (e.g. the simulation's
@@ -78,6 +92,12 @@ pub struct PlannerReplanner {
     objective: String,
     spec: GuidanceSpec,
     check: Option<Check>,
+    /// The uniform current the loop estimates beyond the water the scenario's planner
+    /// knows, world frame `[east, north]`, m/s (zero: none).
+    water_mps: [f64; 2],
+    /// The observer that estimates it, with `guidance.estimate_current` (made at the first
+    /// fix, when the plant's step is known).
+    observer: Option<CurrentObserver>,
 }
 
 impl PlannerReplanner {
@@ -88,7 +108,48 @@ impl PlannerReplanner {
             objective: objective.into(),
             spec: scenario.guidance,
             check: None,
+            water_mps: [0.0, 0.0],
+            observer: None,
         }
+    }
+
+    /// Replans from now on in the scenario's known water plus a uniform `current_mps`
+    /// (world frame `[east, north]`, m/s; the loop's estimate of the water it does not know).
+    /// Fixes, the plan in force and the returned trajectories stay in the plant's terms
+    /// ((u, v) relative to the scenario's known water); the sub-problem sees them relative
+    /// to the water with the estimate. A non-finite estimate is ignored (the water is then
+    /// the scenario's).
+    pub fn set_estimated_current(&mut self, current_mps: [f64; 2]) {
+        self.water_mps = if current_mps.iter().all(|v| v.is_finite()) {
+            current_mps
+        } else {
+            [0.0, 0.0]
+        };
+    }
+
+    /// `state` (in the plant's terms) relative to the water with the estimate, or back
+    /// (`back`).
+    fn in_estimate(&self, state: &State, back: bool) -> State {
+        let w = self.water_mps;
+        if w == [0.0, 0.0] {
+            return *state;
+        }
+        let sign = if back { -1.0 } else { 1.0 };
+        let (sin, cos) = state[2].sin_cos();
+        let mut s = *state;
+        s[3] -= sign * (cos * w[0] + sin * w[1]);
+        s[4] -= sign * (-sin * w[0] + cos * w[1]);
+        s
+    }
+
+    /// `traj` with every state moved as [`Self::in_estimate`].
+    fn traj_in_estimate(&self, mut traj: Trajectory, back: bool) -> Trajectory {
+        if self.water_mps != [0.0, 0.0] {
+            for s in &mut traj.states {
+                *s = self.in_estimate(s, back);
+            }
+        }
+        traj
     }
 
     /// Every replanned trajectory must also pass `check` before it is flown.
@@ -117,6 +178,18 @@ impl PlannerReplanner {
             sub.start[i] = fix[i].clamp(lo[i], hi[i]);
         }
         sub.goal = goal;
+        if self.water_mps != [0.0, 0.0] {
+            let c = &mut sub.current;
+            if !c.known_to_planner {
+                *c = model::CurrentSpec::default();
+            }
+            c.uniform_mps = [
+                c.uniform_mps[0] + self.water_mps[0],
+                c.uniform_mps[1] + self.water_mps[1],
+            ];
+        }
+        // the fix and the goal are in the planner's terms already
+        sub.current.boundary_velocities = model::BoundaryVelocities::Water;
         if sub.obstacles.iter().any(model::Obstacle::is_moving) {
             sub.obstacles = sub.obstacles.iter().map(|o| o.from_time(t_s)).collect();
             let ub = &mut sub.planner.tf_bounds_s[1];
@@ -174,6 +247,24 @@ fn start_margin_m(sc: &Scenario) -> Result<f64, ReplanFailure> {
 const START_SLACK_M: f64 = 1e-3;
 
 impl Replanner for PlannerReplanner {
+    fn observe(&mut self, fix: &State, thrusts: &[Control], dt_s: f64) {
+        if !self.spec.estimate_current {
+            return;
+        }
+        let scenario = &self.scenario;
+        let observer = self
+            .observer
+            .get_or_insert_with(|| CurrentObserver::new(scenario, dt_s));
+        observer.add_fix(fix, thrusts);
+        if let Some(c) = observer.estimate() {
+            self.set_estimated_current(c);
+        }
+    }
+
+    fn estimated_current(&self) -> [f64; 2] {
+        self.water_mps
+    }
+
     fn replan(
         &mut self,
         t_s: f64,
@@ -190,11 +281,16 @@ impl Replanner for PlannerReplanner {
             .filter(|&t| t < t_end - self.spec.replan_period_s);
         let (goal, tail) = match window_end {
             Some(t) => (in_force.sample(t).0, between(in_force, t, t_end)),
-            None => (self.scenario.goal, None),
+            None => (self.scenario.goal_in_water(), None),
         };
+        let (fix, goal) = (
+            &self.in_estimate(fix, false),
+            self.in_estimate(&goal, false),
+        );
         let piece = between(in_force, t_s, window_end.unwrap_or(t_end)).ok_or_else(|| {
             ReplanFailure::new("invalid", format!("no plan left after t = {t_s} s"))
         })?;
+        let piece = self.traj_in_estimate(piece, false);
         let guess = Guess::from_trajectory(shifted(piece, -t_s), "previous-plan");
         let opts = PlanOptions {
             objective: Some(self.objective.clone()),
@@ -246,7 +342,7 @@ impl Replanner for PlannerReplanner {
             ));
         }
         let n = ((plan.tf_s * SAMPLES_PER_S).ceil() as usize + 1).clamp(50, 20_000);
-        let head = shifted(plan.dense(n), t_s);
+        let head = shifted(self.traj_in_estimate(plan.dense(n), true), t_s);
         let trajectory = match (window_end, tail) {
             (Some(t_w), Some(tail)) => {
                 let dt = head.t_end_s() - t_w;

@@ -70,15 +70,11 @@ fn arrives(sc: &Scenario, objective: &str) {
     );
 }
 
-/// Every objective of `name`, and (unless `not_yet_reserve_free`) its minimum-time
-/// objectives with no thrust reserve.
-fn every_objective(name: &str, not_yet_reserve_free: bool) {
+/// Every objective of `name`, and its minimum-time objectives with no thrust reserve.
+fn every_objective(name: &str) {
     let sc = shipped(name);
     for o in &sc.objectives {
         arrives(&sc, &o.name);
-    }
-    if not_yet_reserve_free {
-        return;
     }
     // a minimum-time plan flown by the loop needs no thrust reserve
     let mut bare = sc.clone();
@@ -90,70 +86,46 @@ fn every_objective(name: &str, not_yet_reserve_free: bool) {
 
 #[test]
 fn paper() {
-    every_objective("paper", false);
+    every_objective("paper");
 }
 
 #[test]
 fn cluttered() {
-    every_objective("cluttered", false);
+    every_objective("cluttered");
 }
 
 #[test]
 fn crossing() {
-    every_objective("crossing", false);
+    every_objective("crossing");
 }
 
 #[test]
 fn moving_start() {
-    every_objective("moving_start", false);
+    every_objective("moving_start");
 }
 
-/// Not yet: `narrow`'s minimum-time plan without thrust reserve. It rounds obstacles[1] on
-/// the inside of the turn; with no reserve nothing holds it against the current between two
-/// replans, and the loop touches (docs/GUIDANCE.md).
+/// `narrow`'s minimum-time plan without thrust reserve rounds obstacles[1] on the inside of
+/// the turn with the current pushing it in: the replans plan in the current the loop
+/// estimates, so their thrust holds against it (with still-water replans it touched 8
+/// times, docs/GUIDANCE.md).
 #[test]
 fn narrow() {
-    every_objective("narrow", true);
+    every_objective("narrow");
 }
 
 /// Rotated P-criterion piers, a moored hull and a breakwater.
 #[test]
 fn harbour() {
-    every_objective("harbour", false);
+    every_objective("harbour");
 }
 
 /// Two vessels moving across the line, in a current the planner knows (0.15 m/s) and the
-/// disturbance it does not: every replan sees the vessels where they will be, and the loop
-/// keeps clear of them.
+/// disturbance it does not (together 0.35 m/s across the goal's heading: holding station
+/// there takes 90 % of the sway thrust); every replan sees the vessels where they will be,
+/// and the goal is at rest over ground.
 #[test]
-fn crossing_traffic_keeps_clear_of_the_moving_vessels() {
-    let sc = shipped("crossing_traffic");
-    let plan = first_plan(&sc, Some("min-time"));
-    let sea = disturbed(&sc);
-    let run = guided(&sea, &plan, &mut PlannerReplanner::new(&sea, "min-time"));
-    let m = &run.track.metrics;
-    let clearance = min_clearance_m(m);
-    println!(
-        "crossing_traffic min-time: {} collisions, clearance {clearance:.3} m, {} replans, \
-         {} failed, {:.3} m off at the end",
-        m.n_collisions(),
-        run.replans.len(),
-        run.failures(),
-        m.terminal().pos_err_m
-    );
-    assert_eq!(m.n_collisions(), 0);
-    assert!(clearance >= 0.0, "{clearance} m");
-    assert!(run.replans.iter().filter(|r| r.accepted()).count() >= 3);
-}
-
-/// Not yet: the loop's arrival on `crossing_traffic` (0.13 m after 10 s at the goal, over
-/// the 0.1 m of the others). Its goal is at rest in the water the planner knows (0.15 m/s
-/// north), so holding the goal's position asks for a velocity over ground the reference
-/// does not have; docs/STATUS.md "Replanning in the loop".
-#[test]
-#[ignore = "not yet: station keeping at a goal in a known current (0.13 m)"]
 fn crossing_traffic() {
-    every_objective("crossing_traffic", false);
+    every_objective("crossing_traffic");
 }
 
 #[test]

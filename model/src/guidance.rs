@@ -56,11 +56,15 @@ pub struct GuidanceSpec {
     /// room for the tracking error between two replans. A fix closer to an obstacle is
     /// replanned with the margin it leaves.
     pub margin_m: f64,
+    /// Whether the replans plan in the water the loop estimates (default true): the
+    /// scenario's known `[current]` plus a uniform current fitted to the navigation fixes
+    /// and the thrust applied between them (docs/GUIDANCE.md, "The current observer").
+    pub estimate_current: bool,
 }
 
 impl crate::de::Table for GuidanceSpec {
     const KEYS: &'static str = "replan_period_s, budget_s, horizon_s, nodes, solver, \
-        min_remaining_s, ki, margin_m";
+        min_remaining_s, ki, margin_m, estimate_current";
 }
 
 impl Default for GuidanceSpec {
@@ -74,6 +78,7 @@ impl Default for GuidanceSpec {
             min_remaining_s: 3.0,
             ki: [40.0, 50.0, 30.0],
             margin_m: 0.5,
+            estimate_current: true,
         }
     }
 }

@@ -8,7 +8,7 @@ use super::cell;
 use crate::table::{self, Column};
 
 /// The columns of `replans.csv`.
-pub fn columns<'a>() -> [Column<&'a ReplanRecord>; 7] {
+pub fn columns<'a>() -> [Column<&'a ReplanRecord>; 9] {
     [
         Column {
             name: "t_s",
@@ -51,6 +51,19 @@ pub fn columns<'a>() -> [Column<&'a ReplanRecord>; 7] {
             cell: |r| r.t_end_s.to_string(),
         },
         Column {
+            name: "current_east_mps",
+            unit: "m/s",
+            doc: "east part of the current the replan planned in beyond the scenario's known \
+                  water: the loop's estimate (`guidance.estimate_current`), 0 without one",
+            cell: |r| r.current_mps[0].to_string(),
+        },
+        Column {
+            name: "current_north_mps",
+            unit: "m/s",
+            doc: "its north part",
+            cell: |r| r.current_mps[1].to_string(),
+        },
+        Column {
             name: "reason",
             unit: "",
             doc: "why it failed, in words (empty when flown)",
@@ -81,6 +94,7 @@ mod tests {
             iterations: 21,
             tf_s: 51.5,
             t_end_s: 53.5,
+            current_mps: [0.125, -0.5],
         };
         let failed = ReplanRecord {
             t_s: 4.0,
@@ -92,10 +106,11 @@ mod tests {
         let text = String::from_utf8(csv(&[ok, failed]).expect("csv")).expect("utf-8");
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], table::header(&columns()));
-        assert_eq!(lines[1], "2,ok,0.03,21,51.5,53.5,");
+        assert_eq!(lines[1], "2,ok,0.03,21,51.5,53.5,0.125,-0.5,");
         assert_eq!(
             lines[2],
-            "4,max_iterations,0.03,21,,53.5,the replan at t = 4 s ended max_iterations"
+            "4,max_iterations,0.03,21,,53.5,0.125,-0.5,the replan at t = 4 s ended \
+             max_iterations"
         );
     }
 }
