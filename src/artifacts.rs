@@ -8,6 +8,7 @@
 //! <dir>/track_pd.csv          tracked run, PD           (report::track::COLUMNS)
 //! <dir>/track_replan.csv      the replanning loop's run (--tracker replan; same columns)
 //! <dir>/replans.csv           its replans               (report::replans::columns)
+//! <dir>/replanned.csv         the trajectories it flew  (report::replanned::COLUMNS)
 //! <dir>/replans.{png,svg}     the path it flew over every replanned trajectory
 //! <dir>/trajectory.{png,svg}  plane with obstacles, hull outlines, planned and tracked paths
 //! <dir>/thrust.{png,svg}      planned and PD-applied thrust against time
@@ -82,6 +83,8 @@ pub fn write_case(
     if let Some(g) = &case.guided {
         let buf = report::replans::csv(&g.replans).context("formatting replans.csv")?;
         written.push(write(&dir.join("replans.csv"), &buf)?);
+        let buf = report::replanned::csv(&g.trajectories).context("formatting replanned.csv")?;
+        written.push(write(&dir.join("replanned.csv"), &buf)?);
     }
     written.extend(figures::case_figures(dir, sc, title, case)?);
     written.extend(write_starts(dir, sc, title, &case.portfolio)?);

@@ -93,6 +93,12 @@ pub fn files() -> Vec<OutputFile> {
              ([columns](#replanscsv))",
         ),
         file(
+            "`<case>/replanned.csv`",
+            "run (`--tracker replan`)",
+            "the trajectories the loop flew, the plan and every accepted replan's, every \
+             0.5 s ([columns](#replannedcsv)); the viewer draws them",
+        ),
+        file(
             "`<case>/replans.png`, `.svg`",
             "run (`--tracker replan`)",
             "the path the replanning loop flew over the plan and every replan's trajectory",
@@ -179,7 +185,7 @@ struct CsvSection {
 }
 
 /// The CSV files' sections, in the order of [`files`].
-const CSV_SECTIONS: [CsvSection; 9] = [
+const CSV_SECTIONS: [CsvSection; 10] = [
     CsvSection {
         heading: "Trajectory files",
         text: "`plan.csv`, `plan_dense.csv` and the file of `auv plan --guess-out`: one row \
@@ -251,6 +257,14 @@ const CSV_SECTIONS: [CsvSection; 9] = [
                docs/GUIDANCE.md), in time order: when its fix was taken, how it ended and \
                what it cost. A failed replan leaves the vehicle on the reference in force.",
         columns: || table::reference(&crate::report::replans::columns()),
+    },
+    CsvSection {
+        heading: "replanned.csv",
+        text: "The trajectories the replanning loop flew, in the order they were flown: the \
+               plan (`replan` 0) and every replan whose trajectory replaced the reference, \
+               each sampled every 0.5 s from its fix's time to its end and at its end. \
+               `auv view --results` draws those flown by the slider time as thin lines.",
+        columns: || table::reference(&crate::report::replanned::COLUMNS),
     },
     CsvSection {
         heading: "bench.csv",

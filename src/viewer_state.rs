@@ -124,6 +124,35 @@ pub struct Summary {
     pub certification: Option<String>,
 }
 
+/// One trajectory the replanning loop flew, as a thin path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Replanned {
+    /// When it began to be flown (its fix's time; the plan's start for the plan), s.
+    pub t_from_s: f64,
+    /// Its positions, m.
+    pub path: Vec<[f64; 2]>,
+}
+
+impl Replanned {
+    /// The paths of `replanned.csv`'s rows ([`crate::report::replanned::rows`]), in order.
+    pub fn from_rows(rows: &[crate::report::replanned::Row]) -> Vec<Self> {
+        let mut out: Vec<(usize, Self)> = Vec::new();
+        for r in rows {
+            match out.last_mut() {
+                Some((k, p)) if *k == r.replan => p.path.push([r.x_m, r.y_m]),
+                _ => out.push((
+                    r.replan,
+                    Self {
+                        t_from_s: r.t_from_s,
+                        path: vec![[r.x_m, r.y_m]],
+                    },
+                )),
+            }
+        }
+        out.into_iter().map(|(_, p)| p).collect()
+    }
+}
+
 /// One objective's plan and tracked runs, as the viewer draws them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -139,6 +168,9 @@ pub struct Case {
     pub planned: Series,
     /// The tracked runs (none when the plan did not converge).
     pub tracks: Vec<(Mode, Series)>,
+    /// The trajectories the replanning loop flew, in the order flown: the plan, then every
+    /// accepted replan's (empty without the loop).
+    pub replanned: Vec<Replanned>,
     /// The summary numbers.
     pub summary: Summary,
     /// Where it came from.
@@ -182,9 +214,19 @@ impl Case {
                     )
                 })
                 .collect(),
+            replanned: r.guided.as_ref().map_or_else(Vec::new, |g| {
+                Replanned::from_rows(&crate::report::replanned::rows(&g.trajectories))
+            }),
             summary,
             origin: Origin::Planned,
         }
+    }
+
+    /// The replanning loop's trajectories flown by `t_s` (begun at or before it); the last
+    /// is the one in force.
+    pub fn replanned_by(&self, t_s: f64) -> &[Replanned] {
+        let n = self.replanned.partition_point(|r| r.t_from_s <= t_s);
+        &self.replanned[..n]
     }
 
     /// The tracked run of `mode`, if any.

@@ -384,6 +384,24 @@ fn run_with_the_replanning_loop_writes_its_run_and_replans() {
     assert_eq!(per_replan.len().to_string(), replan["replans"]);
     let failures = per_replan.iter().filter(|r| r["status"] != "ok").count();
     assert_eq!(replan["replan_failures"], failures.to_string());
+    // the trajectories flown: the plan (0) and one per accepted replan, from its fix
+    let (_, flown) = read_csv(&case.join("replanned.csv"));
+    let mut starts: Vec<(String, String)> = flown
+        .iter()
+        .map(|r| (r["replan"].clone(), r["t_from_s"].clone()))
+        .collect();
+    starts.dedup();
+    let accepted: Vec<&String> = per_replan
+        .iter()
+        .filter(|r| r["status"] == "ok")
+        .map(|r| &r["t_s"])
+        .collect();
+    assert_eq!(starts.len(), accepted.len() + 1);
+    assert_eq!(starts[0], ("0".to_string(), "0".to_string()));
+    for (k, ((index, from), t_fix)) in starts[1..].iter().zip(&accepted).enumerate() {
+        assert_eq!(*index, (k + 1).to_string());
+        assert!((from.parse::<f64>().expect("t") - t_fix.parse::<f64>().expect("t")).abs() < 1e-9);
+    }
     for f in [
         "track_open-loop.csv",
         "track_replan.csv",

@@ -7,7 +7,8 @@
 //! - [`costates`] — `costates.csv`, the plan's costates and Hamiltonian at its LG points;
 //! - [`starts`] — `starts.csv`, the starts of a multistart portfolio;
 //! - [`track`] — `track_open-loop.csv`, `track_pd.csv` and `track_replan.csv`;
-//! - [`replans`] — `replans.csv`, the replans of the replanning loop.
+//! - [`replans`] — `replans.csv`, the replans of the replanning loop;
+//! - [`replanned`] — `replanned.csv`, the trajectories it flew.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting (they read back
 //! bit-exact). A quantity that does not exist is an empty cell: the clearances of a
@@ -15,6 +16,7 @@
 
 pub mod certificates;
 pub mod costates;
+pub mod replanned;
 pub mod replans;
 pub mod starts;
 pub mod summary;

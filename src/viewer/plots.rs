@@ -1,5 +1,5 @@
-//! The viewer's plots: the plane (bounds, obstacles, paths, hull outlines, the vehicle at
-//! the slider time) and thrust, velocities and clearance against time with a cursor.
+//! The viewer's plots: the plane (bounds, obstacles, paths, hull outlines, the replanning
+//! loop's trajectories flown by the slider time, the vehicle at the slider time) and thrust, velocities and clearance against time with a cursor.
 
 use egui::{Color32, Id};
 use egui_plot::{Corner, HLine, Legend, Line, LineStyle, Plot, PlotPoints, Points, Polygon, VLine};
@@ -114,6 +114,17 @@ pub fn plane(ui: &mut egui::Ui, s: &ViewerState) {
                     .color(PLANNED)
                     .width(2.0),
             );
+            // the replanning loop's trajectories flown by the slider time, thin; the one in
+            // force a little stronger
+            let flown = case.replanned_by(t_now);
+            for (k, r) in flown.iter().enumerate() {
+                let in_force = k + 1 == flown.len();
+                p.line(
+                    Line::new("replanned", PlotPoints::from(r.path.clone()))
+                        .color(REPLAN.gamma_multiply(if in_force { 0.9 } else { 0.3 }))
+                        .width(if in_force { 1.5 } else { 0.75 }),
+                );
+            }
             for (mode, series) in &case.tracks {
                 p.line(
                     Line::new(format!("tracked {mode}"), PlotPoints::from(xy(series)))

@@ -1,6 +1,7 @@
 //! Reading a finished `auv run --out DIR` back: `DIR/summary.csv` and, per objective,
-//! `DIR/<scenario>/<objective>/{plan_dense.csv, track_open-loop.csv, track_pd.csv}`
-//! (see [`crate::artifacts`]). Nothing is re-planned.
+//! `DIR/<scenario>/<objective>/{plan_dense.csv, track_open-loop.csv, track_pd.csv}` and,
+//! after `--tracker replan`, `track_replan.csv` and `replanned.csv` (see
+//! [`crate::artifacts`]). Nothing is re-planned.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -10,7 +11,7 @@ use model::{Scenario, Trajectory};
 use tracker::Mode;
 
 use super::series::{MAX_DRAWN_SAMPLES, Series};
-use super::{Case, Origin, Summary};
+use super::{Case, Origin, Replanned, Summary};
 use crate::artifacts;
 use crate::error::invalid_input;
 use crate::report::trajectory::{self, Sample};
@@ -68,6 +69,50 @@ fn number(path: &Path, line: usize, column: &str, cell: &str) -> anyhow::Result<
             path.display()
         ))),
     }
+}
+
+/// `replanned.csv` ([`crate::report::replanned`]) as paths; none when the file is absent.
+///
+/// # Errors
+/// Invalid input for a missing column, a cell that is not a number, or a `replan` index
+/// that goes back.
+fn read_replanned(path: &Path) -> anyhow::Result<Vec<Replanned>> {
+    use crate::report::replanned::{COLUMNS, Row};
+    if !path.is_file() {
+        return Ok(Vec::new());
+    }
+    let table = Table::read(path)?;
+    let mut idx = [0usize; 5];
+    for (i, c) in COLUMNS.iter().enumerate() {
+        idx[i] = table
+            .column(c.name)
+            .ok_or_else(|| invalid_input(format!("{}: no column {:?}", path.display(), c.name)))?;
+    }
+    let mut rows = Vec::with_capacity(table.rows.len());
+    for (k, row) in table.rows.iter().enumerate() {
+        let line = k + 2;
+        let cell = |i: usize| row.get(idx[i]).map_or("", String::as_str);
+        let v: Vec<f64> = (0..5)
+            .map(|i| number(path, line, COLUMNS[i].name, cell(i)))
+            .collect::<anyhow::Result<_>>()?;
+        let replan = v[0] as usize;
+        if v[0] < 0.0 || v[0].fract() != 0.0 || rows.last().is_some_and(|r: &Row| replan < r.replan)
+        {
+            return Err(invalid_input(format!(
+                "{}: line {line}, column replan: {:?} is not a count that never goes back",
+                path.display(),
+                cell(0)
+            )));
+        }
+        rows.push(Row {
+            replan,
+            t_from_s: v[1],
+            t_s: v[2],
+            x_m: v[3],
+            y_m: v[4],
+        });
+    }
+    Ok(Replanned::from_rows(&rows))
 }
 
 /// A trajectory CSV: the ten trajectory columns and, when present, the clearance column.
@@ -198,6 +243,7 @@ pub fn load(sc: &Scenario, dir: &Path) -> anyhow::Result<Vec<Case>> {
         if rows.is_empty() {
             summary.status = "unknown (no row in summary.csv)".into();
         }
+        let replanned = read_replanned(&case_dir.join("replanned.csv"))?;
         cases.push(Case {
             objective: obj.name.clone(),
             guess: cell("guess"),
@@ -207,6 +253,7 @@ pub fn load(sc: &Scenario, dir: &Path) -> anyhow::Result<Vec<Case>> {
                 .map(|v| v as usize),
             planned,
             tracks,
+            replanned,
             summary,
             origin: Origin::Results(case_dir),
         });

@@ -417,4 +417,56 @@ fn a_replanning_run_is_loaded_for_playback() {
     let run = joint.track(Mode::Replan).expect("the replanning run");
     assert_relative_eq!(run.traj.controls[0][0], 43.0);
     assert!(joint.summary.collisions.contains(&(Mode::Replan, 1)));
+    assert!(joint.replanned.is_empty(), "no replanned.csv, no paths");
+    // the trajectories the loop flew: the plan, and replans from t = 2 s and t = 4 s
+    let flown = [
+        straight(11, 200.0, 40.0),
+        shifted_line(2.0, 200.0),
+        shifted_line(4.0, 200.0),
+    ];
+    fs::write(
+        dir.join("paper/joint/replanned.csv"),
+        report::replanned::csv(&flown).expect("csv"),
+    )
+    .expect("write");
+    let s = ViewerState::open_results(&paper(), &dir).expect("results load");
+    let joint = &s.cases()[1];
+    assert_eq!(joint.replanned.len(), 3);
+    let starts: Vec<f64> = joint.replanned.iter().map(|r| r.t_from_s).collect();
+    assert_eq!(starts, [0.0, 2.0, 4.0]);
+    assert_eq!(
+        joint.replanned[0].path.len(),
+        401,
+        "every 0.5 s of 200 s, and the end"
+    );
+    assert_eq!(
+        joint.replanned_by(3.0).len(),
+        2,
+        "the plan and the replan at 2 s"
+    );
+    assert_eq!(joint.replanned_by(1.0).len(), 1);
+    assert_eq!(joint.replanned_by(500.0).len(), 3);
+    // a broken file is an error naming it, not a panic
+    fs::write(
+        dir.join("paper/joint/replanned.csv"),
+        "replan,t_from_s,t_s,x_m,y_m\n1,0,0,0,0\n0,0,1,1,1\n",
+    )
+    .expect("write");
+    let msg = format!(
+        "{:#}",
+        ViewerState::open_results(&paper(), &dir).expect_err("goes back")
+    );
+    assert!(
+        msg.contains("replanned.csv: line 3, column replan"),
+        "{msg}"
+    );
+}
+
+/// A straight trajectory from `t0_s` to `t_end_s` (replanned from `t0_s`).
+fn shifted_line(t0_s: f64, t_end_s: f64) -> Trajectory {
+    let mut tr = straight(11, t_end_s - t0_s, 40.0);
+    for t in &mut tr.t_s {
+        *t += t0_s;
+    }
+    tr
 }
