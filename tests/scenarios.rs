@@ -261,6 +261,11 @@ const INVALID: &[(&str, &str, &str)] = &[
         "must be a finite number at least replan_period_s = 5 s",
     ),
     (
+        "guidance_latency_too_long",
+        "guidance.latency_s",
+        "must be a finite number >= 0 s and less than replan_period_s = 2 s, got 2",
+    ),
+    (
         "guidance_unknown_key",
         "guidance.period_s",
         "unknown field `period_s`",

@@ -17,9 +17,10 @@
 //! plans in the scenario's known water plus the uniform current that the
 //! [`CurrentObserver`] fits to the fixes and the thrust applied between them.
 //!
-//! What is not modelled: the computation's latency (a replan is applied at the time of its
-//! fix, as if it took no time on the vehicle's clock; its wall time is recorded and compared
-//! with the period in docs/GUIDANCE.md).
+//! The computation's latency is `guidance.latency_s` on the vehicle's clock (default 0): a
+//! replan is flown that long after its fix, planned from the fix carried forward to then.
+//! It is a setting, not the solve's wall time, so that runs stay deterministic; the wall
+//! time is recorded and compared with the period in docs/GUIDANCE.md.
 
 pub mod observer;
 pub mod replan_loop;

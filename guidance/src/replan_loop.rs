@@ -1,6 +1,6 @@
 //! The replanning loop over a plant.
 
-use model::{GuidanceSpec, Plant, Trajectory};
+use model::{GuidanceSpec, Plant, State, Trajectory};
 use tracker::{Clearance, Flight, Mode, TrackError, TrackResult, TrackSettings};
 
 use crate::replanner::{ReplanFailure, Replanner};
@@ -10,7 +10,8 @@ use crate::replanner::{ReplanFailure, Replanner};
 pub struct ReplanRecord {
     /// Time of the fix on the plan's clock, s.
     pub t_s: f64,
-    /// `ok` when the new trajectory is flown, else the [`ReplanFailure::status`].
+    /// `ok` when the new trajectory is flown, else the [`ReplanFailure::status`] (or
+    /// `late`: the run ended before the latency `guidance.latency_s` had passed).
     pub status: String,
     /// Why it failed (empty when it is flown).
     pub reason: String,
@@ -77,12 +78,19 @@ pub fn fly<P: Plant + ?Sized>(
     let mut flight = Flight::new(plant, plan, Mode::Replan, &settings, clearance)?;
     // replans on whole steps, counted, so the times do not drift with the clock's sums
     let every = ((spec.replan_period_s / flight.dt_s()).round() as usize).max(1);
+    // the latency, in whole steps, less than a period: a replan is flown before the next fix
+    let delay = ((spec.latency_s / flight.dt_s()).round() as usize).min(every - 1);
     let mut replans = Vec::new();
     let mut trajectories = vec![plan.clone()];
     let mut step = 0usize;
     // the samples up to the fix before: the thrust since then is what the observer sees
     let mut observed = 0usize;
+    // a replan solved at its fix, waiting for its latency to pass
+    let mut pending: Option<Pending> = None;
     while !flight.is_done() {
+        if let Some(p) = pending.take_if(|p| p.at_step == step) {
+            replans.push(p.apply(&mut flight, &mut trajectories));
+        }
         if step > 0 && step.is_multiple_of(every) {
             let t_s = flight.time_s();
             if flight.reference().t_end_s() - t_s >= spec.min_remaining_s {
@@ -94,20 +102,94 @@ pub fn fly<P: Plant + ?Sized>(
                     .collect();
                 observed = samples.len();
                 replanner.observe(&fix, &thrusts, flight.dt_s());
-                let outcome = replanner.replan(t_s, &fix, flight.reference());
-                let mut record = apply(&mut flight, t_s, outcome, &mut trajectories);
-                record.current_mps = replanner.estimated_current();
-                replans.push(record);
+                // with a latency, plan from where the vehicle will be when the replan is
+                // flown: the fix carried along the reference in force, its error held
+                let lead_s = delay as f64 * flight.dt_s();
+                let (from, t_from) = if delay == 0 {
+                    (fix, t_s)
+                } else {
+                    (carried(&fix, flight.reference(), t_s, lead_s), t_s + lead_s)
+                };
+                let p = Pending {
+                    at_step: step + delay,
+                    t_s,
+                    outcome: replanner.replan(t_from, &from, flight.reference()),
+                    current_mps: replanner.estimated_current(),
+                };
+                if delay == 0 {
+                    replans.push(p.apply(&mut flight, &mut trajectories));
+                } else {
+                    pending = Some(p);
+                }
             }
         }
         flight.step()?;
         step += 1;
+    }
+    if let Some(p) = pending {
+        replans.push(p.late(&flight, spec.latency_s));
     }
     Ok(GuidedRun {
         track: flight.finish(),
         replans,
         trajectories,
     })
+}
+
+/// `fix` at `t_s` carried `lead_s` ahead along `reference`: the reference's change over
+/// that time added (the heading's wrapped), the tracking error held.
+fn carried(fix: &State, reference: &Trajectory, t_s: f64, lead_s: f64) -> State {
+    let (now, _) = reference.sample(t_s);
+    let (ahead, _) = reference.sample(t_s + lead_s);
+    let mut s = *fix;
+    for i in 0..6 {
+        let d = ahead[i] - now[i];
+        s[i] += if i == 2 { model::wrap_angle(d) } else { d };
+    }
+    s
+}
+
+/// A replan solved at its fix, to be flown once the latency has passed.
+struct Pending {
+    /// The step at which it replaces the reference.
+    at_step: usize,
+    /// Its fix's time, s.
+    t_s: f64,
+    outcome: Result<crate::Replan, ReplanFailure>,
+    /// The current estimate it planned in, m/s.
+    current_mps: [f64; 2],
+}
+
+impl Pending {
+    /// Hands it to the flight now; its record.
+    fn apply<P: Plant + ?Sized>(
+        self,
+        flight: &mut Flight<'_, P>,
+        trajectories: &mut Vec<Trajectory>,
+    ) -> ReplanRecord {
+        ReplanRecord {
+            current_mps: self.current_mps,
+            ..apply(flight, self.t_s, self.outcome, trajectories)
+        }
+    }
+
+    /// The record of a replan the run ended before it was flown.
+    fn late<P: Plant + ?Sized>(self, flight: &Flight<'_, P>, latency_s: f64) -> ReplanRecord {
+        let (solve_time_s, iterations) = match &self.outcome {
+            Ok(r) => (r.solve_time_s, r.iterations),
+            Err(f) => (f.solve_time_s, f.iterations),
+        };
+        ReplanRecord {
+            t_s: self.t_s,
+            status: "late".into(),
+            reason: format!("the run ended before its latency of {latency_s} s had passed"),
+            solve_time_s,
+            iterations,
+            tf_s: f64::NAN,
+            t_end_s: flight.reference().t_end_s(),
+            current_mps: self.current_mps,
+        }
+    }
 }
 
 /// Hands a replan's trajectory to the flight; the record of what came of it.

@@ -52,8 +52,10 @@ impl ReplanFailure {
 
 /// Plans the rest of the way from a navigation fix.
 pub trait Replanner {
-    /// A new reference from `fix`, the measured state at `t_s` on the plan's clock, given
-    /// the reference in force `in_force` (which covers `t_s`).
+    /// A new reference from `fix`, the state at `t_s` on the plan's clock, given the
+    /// reference in force `in_force` (which covers `t_s`). `fix` is the measured state, or
+    /// with a latency (`guidance.latency_s`) the fix carried forward to `t_s`, when the new
+    /// reference will be flown.
     ///
     /// # Errors
     /// A [`ReplanFailure`] when there is no new reference; the vehicle keeps `in_force`.

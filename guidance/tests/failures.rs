@@ -133,3 +133,47 @@ fn the_loop_is_deterministic() {
         "another seed, another run"
     );
 }
+
+/// With `latency_s`, a replan's trajectory replaces the reference that long after its fix,
+/// planned from the fix carried to that time: the vehicle flies the plan in force
+/// meanwhile, and the loop still arrives.
+#[test]
+fn a_replan_is_flown_its_latency_after_its_fix() {
+    let (mut sc, plan) = paper_joint();
+    sc.guidance.latency_s = 0.5;
+    let run = guided(&sc, &plan, &mut PlannerReplanner::new(&sc, "joint"));
+    let first = &run.replans[0];
+    assert!(
+        first.accepted() && (first.t_s - 2.0).abs() < 1e-9,
+        "{first:?}"
+    );
+    let (old, new) = (&run.trajectories[0], &run.trajectories[1]);
+    assert!(
+        (new.t_start_s() - 2.5).abs() < 1e-9,
+        "planned from when it is flown"
+    );
+    let at = |t: f64| {
+        run.track
+            .samples
+            .iter()
+            .find(|s| (s.t_s - t).abs() < 1e-6)
+            .unwrap_or_else(|| panic!("no sample at {t} s"))
+    };
+    let close = |a: &State, b: &State| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+    for t in [2.0, 2.25, 2.49] {
+        assert!(
+            close(&at(t).reference, &old.sample(t).0),
+            "t = {t} s: still the plan"
+        );
+        assert!(!close(&at(t).reference, &new.sample(t).0), "t = {t} s");
+    }
+    for t in [2.5, 3.0] {
+        assert!(
+            close(&at(t).reference, &new.sample(t).0),
+            "t = {t} s: the replan"
+        );
+    }
+    let end = run.track.metrics.terminal();
+    assert!(end.pos_err_m < 0.1, "{} m", end.pos_err_m);
+    assert_eq!(run.track.metrics.n_collisions(), 0);
+}

@@ -60,11 +60,17 @@ pub struct GuidanceSpec {
     /// scenario's known `[current]` plus a uniform current fitted to the navigation fixes
     /// and the thrust applied between them (docs/GUIDANCE.md, "The current observer").
     pub estimate_current: bool,
+    /// The computation's latency on the vehicle's clock, s (default 0: a replan is flown
+    /// from its fix's time): a replan's trajectory replaces the reference this long after
+    /// its fix (rounded to whole plant steps), the vehicle flying the plan in force
+    /// meanwhile. At least 0 and less than `replan_period_s`. A fixed time, not the wall
+    /// time of the solve, so that runs stay deterministic.
+    pub latency_s: f64,
 }
 
 impl crate::de::Table for GuidanceSpec {
     const KEYS: &'static str = "replan_period_s, budget_s, horizon_s, nodes, solver, \
-        min_remaining_s, ki, margin_m, estimate_current";
+        min_remaining_s, ki, margin_m, estimate_current, latency_s";
 }
 
 impl Default for GuidanceSpec {
@@ -79,6 +85,7 @@ impl Default for GuidanceSpec {
             ki: [40.0, 50.0, 30.0],
             margin_m: 0.5,
             estimate_current: true,
+            latency_s: 0.0,
         }
     }
 }
@@ -127,6 +134,16 @@ impl GuidanceSpec {
                 ),
             );
         }
+        let l = self.latency_s;
+        if !(l.is_finite() && l >= 0.0 && l < p) {
+            return bad(
+                "latency_s",
+                format!(
+                    "must be a finite number >= 0 s and less than replan_period_s = {p} s, \
+                     got {l}"
+                ),
+            );
+        }
         let m = self.min_remaining_s;
         if !(m.is_finite() && m >= 0.0) {
             return bad(
@@ -164,7 +181,7 @@ mod tests {
     fn the_defaults_are_valid_and_each_bad_field_is_named() {
         assert_eq!(GuidanceSpec::default().validate(0.01), Ok(()));
         type Edit = fn(&mut GuidanceSpec);
-        let cases: [(Edit, &str); 10] = [
+        let cases: [(Edit, &str); 13] = [
             (|g| g.replan_period_s = 0.001, "replan_period_s"),
             (|g| g.replan_period_s = f64::NAN, "replan_period_s"),
             (|g| g.budget_s = 0.0, "budget_s"),
@@ -175,6 +192,9 @@ mod tests {
             (|g| g.min_remaining_s = -1.0, "min_remaining_s"),
             (|g| g.ki[1] = -1.0, "ki[1]"),
             (|g| g.margin_m = f64::NAN, "margin_m"),
+            (|g| g.latency_s = -0.1, "latency_s"),
+            (|g| g.latency_s = 2.0, "latency_s"),
+            (|g| g.latency_s = f64::NAN, "latency_s"),
         ];
         for (edit, field) in cases {
             let mut g = GuidanceSpec::default();

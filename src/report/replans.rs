@@ -22,7 +22,8 @@ pub fn columns<'a>() -> [Column<&'a ReplanRecord>; 9] {
             doc: "`ok` when its trajectory was flown; else what ended it: a planner status \
                   (`max_iterations`, `time_limit`, `unsafe`, ...), `invalid` (no sub-problem \
                   from the fix, e.g. a fix within the hull circumradius of an obstacle), \
-                  `refused` (the certifier found contact) or `tracker`",
+                  `refused` (the certifier found contact), `tracker` or `late` (the run ended \
+                  before `guidance.latency_s` had passed)",
             cell: |r| r.status.clone(),
         },
         Column {
