@@ -22,11 +22,22 @@ pub struct OutputFile {
 
 /// Every file the commands write, in the order of the reference.
 pub fn files() -> Vec<OutputFile> {
-    let file = |path, commands, content: &str| OutputFile {
+    let mut all = case_files();
+    all.extend(command_files());
+    all
+}
+
+/// A file whose content is plain text.
+fn file(path: &'static str, commands: &'static str, content: &str) -> OutputFile {
+    OutputFile {
         path,
         commands,
         content: content.to_string(),
-    };
+    }
+}
+
+/// The files of one case directory (`<case>/…`).
+fn case_files() -> Vec<OutputFile> {
     vec![
         file(
             "`<case>/plan.csv`",
@@ -119,6 +130,13 @@ pub fn files() -> Vec<OutputFile> {
             "the Hamiltonian (with −w1, its value at the optimum) and the costates λx, λy at \
              the LG points against time",
         ),
+    ]
+}
+
+/// The files of a command's output directory besides its cases: the paper's report, the
+/// bench's and the campaign's, and the marker.
+fn command_files() -> Vec<OutputFile> {
+    vec![
         file(
             "`paper.md`",
             "paper",
