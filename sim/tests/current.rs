@@ -3,15 +3,33 @@
 //! body follows the model ODE (`model::ModelInCurrent`) that the planner collocates.
 
 use model::{
-    Control, CurrentField, ModelInCurrent, NX, Plant, Scenario, ShearLayer, State, Vortex,
+    BoundaryVelocities, Control, CurrentField, ModelInCurrent, NX, Plant, Scenario, ShearLayer,
+    State, Vortex,
 };
 use sim::SimAuv;
 
-/// The paper scenario without obstacles.
+/// The paper scenario without obstacles, its start and goal velocities relative to the
+/// water (at rest is drifting with it: these tests follow a vehicle the water carries).
 fn open_water() -> Scenario {
     let mut sc = Scenario::paper();
     sc.obstacles.clear();
+    sc.current.boundary_velocities = BoundaryVelocities::Water;
     sc
+}
+
+/// By default a start at rest is at rest over ground: the plant reports it moving against
+/// the known water, as the planner's boundary condition has it.
+#[test]
+fn a_start_at_rest_over_ground_moves_against_the_known_water() {
+    let mut sc = Scenario::paper();
+    sc.current.uniform_mps = [0.2, -0.1];
+    assert_eq!(sc.current.boundary_velocities, BoundaryVelocities::Ground);
+    let auv = SimAuv::from_scenario(&sc).expect("sim");
+    let (s, want) = (auv.state(), sc.start_in_water());
+    assert!(want[3].hypot(want[4]) > 0.2, "{want:?}");
+    for i in 0..NX {
+        assert!((s[i] - want[i]).abs() < 1e-12, "{i}: {s:?} vs {want:?}");
+    }
 }
 
 /// Runs `auv` for `steps` steps with the thrust `thrust(t)` held over each step.
