@@ -14,7 +14,7 @@
 //! hundred RK4 steps of the model the planner already has; a filter library would add a
 //! state model and tuning without a better answer.
 
-use model::{AuvModel, Control, CurrentField, ModelInCurrent, Scenario, State};
+use model::{AuvModel, Control, CurrentField, ModelInCurrent, Scenario, State, relative_to_water};
 
 /// Intervals between fixes the fit spans (the last ones; 10 s at the default 2 s period).
 pub const WINDOW: usize = 5;
@@ -148,11 +148,11 @@ impl CurrentObserver {
         };
         let mut out = Vec::with_capacity(4 * self.intervals.len());
         for iv in &self.intervals {
-            let mut x = relative(&iv.from, c, -1.0);
+            let mut x = relative_to_water(&iv.from, c);
             for u in &iv.thrusts {
                 x = rk4(&m, &x, u, self.dt_s);
             }
-            let p = relative(&x, c, 1.0);
+            let p = relative_to_water(&x, [-c[0], -c[1]]);
             out.push((p[0] - iv.to[0]) / POSITION_SCALE_M);
             out.push((p[1] - iv.to[1]) / POSITION_SCALE_M);
             out.push((p[3] - iv.to[3]) / VELOCITY_SCALE_MPS);
@@ -160,16 +160,6 @@ impl CurrentObserver {
         }
         out
     }
-}
-
-/// `state` with `sign`·Rᵀ(ψ)·c added to its body velocity (−1: from the plant's terms to
-/// relative to the water with `c`; +1: back).
-fn relative(state: &State, c: [f64; 2], sign: f64) -> State {
-    let (sin, cos) = state[2].sin_cos();
-    let mut s = *state;
-    s[3] += sign * (cos * c[0] + sin * c[1]);
-    s[4] += sign * (-sin * c[0] + cos * c[1]);
-    s
 }
 
 /// One classical Runge–Kutta step of `m` with the thrust `u` held.
@@ -209,7 +199,10 @@ mod tests {
         let mut x_true = [5.0, 5.0, 0.3, 0.4, 0.0, 0.0];
         let mut applied: Vec<Control> = Vec::new();
         for k in 0..6 {
-            obs.add_fix(&relative(&x_true, truth, 1.0), &applied);
+            obs.add_fix(
+                &relative_to_water(&x_true, [-truth[0], -truth[1]]),
+                &applied,
+            );
             applied = (0..40)
                 .map(|i| {
                     let t = (k * 40 + i) as f64 * dt;

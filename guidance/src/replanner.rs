@@ -133,15 +133,11 @@ impl PlannerReplanner {
     /// (`back`).
     fn in_estimate(&self, state: &State, back: bool) -> State {
         let w = self.water_mps;
-        if w == [0.0, 0.0] {
-            return *state;
+        match (w == [0.0, 0.0], back) {
+            (true, _) => *state,
+            (false, false) => model::relative_to_water(state, w),
+            (false, true) => model::relative_to_water(state, [-w[0], -w[1]]),
         }
-        let sign = if back { -1.0 } else { 1.0 };
-        let (sin, cos) = state[2].sin_cos();
-        let mut s = *state;
-        s[3] -= sign * (cos * w[0] + sin * w[1]);
-        s[4] -= sign * (-sin * w[0] + cos * w[1]);
-        s
     }
 
     /// `traj` with every state moved as [`Self::in_estimate`].

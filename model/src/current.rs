@@ -198,6 +198,18 @@ pub struct CurrentField {
     pub vortex: Option<Vortex>,
 }
 
+/// `state` (x, y, ψ, u, v, r) with its body velocity taken relative to water moving at
+/// `water_mps` (world frame `[east, north]`, m/s): (u, v) − Rᵀ(ψ)·water. With `−water` it
+/// goes back.
+pub fn relative_to_water(state: &[f64; 6], water_mps: [f64; 2]) -> [f64; 6] {
+    let w = water_mps;
+    let (sin, cos) = state[2].sin_cos();
+    let mut s = *state;
+    s[3] -= cos * w[0] + sin * w[1];
+    s[4] -= -sin * w[0] + cos * w[1];
+    s
+}
+
 /// Second derivatives `h[i][j][k] = ∂²V_i/∂p_j∂p_k`, 1/(m·s).
 pub type CurrentHessian = [[[f64; 2]; 2]; 2];
 

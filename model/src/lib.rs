@@ -31,7 +31,7 @@ pub mod toml_file;
 pub mod trajectory;
 
 pub use angle::wrap_angle;
-pub use current::{CurrentField, CurrentHessian, ShearLayer, Vortex};
+pub use current::{CurrentField, CurrentHessian, ShearLayer, Vortex, relative_to_water};
 pub use dynamics::{AuvModel, BodyAccel, Control, DragForm, ModelInCurrent, NU, NX, State};
 pub use error::ScenarioError;
 pub use golden::{GoldenBracket, GoldenStop, golden_section};

@@ -642,16 +642,12 @@ impl CurrentSpec {
     /// to the water the planner knows. With `boundary_velocities = "ground"` and a known
     /// field V_c that is (u, v) − Rᵀ(ψ)·V_c(x, y); otherwise the state as it is.
     pub fn in_water(&self, state: &[f64; 6]) -> [f64; 6] {
-        let mut s = *state;
-        if self.boundary_velocities == BoundaryVelocities::Ground
-            && let Some(f) = self.planner_field()
-        {
-            let w = f.velocity_mps(s[0], s[1]);
-            let (sin, cos) = s[2].sin_cos();
-            s[3] -= cos * w[0] + sin * w[1];
-            s[4] -= -sin * w[0] + cos * w[1];
+        match self.planner_field() {
+            Some(f) if self.boundary_velocities == BoundaryVelocities::Ground => {
+                crate::current::relative_to_water(state, f.velocity_mps(state[0], state[1]))
+            }
+            _ => *state,
         }
-        s
     }
 }
 

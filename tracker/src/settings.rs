@@ -132,14 +132,11 @@ impl TrackSettings {
 
     /// The settling reference of a plan ending in `last`: its pose, at rest over ground.
     pub fn hold(&self, last: &State) -> State {
-        let mut hold = [last[0], last[1], last[2], 0.0, 0.0, 0.0];
-        if let Some(f) = &self.known_water {
-            let w = f.velocity_mps(last[0], last[1]);
-            let (sin, cos) = last[2].sin_cos();
-            hold[3] = -(cos * w[0] + sin * w[1]);
-            hold[4] = -(-sin * w[0] + cos * w[1]);
+        let at_rest = [last[0], last[1], last[2], 0.0, 0.0, 0.0];
+        match &self.known_water {
+            Some(f) => model::relative_to_water(&at_rest, f.velocity_mps(last[0], last[1])),
+            None => at_rest,
         }
-        hold
     }
 
     /// Returns a copy with the settle time set, s.
